@@ -49,7 +49,7 @@ def step_halving_estimate(model, road, duration_s: float, step_s: float | None =
     The estimates are HALVING_FACTOR times the differences between the two runs, for the
     peak absolute acceleration of every mass (relative) and the contact-loss times [s].
     """
-    step_s = default_step_s(road) if step_s is None else step_s
+    step_s = default_step_s(road, model) if step_s is None else step_s
     coarse = run_transient(model, road, duration_s, step_s, **options)
     fine = run_transient(model, road, duration_s, step_s / 2, **options)
     estimate = {k: HALVING_FACTOR * v for k, v in errors_against(coarse, fine).items()}

@@ -20,7 +20,7 @@ from .models import MODELS, build_model
 from .parameters import (HALF_CAR_DEFAULTS, PAPER_DEFAULTS, HalfCarParameters, ParameterError, check_positive,
                          seat_stiffness_from_kappa3, vehicle_parameters)
 from .road import IsolatedIrregularity
-from .transient import default_step_s, run_transient
+from .transient import MAX_STEPS, default_step_s, run_transient
 
 VARIANTS = {"nonlinear": None, "linearized": "all", "biodynamic-linearized": {4, 5, 6, 7}}
 """Model variants: as written, linearized at static equilibrium (eq. (1), bilateral), or only
@@ -60,9 +60,9 @@ def scalar_names(model, road_type: str | None = None) -> tuple[str, ...]:
     over a measured profile (``road_type = "profile"``) also the ISO 2631-1 ones."""
     named = [n for n, _ in model.passengers if n]
     comfort = comfort_names(model) if road_type == "profile" else ()
-    if not named:
-        return SCALARS + comfort
     axles = [m.removesuffix("_wheel") for m in model.mass_names if m.endswith("_wheel")]
+    if not named and not axles:
+        return SCALARS + comfort
     return (tuple(f"peak_abs_acceleration_{m}_m_s2" for m in model.mass_names)
             + tuple(f"{a}_{k}" for a in axles for k in AXLE_SCALARS)
             + tuple(f"{p}_{k}" for p in named for k in PASSENGER_SCALARS) + comfort)
@@ -97,7 +97,8 @@ SCHEMA = {
     "model": {"name": tuple(MODELS), "variant": tuple(VARIANTS), "calibration": CALIBRATIONS},
     "road": {"type": ROAD_TYPES, "amplitude_m": float, "frequency_hz": float, "phase_rad": float,
              "speed_kmh": float, "length_m": float, "file": str, "detrend": ("linear", "none")},
-    "run": {"duration_s": float, "step_s": float, "user_functions": ("symbolic", "python"), "check_accuracy": bool},
+    "run": {"duration_s": float, "step_s": float, "user_functions": ("symbolic", "python"), "check_accuracy": bool,
+            "max_steps": float, "max_cases": float},
     "output": {"histories": bool, "quantities": list},
 }
 """Allowed keys of a case spec: a tuple lists the allowed values, a type the allowed type.
@@ -134,6 +135,11 @@ def build_road(road: dict):
     phase = {"bump": 0.0, "pothole": math.pi}.get(kind, road.get("phase_rad", 0.0))
     if kind != "irregularity" and "phase_rad" in road:
         raise ParameterError(f"road.phase_rad is only allowed with road.type = 'irregularity', not {kind!r}")
+    unused = sorted(set(road) & {"file", "detrend", "distance_m", "elevation_m"})
+    if unused:
+        raise ParameterError(f"road.{unused[0]} is only used by road.type = 'profile', not {kind!r}")
+    if "amplitude_m" not in road:
+        raise ParameterError(f"road.amplitude_m: missing (the height x_g of the {kind} [m], eq. (8))")
     if "frequency_hz" in road and ("speed_kmh" in road or "length_m" in road):
         raise ParameterError("road: give frequency_hz, or speed_kmh with length_m, not both")
     if "frequency_hz" in road:
@@ -172,10 +178,16 @@ def build_case_model(spec: dict):
     elements = VARIANTS[m["variant"]]
     if elements is None:
         return model
+    if elements != "all" and not {e.number % 100 for e in model.elements} & elements:
+        raise ParameterError(f"model.variant = {m['variant']!r} does not apply to model.name = {m['name']!r}: "
+                             "it has no biodynamic elements (allowed: nonlinear, linearized)")
     if elements == "all":
         return linearized(model, m["calibration"])
     return linearized(model, m["calibration"], elements, keep_contacts=True)
 
+
+RUN_LIMITS = ("max_steps", "max_cases")
+"""``[run]`` keys that bound the cost of a study (:mod:`exudyn_models.limits`); not part of a case's id."""
 
 CASE_FORMAT_VERSIONS = {"transient": 6, "harmonic-sweep": 5, "random-road": 5}
 """Part of every case id, per analysis: raise it when a change of the code changes a case's
@@ -206,9 +218,10 @@ def case_key(spec: dict) -> dict:
     if spec["model"]["name"] == "half-car":       # its vehicle, resolved (the defaults too)
         vehicle = {"vehicle": (case_vehicle(spec) or HALF_CAR_DEFAULTS).as_dict()}
     if spec["analysis"] != "transient":
-        return {**spec, "parameters": parameters, **vehicle, "version": version}
+        run = {k: v for k, v in spec.get("run", {}).items() if k not in RUN_LIMITS}
+        return {**spec, "parameters": parameters, **vehicle, "version": version, **({"run": run} if "run" in spec else {})}
     road = build_road(spec["road"])
-    run = dict(spec["run"])
+    run = {k: v for k, v in spec["run"].items() if k not in RUN_LIMITS}     # limits never change a result
     run["step_s"] = run.get("step_s") or default_step_s(road)
     described = spec["road"] if spec["road"].get("type") == "profile" else road.describe()   # a profile by its data
     return {"version": version, "analysis": spec["analysis"], "model": spec["model"],
@@ -249,11 +262,15 @@ def run_case(spec: dict) -> dict:
         from .accuracy import step_halving_estimate
 
         result, estimate = step_halving_estimate(model, road, run["duration_s"], run.get("step_s"),
-                                                 user_functions=run["user_functions"])
+                                                 user_functions=run["user_functions"],
+                                                 max_steps=2 * int(run.get("max_steps", MAX_STEPS)))
     else:
         result, estimate = run_transient(model, road, run["duration_s"], run.get("step_s"),
-                                         user_functions=run["user_functions"]), {}
-    scalars = transient_scalars(transient_summary(result))
+                                         user_functions=run["user_functions"],
+                                         max_steps=int(run.get("max_steps", MAX_STEPS)),
+                                         comfort=spec["road"].get("type") == "profile"), {}
+    summary = transient_summary(result)
+    scalars = transient_scalars(summary)
     if spec["road"].get("type") == "profile":              # ride comfort over a measured road
         from .random_ensemble import comfort_scalars
         from .road_profile import RAMP_S
@@ -268,4 +285,4 @@ def run_case(spec: dict) -> dict:
         from postprocess.histories import to_dataset
 
         dataset = to_dataset(result)
-    return {"scalars": scalars, "dataset": dataset, "settings": result.settings}
+    return {"scalars": scalars, "dataset": dataset, "settings": result.settings, "warnings": summary["warnings"]}

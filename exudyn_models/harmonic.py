@@ -18,6 +18,8 @@ import numpy as np
 from postprocess.dynamics import MAX_PERIOD, detect_period, zero_one_test
 
 from .exudyn_system import build_exudyn_system
+from .limits import MAX_SWEEP_FREQUENCIES, MIN_SWEEP_FREQUENCY_HZ, check_count
+from .parameters import ParameterError
 from .road import HarmonicRoad
 from .statics import static_equilibrium
 from .transient import DEFAULT_SPECTRAL_RADIUS, NEWTON_RELATIVE_TOLERANCE, TransientResult
@@ -42,6 +44,14 @@ ZERO_ONE_SAMPLES = 300
 """Stroboscopic samples (the last ones before MAX_PERIODS) fed to the 0-1 test."""
 KEEP_SAMPLES = 64
 """Stroboscopic samples kept per frequency (Poincare sections, bifurcation diagrams)."""
+
+
+def check_forcing_frequency(name: str, frequency_hz: float) -> None:
+    """Raise ParameterError below MIN_SWEEP_FREQUENCY_HZ (a steady state would take hours)."""
+    if not frequency_hz >= MIN_SWEEP_FREQUENCY_HZ:
+        raise ParameterError(f"{name} = {frequency_hz:g} is out of range: allowed >= {MIN_SWEEP_FREQUENCY_HZ:g} Hz "
+                             f"(one forcing period lasts {1 / frequency_hz:.3g} s, and a steady state up to "
+                             f"{MAX_PERIODS + WINDOW_PERIODS + MAX_PERIOD + 2} periods)")
 
 
 def steps_per_period(frequency_hz: float, max_step_s: float = MAX_STEP_S) -> int:
@@ -220,10 +230,13 @@ def sweep_frequencies(fmin_hz: float, fmax_hz: float, df_hz: float, direction: s
 
     for name, value in (("fmin_hz", fmin_hz), ("fmax_hz", fmax_hz), ("df_hz", df_hz)):
         check_positive(name, value)
+    check_forcing_frequency("fmin_hz", fmin_hz)
     if fmax_hz < fmin_hz:
         raise ValueError(f"fmax_hz = {fmax_hz} is out of range: allowed >= fmin_hz = {fmin_hz}")
     if direction not in ("up", "down"):
         raise ValueError(f"direction = {direction!r} is unknown: allowed up, down")
+    check_count("frequencies", (fmax_hz - fmin_hz) / df_hz + 1, MAX_SWEEP_FREQUENCIES,
+                f"{fmin_hz:g} to {fmax_hz:g} Hz in steps of df_hz = {df_hz:g} Hz; a larger df_hz or a narrower range")
     f = np.round(fmin_hz + df_hz * np.arange(int(math.floor((fmax_hz - fmin_hz) / df_hz + 1e-9)) + 1), 10)
     return f if direction == "up" else f[::-1]
 

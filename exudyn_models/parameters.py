@@ -102,11 +102,7 @@ class ModelParameters:
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
-            value = getattr(self, f.name)
-            if f.name == "damper":
-                _require("damper", value, f"one of {', '.join(DAMPER_LAWS)}", value in DAMPER_LAWS)
-            else:
-                _CHECKS[f.metadata["range"]](f.name, value)
+            check_parameter(f.name, getattr(self, f.name))
         _require("d2e", self.d2e, f"d2e < d2c = {self.d2c} m", self.d2e < self.d2c)
 
     def replace(self, **changes) -> "ModelParameters":
@@ -140,6 +136,20 @@ class ModelParameters:
     def c7(self) -> float:
         """Torso-head damping c7 = zeta7 sqrt(m7 k7), eq. (7) [N s/m]."""
         return self.zeta7 * math.sqrt(self.m7 * self.k7)
+
+
+def check_parameter(name: str, value) -> None:
+    """Raise ParameterError unless ``value`` is in the range of the ModelParameters field
+    ``name`` on its own (the d2e < d2c pair is checked by the whole set), or ``kappa3`` > 0."""
+    fields = {f.name: f for f in dataclasses.fields(ModelParameters)}
+    if name == "kappa3":
+        check_positive(name, value)
+    elif name == "damper":
+        _require("damper", value, f"one of {', '.join(DAMPER_LAWS)}", value in DAMPER_LAWS)
+    elif name in fields:
+        _CHECKS[fields[name].metadata["range"]](name, value)
+    else:
+        raise ParameterError(f"unknown parameter {name}; known: {', '.join(sorted([*fields, 'kappa3']))}")
 
 
 PAPER_DEFAULTS = ModelParameters()

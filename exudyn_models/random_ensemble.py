@@ -11,6 +11,8 @@ import math
 
 import numpy as np
 
+from .limits import MAX_CASES, check_count
+from .parameters import ParameterError, check_positive
 from .random_road import SG_UNITS, density_per_rad, harmonic_amplitudes, ramp_in, road_class_sg_ref, synthesise_profile
 
 WELCH_SEGMENT_S = 8.192
@@ -42,10 +44,14 @@ DEFAULT_STEP_S = 1e-3
 """Time step of a random-road sample [s] (the grid of the tabulated road as well)."""
 
 
-def check_random_road(road: dict, step_s: float | None = None) -> None:
+def check_random_road(road: dict, step_s: float | None = None, max_steps: int | None = None) -> None:
     """Raise ValueError (naming the key, its value and the allowed range) if the road of an
     ensemble cannot give a sample: all keys present, a known class or a positive S_g, a sample
-    long enough for the statistics, and a step that resolves f_max."""
+    long enough for the statistics, a step that resolves f_max, and a sample of at most
+    ``max_steps`` steps (default :data:`~exudyn_models.transient.MAX_STEPS`), checked before
+    the road is synthesised."""
+    from .transient import MAX_STEPS
+
     unknown = sorted(set(road) - set(ROAD_KEYS))
     if unknown:
         raise ValueError(f"road.{unknown[0]}: unknown key; allowed: {', '.join(ROAD_KEYS)}")
@@ -54,9 +60,16 @@ def check_random_road(road: dict, step_s: float | None = None) -> None:
     for key in ("speed_kmh", "length_m", "f_max_hz"):
         if key not in road:
             raise ValueError(f"road.{key}: missing")
+        check_positive(f"road.{key}", road[key])
+    step = DEFAULT_STEP_S if step_s is None else step_s
+    check_positive("run.step_s", step)
     sg_ref = road_sg_ref(road)
     v0 = road["speed_kmh"] / 3.6
-    synthesise_profile(sg_ref, v0, road["length_m"], road["f_max_hz"], step_s or DEFAULT_STEP_S, seed=0)
+    duration = road["length_m"] / v0
+    check_count("steps", duration / step, MAX_STEPS if max_steps is None else max_steps,
+                f"a sample of {road['length_m']:g} m at {road['speed_kmh']:g} km/h lasts {duration:.4g} s, "
+                f"at step_s = {step:g} s", "[run] max_steps (--max-steps)")
+    synthesise_profile(sg_ref, v0, road["length_m"], road["f_max_hz"], step, seed=0)
     shortest = (DISCARD_S + 2 * WELCH_SEGMENT_S) * v0
     if road["length_m"] < shortest:
         raise ValueError(f"length_m = {road['length_m']} is out of range: allowed >= {shortest:.0f} m at "
@@ -82,11 +95,13 @@ def run_sample(spec: dict):
 
     model = spec_model(spec)
     road = spec["road"]
-    step = spec.get("run", {}).get("step_s") or DEFAULT_STEP_S
-    check_random_road(road, step)
+    run = spec.get("run", {})
+    step = DEFAULT_STEP_S if run.get("step_s") is None else run["step_s"]
+    check_random_road(road, step, run.get("max_steps"))
     t, x, harmonics = sample_road(road, spec["sample"]["seed"], step)
     res = run_transient(model, TabulatedRoad(tuple(t), tuple(x), "random road, eq. (12)", road["speed_kmh"] / 3.6),
-                        float(t[-1]), step)
+                        float(t[-1]), step, comfort=True,
+                        **({"max_steps": run["max_steps"]} if run.get("max_steps") else {}))
     return model, res, harmonics
 
 
@@ -94,6 +109,8 @@ def run_random_case(spec: dict) -> dict:
     """One sample: scalars (RMS by mass, contact loss) and a Dataset of acceleration PSDs."""
     import xarray as xr
     from scipy.signal import welch
+
+    from postprocess.summary import physics_warnings
 
     model, res, _ = run_sample(spec)
     keep = res.t >= DISCARD_S
@@ -110,7 +127,8 @@ def run_random_case(spec: dict) -> dict:
                for i, m in enumerate(model.mass_names)}
     scalars.update({f"contact_loss_{n}_s": float(sum(e - s for s, e in iv)) for n, iv in res.contact_loss.items()})
     scalars.update(comfort_scalars(model, res, DISCARD_S))
-    return {"scalars": scalars, "dataset": ds, "settings": {"phases_seed": spec["sample"]["seed"], **res.settings}}
+    return {"scalars": scalars, "dataset": ds, "settings": {"phases_seed": spec["sample"]["seed"], **res.settings},
+            "warnings": physics_warnings(res)}
 
 
 def comfort_scalars(model, res, skip_s: float) -> dict:
@@ -149,17 +167,40 @@ def _comfort_places(model, res):
     return places
 
 
-def ensemble_cases(model_name: str, road: dict, samples: int, seed: int, parameters=None, step_s=None, vehicle=None):
+def _check_sample_step(model, step_s: float | None) -> None:
+    """ParameterError unless the sample's step resolves the model's highest mode and the Wk band
+    of its ISO 2631-1 scalars (:func:`~exudyn_models.transient.max_step_s`; the road table is
+    on the step's own grid)."""
+    from .road import Stationary
+    from .transient import max_step_s
+
+    step = DEFAULT_STEP_S if step_s is None else step_s
+    limit, reason = max_step_s(model, Stationary(), comfort=True)
+    if step > limit:
+        raise ParameterError(f"step_s = {step} is out of range: allowed <= {limit:.3g} s ({reason})")
+
+
+def ensemble_cases(model_name: str, road: dict, samples: int, seed: int, parameters=None, step_s=None, vehicle=None,
+                   max_steps: int | None = None, max_cases: int = MAX_CASES):
     """Engine cases of an ensemble: identical but for each sample's seed (``vehicle``: the
-    half car's ``[vehicle]`` changes)."""
-    from .cases import case_key
+    half car's ``[vehicle]`` changes). ``max_steps`` bounds a sample's steps, ``max_cases`` the
+    number of samples (:mod:`exudyn_models.limits`)."""
+    from .cases import case_key, spec_model
     from .study import make_case
 
-    check_random_road(road, step_s)
+    if not (isinstance(samples, int) and not isinstance(samples, bool) and samples >= 1):
+        raise ValueError(f"samples = {samples!r} is out of range: allowed an integer >= 1")
+    if not (isinstance(seed, int) and not isinstance(seed, bool) and seed >= 0):
+        raise ValueError(f"seed = {seed!r} is out of range: allowed an integer >= 0")
+    check_count("samples", samples, max_cases, "cases of the ensemble", "--max-cases ([run] max_cases)")
+    check_random_road(road, step_s, max_steps)
+    _check_sample_step(spec_model({"model": {"name": model_name}, "parameters": dict(parameters or {}),
+                                   "vehicle": dict(vehicle or {})}), step_s)
+    run = {"step_s": step_s} if max_steps is None else {"step_s": step_s, "max_steps": max_steps}
     cases = []
     for index, s in enumerate(sample_seeds(seed, samples)):
         spec = {"analysis": "random-road", "model": {"name": model_name}, "parameters": dict(parameters or {}),
-                "road": dict(road), "sample": {"index": index, "seed": s}, "run": {"step_s": step_s}}
+                "road": dict(road), "sample": {"index": index, "seed": s}, "run": dict(run)}
         if vehicle:
             spec["vehicle"] = dict(vehicle)
         cases.append(make_case(spec, {"sample": index}, key=case_key(spec)))

@@ -59,6 +59,9 @@ class IsolatedIrregularity:
     def __post_init__(self) -> None:
         check_non_negative("amplitude_m", self.amplitude_m)
         check_positive("frequency_hz", self.frequency_hz)
+        if not math.isfinite(math.pi / (2 * math.pi * self.frequency_hz)):
+            raise ParameterError(f"frequency_hz = {self.frequency_hz!r} is out of range: allowed a frequency whose "
+                                 "crossing time tau = 1 / (2 frequency_hz) is finite (> 1e-307 Hz)")
         check_finite("phase_rad", self.phase_rad)
         check_speed(self.speed_m_s)
 

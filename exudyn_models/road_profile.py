@@ -16,7 +16,9 @@ The profile's roughness is classified by two fits of its spectral density:
 from __future__ import annotations
 
 import math
+import os
 import re
+import stat
 from pathlib import Path
 
 import numpy as np
@@ -26,6 +28,8 @@ from .random_road import OMEGA_REF_RAD_M, ROAD_CLASSES, ramp_in, spectral_densit
 
 RAMP_S = 2.0
 """Fade-in of a measured profile [s] (left out of the comfort statistics)."""
+MAX_PROFILE_BYTES = 200_000_000
+"""Largest profile file read [bytes] (200 MB: about 8 million points, 400 km at 0.05 m)."""
 DETRENDS = ("linear", "none")
 ISO_8608_UPPER_GD = {c: 32e-6 * 4.0**i for i, c in enumerate("ABCDEFG")}
 """Upper bound of G_d(n0 = 0.1 cycle/m) [m^3] of ISO 8608's classes A..G (H above G's bound)."""
@@ -35,18 +39,43 @@ FIT_BAND_RAD_M = (2 * math.pi * 0.011, 2 * math.pi * 2.83)
 of it that the profile resolves (longer than 4 wavelengths, at least 8 points per wavelength)."""
 
 
-def read_profile(path) -> tuple[np.ndarray, np.ndarray]:
-    """(distance [m], elevation [m]) from a two-column text file; ValueError names the file and
-    line of anything it cannot read, a distance that does not increase or fewer than 2 points."""
-    path = Path(path)
+def _profile_lines(path: Path) -> list[str]:
+    """The file's lines: a regular file only (a FIFO, a device or a directory would block or
+    never end), of at most MAX_PROFILE_BYTES, both checked with os.stat before it is opened;
+    a UTF-8 byte-order mark is dropped (it would make the first line unreadable)."""
     try:
-        lines = path.read_text().splitlines()
+        info = os.stat(path)
     except OSError as err:
         raise ValueError(f"profile file {path}: cannot read: {err.strerror or err}") from None
+    if not stat.S_ISREG(info.st_mode):
+        kind = "a directory" if stat.S_ISDIR(info.st_mode) else "not a regular file (a FIFO, socket or device)"
+        raise ValueError(f"profile file {path}: {kind}: allowed a regular text file")
+    if info.st_size > MAX_PROFILE_BYTES:
+        raise ValueError(f"profile file {path}: {info.st_size} bytes is out of range: allowed <= {MAX_PROFILE_BYTES} "
+                         "bytes (MAX_PROFILE_BYTES)")
+    try:
+        with open(path, "rb") as file:
+            raw = file.read(MAX_PROFILE_BYTES + 1)          # the file may grow after the stat
+    except OSError as err:
+        raise ValueError(f"profile file {path}: cannot read: {err.strerror or err}") from None
+    if len(raw) > MAX_PROFILE_BYTES:
+        raise ValueError(f"profile file {path}: more than {MAX_PROFILE_BYTES} bytes: allowed <= {MAX_PROFILE_BYTES} "
+                         "bytes (MAX_PROFILE_BYTES)")
+    # numbers are ASCII: an undecodable byte (a Latin-1 header) is replaced, and a data line
+    # holding one is reported by its line number
+    return raw.decode("utf-8-sig", errors="replace").splitlines()
+
+
+def read_profile(path) -> tuple[np.ndarray, np.ndarray]:
+    """(distance [m], elevation [m]) from a two-column text file; ValueError names the file and
+    line of anything it cannot read, a distance that does not increase or fewer than 2 points.
+    Everything after a ``#`` on a line is a comment; one header line is allowed before the data."""
+    path = Path(path)
+    lines = _profile_lines(path)
     rows, header_seen = [], False
     for number, line in enumerate(lines, start=1):
-        text = line.strip()
-        if not text or text.startswith("#"):
+        text = line.split("#", 1)[0].strip()          # an inline comment would make the row unreadable
+        if not text:
             continue
         fields = [f for f in re.split(r"[,;\s]+", text) if f]
         try:

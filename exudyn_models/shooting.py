@@ -14,7 +14,11 @@ from __future__ import annotations
 import numpy as np
 
 from .exudyn_system import build_exudyn_system
-from .harmonic import MAX_STEP_S, steps_per_period
+from postprocess.dynamics import MAX_PERIOD
+
+from .harmonic import MAX_STEP_S, check_forcing_frequency, steps_per_period
+from .limits import BRANCH_DS_RANGE
+from .parameters import ParameterError
 from .road import HarmonicRoad
 from .transient import DEFAULT_SPECTRAL_RADIUS, NEWTON_RELATIVE_TOLERANCE
 
@@ -117,6 +121,20 @@ def classify_crossing(before: np.ndarray, after: np.ndarray) -> str | None:
     return crossing(before, after)[0]
 
 
+def check_branch(f_start: float, f_stop: float, periods: int, ds: float) -> None:
+    """Raise ParameterError unless a branch can be followed at a bounded cost: both frequencies
+    at least MIN_SWEEP_FREQUENCY_HZ, a period n of 1 .. MAX_PERIOD forcing periods (the longest
+    the sweeps detect) and a step ds within BRANCH_DS_RANGE."""
+    for name, f in (("fstart", f_start), ("fstop", f_stop)):
+        check_forcing_frequency(name, f)
+    if not (isinstance(periods, int) and not isinstance(periods, bool) and 1 <= periods <= MAX_PERIOD):
+        raise ParameterError(f"period = {periods!r} is out of range: allowed an integer 1 .. {MAX_PERIOD} "
+                             "(forcing periods per orbit, up to the longest period the sweeps detect)")
+    low, high = BRANCH_DS_RANGE
+    if not (isinstance(ds, (int, float)) and low <= ds <= high):
+        raise ParameterError(f"ds = {ds!r} is out of range: allowed {low:g} .. {high:g} (continuation step, scaled)")
+
+
 def continue_branch(model, amplitude_m, f_start, f_stop, guess, periods=1, ds=0.02, max_points=400,
                     progress=None, speed_m_s=None) -> list[dict]:
     """Pseudo-arclength continuation of a period-n branch in the forcing frequency.
@@ -126,6 +144,7 @@ def continue_branch(model, amplitude_m, f_start, f_stop, guess, periods=1, ds=0.
     length ``ds`` (in scaled units) halves on a failed correction. Returns the points with their
     multipliers, stability and bifurcations (between consecutive points) in order.
     """
+    check_branch(f_start, f_stop, periods, ds)
     n = model.dofs
     s0, mu, _ = shoot(model, amplitude_m, f_start, guess, periods, speed_m_s=speed_m_s)
     scale = np.concatenate([_scale(s0, n), [1.0]])

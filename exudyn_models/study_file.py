@@ -27,16 +27,18 @@ import hashlib
 import itertools
 import json
 import math
+import stat
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
-from .cases import (DEFAULT_SPEC, SCALARS, SCHEMA, build_case_model, build_road, case_duration_s, case_parameters,
-                    scalar_names, spec_model, transient_case)
+from .cases import (DEFAULT_SPEC, RUN_LIMITS, SCALARS, SCHEMA, build_case_model, build_road, case_duration_s,
+                    case_parameters, scalar_names, spec_model, transient_case)
+from .limits import MAX_CASES, check_count, check_max_setting
 from .models import MODELS, build_model
 from .parameters import (SEAT_POSITION_SUFFIX, HalfCarParameters, ModelParameters, ParameterError, check_non_negative,
-                         check_positive, vehicle_parameters)
-from .transient import check_run_grid, default_step_s
+                         check_parameter, check_positive, vehicle_parameters)
+from .transient import MAX_STEPS, check_run_grid, default_step_s
 
 _PARAMETER_TYPES = {f.name: (str if f.name == "damper" else float) for f in dataclasses.fields(ModelParameters)}
 _PARAMETER_TYPES["kappa3"] = float
@@ -60,6 +62,10 @@ _VEHICLE_TYPES = _VehicleKeys({f.name: (list if f.name == "passengers" else floa
 _VEHICLE_TYPES[f"<passenger>{SEAT_POSITION_SUFFIX}"] = float
 
 
+MAX_STUDY_FILE_BYTES = 1_000_000
+"""Largest study file read [bytes]; measured profiles are read from their own files."""
+
+
 class StudyFileError(ValueError):
     """A study file that cannot run; the message lists every problem with its key path."""
 
@@ -79,7 +85,10 @@ class Study:
 
 def _type_error(path: str, value, expected) -> str | None:
     if isinstance(expected, tuple):
-        return None if value in expected else f"{path} = {value!r} is not allowed: allowed {', '.join(map(str, expected))}"
+        return None if isinstance(value, (str, bool, int, float)) and value in expected else f"{path} = {value!r} is not allowed: allowed {', '.join(map(str, expected))}"
+    if expected is int:
+        ok = isinstance(value, int) and not isinstance(value, bool)      # TOML true is no count
+        return None if ok else f"{path}: expected an integer, got {type(value).__name__} {value!r}"
     if expected is float:
         ok = isinstance(value, (int, float)) and not isinstance(value, bool)
         if ok and not math.isfinite(value):
@@ -108,7 +117,7 @@ def _model_names(doc: dict) -> list[str]:
         isinstance(doc["sweep"].get("model"), dict) else None
     given = swept if isinstance(swept, list) else [doc.get("model", {}).get("name", "coupled")
                                                    if isinstance(doc.get("model"), dict) else "coupled"]
-    return [n for n in given if n in MODELS]
+    return [n for n in given if isinstance(n, str) and n in MODELS] if isinstance(given, list) else []
 
 
 def _schema(table: str) -> dict:
@@ -121,19 +130,22 @@ def _validate_case(spec: dict) -> None:
     road = build_road(spec["road"])
     delays = model.base_delays_s(road.speed_m_s)          # a half car needs the road's speed
     run = spec["run"]
-    check_run_grid(road, case_duration_s(run, road), run.get("step_s") or default_step_s(road), float(delays.max()))
+    step = default_step_s(road, model) if run.get("step_s") is None else run["step_s"]
+    check_run_grid(road, case_duration_s(run, road), step, float(delays.max()), model=model,
+                   comfort=spec["road"].get("type") == "profile", max_steps=int(run.get("max_steps", MAX_STEPS)))
 
 
 _ROAD_RANGES = {"amplitude_m": check_non_negative, "frequency_hz": check_positive, "speed_kmh": check_positive,
                 "length_m": check_positive}
-_RUN_RANGES = {"duration_s": check_positive, "step_s": check_positive}
+_RUN_RANGES = {"duration_s": check_positive, "step_s": check_positive, "max_steps": check_max_setting,
+               "max_cases": check_max_setting}
 
 
 def _value_error(table: str, key: str, value) -> str | None:
     """The range error of one value on its own, or None (combinations are checked per case)."""
     try:
         if table == "parameters":
-            case_parameters({key: value})
+            check_parameter(key, value)
         elif table == "vehicle":
             vehicle_parameters({key: value})
         elif table == "road" and key in _ROAD_RANGES:
@@ -145,10 +157,19 @@ def _value_error(table: str, key: str, value) -> str | None:
     return None
 
 
-def load_study(path: Path) -> Study:
-    """Parse and validate a study file; raise StudyFileError listing every problem."""
+def load_study(path: Path, max_cases: int | None = None) -> Study:
+    """Parse and validate a study file; raise StudyFileError listing every problem.
+
+    ``max_cases`` replaces the file's ``[run] max_cases`` (default MAX_CASES): a study of more
+    cases is refused before any case is built."""
     path = Path(path)
     try:
+        info = path.stat()
+        if not stat.S_ISREG(info.st_mode):
+            raise StudyFileError(f"{path}: not a regular file (a study file is a TOML text file)")
+        if info.st_size > MAX_STUDY_FILE_BYTES:
+            raise StudyFileError(f"{path}: {info.st_size} bytes is out of range: allowed <= {MAX_STUDY_FILE_BYTES} "
+                                 "bytes (a study file holds settings and sweep lists, not data)")
         text = path.read_text()
         doc = tomllib.loads(text)
     except OSError as err:
@@ -157,6 +178,8 @@ def load_study(path: Path) -> Study:
         raise StudyFileError(f"{path}: not UTF-8 text: {err}")
     except tomllib.TOMLDecodeError as err:
         raise StudyFileError(f"{path}: not valid TOML: {err}")
+    if max_cases is not None and isinstance(doc.get("run", {}), dict):
+        doc.setdefault("run", {})["max_cases"] = max_cases
     if isinstance(doc.get("study"), dict) and doc["study"].get("analysis") == "harmonic-sweep":
         return _load_harmonic_study(path, text, doc)
     if isinstance(doc.get("study"), dict) and doc["study"].get("analysis") == "random-road":
@@ -174,8 +197,9 @@ def load_study(path: Path) -> Study:
     road_type = doc.get("road", {}).get("type") if isinstance(doc.get("road"), dict) else None
     allowed_scalars = list(dict.fromkeys(q for n in names for q in scalar_names(build_model(n), road_type))) \
         if names else SCALARS
-    for i, name in enumerate(doc.get("output", {}).get("quantities", []) if isinstance(doc.get("output"), dict) else []):
-        if name not in allowed_scalars:
+    quantities = doc.get("output", {}).get("quantities", []) if isinstance(doc.get("output"), dict) else []
+    for i, name in enumerate(quantities if isinstance(quantities, list) else []):
+        if not isinstance(name, str) or name not in allowed_scalars:
             errors.append(f"output.quantities[{i}] = {name!r} is unknown for model {', '.join(names)}; "
                           f"allowed: {', '.join(allowed_scalars)}")
     sweep = doc.get("sweep", {})
@@ -198,6 +222,8 @@ def load_study(path: Path) -> Study:
                 errors.append(f"{where}: expected a non-empty list of values")
             elif _schema(table)[key] is list:
                 errors.append(f"{where}: cannot be swept (sweep <passenger>{SEAT_POSITION_SUFFIX} to move a seat)")
+            elif table == "run" and key in RUN_LIMITS:
+                errors.append(f"{where}: cannot be swept (a limit of the whole study)")
             elif table == "road" and (key == "file" or (key == "type" and "profile" in items)):
                 errors.append(f"{where}: cannot be swept (a profile file is read once per study: one study per file)")
             else:
@@ -214,6 +240,7 @@ def load_study(path: Path) -> Study:
                 problem = _value_error(table, key, value)
                 if problem:
                     errors.append(f"{table}.{key}: {problem}")
+    _check_parameter_set(doc, errors)
     for table, key, items in axes:
         for i, value in enumerate(items):
             problem = _value_error(table, key, value)
@@ -221,6 +248,7 @@ def load_study(path: Path) -> Study:
                 errors.append(f"sweep.{table}.{key}[{i}]: {problem}")
             if value in items[:i]:
                 errors.append(f"sweep.{table}.{key}[{i}]: {value!r} repeats [{items.index(value)}]")
+    _check_case_count(doc, [len(items) for _, _, items in axes], 1, errors)
     if errors:
         raise StudyFileError(f"{path}:\n  " + "\n  ".join(errors))
 
@@ -228,13 +256,16 @@ def load_study(path: Path) -> Study:
     base["analysis"] = doc.get("study", {}).get("analysis", base["analysis"])
     for table in ("model", "parameters", "vehicle", "run", "output"):
         base[table].update(doc.get(table, {}))
+    base["run"].pop("max_cases", None)               # the study's, not a case's
     if "road" in doc:                          # a road given replaces the default road whole
         base["road"] = dict(doc["road"])
     if base["road"].get("type") == "profile":
         _read_profile_into(base, path, doc, errors)
+    base_error = None
     try:
         _validate_case(base if not axes else _with(base, [(t, k, items[0]) for t, k, items in axes]))
     except (ParameterError, ValueError) as err:
+        base_error = str(err)
         errors.append(f"base case: {err}")
     for table, key, items in axes:            # each swept value alone, so its index can be named
         for i, value in enumerate(items):
@@ -242,7 +273,8 @@ def load_study(path: Path) -> Study:
             try:
                 _validate_case(trial)
             except (ParameterError, ValueError) as err:
-                errors.append(f"sweep.{table}.{key}[{i}]: {err}")
+                if str(err) != base_error:          # the base case's problem, not this value's
+                    errors.append(f"sweep.{table}.{key}[{i}]: {err}")
     if errors:
         raise StudyFileError(f"{path}:\n  " + "\n  ".join(errors))
     cases = []
@@ -269,6 +301,34 @@ def load_study(path: Path) -> Study:
         attributes["warnings"] = profile_warnings(road["distance_m"], road["elevation_m"],
                                                   None if speed is None else speed / 3.6, road.get("detrend", "linear"))
     return Study(study.get("name", path.stem), cases, names, attributes)
+
+
+def _check_parameter_set(doc: dict, errors: list) -> None:
+    """The ``[parameters]`` values together (d2e < d2c), once each value is valid on its own."""
+    table = doc.get("parameters")
+    if not isinstance(table, dict) or any(e.startswith("parameters") for e in errors):
+        return
+    try:
+        case_parameters(table)
+    except (ParameterError, ValueError) as err:
+        errors.append(f"parameters: {err}")
+
+
+def _check_case_count(doc: dict, axis_lengths: list, per_combination: int, errors: list) -> None:
+    """Refuse a study of more than ``[run] max_cases`` (default MAX_CASES) cases before any is built."""
+    run = doc.get("run") if isinstance(doc.get("run"), dict) else {}
+    try:
+        limit = check_max_setting("run.max_cases", run["max_cases"]) if "max_cases" in run else MAX_CASES
+    except ParameterError as err:
+        errors.append(str(err))
+        return
+    count = math.prod(axis_lengths) * per_combination
+    lists = " x ".join(str(n) for n in axis_lengths) or "no sweep"
+    try:
+        check_count("cases", count, limit, f"sweep lists of {lists}" + (f", x {per_combination}" if per_combination > 1
+                                                                          else ""), "[run] max_cases")
+    except ParameterError as err:
+        errors.append(f"sweep: {err}")
 
 
 def _without_profile_data(spec: dict) -> dict:
@@ -317,15 +377,19 @@ def _check_form(doc: dict, own_tables: set, schemas: dict) -> list[str]:
     for table, schema in schemas.items():
         _check_table(doc.get(table, {}), schema, table, errors)
     _check_tables_and_values(doc, ("parameters", "vehicle"), errors)
+    _check_parameter_set(doc, errors)
     return errors
 
 
-def _check_tables_and_values(doc: dict, tables, errors: list) -> None:
-    """Keys, types and single-value ranges of the given tables of a harmonic or random-road study."""
+def _check_tables_and_values(doc: dict, tables, errors: list, schema: dict | None = None) -> None:
+    """Keys, types and single-value ranges of the given tables of a harmonic or random-road study
+    (``schema``: that of a table the analysis restricts, such as its ``[run]``)."""
     for table in tables:
-        _check_table(doc.get(table, {}), _schema(table), table, errors)
+        known = schema or _schema(table)
+        if schema is None:
+            _check_table(doc.get(table, {}), known, table, errors)
         for key, value in doc.get(table, {}).items() if isinstance(doc.get(table), dict) else ():
-            if key in _schema(table) and not _type_error("", value, _schema(table)[key]):
+            if key in known and not _type_error("", value, known[key]):
                 problem = _value_error(table, key, value)
                 if problem:
                     errors.append(f"{table}.{key}: {problem}")
@@ -363,7 +427,7 @@ def _sweep_lists(sweep, schemas: dict, errors: list, value_error=None) -> list:
 _HARMONIC = {"model": {"name": ("coupled", "biodynamic", "half-car")},
              "road": {"type": ("harmonic",), "amplitude_m": float, "speed_kmh": float},
              "frequencies": {"fmin_hz": float, "fmax_hz": float, "df_hz": float, "direction": ("up", "down", "both")},
-             "run": {"user_functions": ("symbolic", "python")}}
+             "run": {"user_functions": ("symbolic", "python"), "max_cases": float}}
 
 
 def _load_harmonic_study(path: Path, text: str, doc: dict) -> Study:
@@ -395,9 +459,10 @@ def _load_harmonic_study(path: Path, text: str, doc: dict) -> Study:
             sweep_frequencies(freq["fmin_hz"], freq["fmax_hz"], freq["df_hz"], "up")
         except (ParameterError, ValueError) as err:
             errors.append(f"frequencies: {err}")
+    directions = ("up", "down") if freq.get("direction", "both") == "both" else (freq.get("direction"),)
+    _check_case_count(doc, [len(items) for _, _, items in axes], len(directions), errors)
     if errors:
         raise StudyFileError(f"{path}:\n  " + "\n  ".join(errors))
-    directions = ("up", "down") if freq.get("direction", "both") == "both" else (freq["direction"],)
     model_name = doc.get("model", {}).get("name", "coupled")
     cases = []
     for combo in itertools.product(*[items for _, _, items in axes]):
@@ -433,7 +498,7 @@ def _load_harmonic_study(path: Path, text: str, doc: dict) -> Study:
 
 
 _RANDOM = {"model": {"name": ("coupled", "quarter-car", "half-car")}, "ensemble": {"samples": int, "seed": int},
-           "run": {"step_s": float}}
+           "run": {"step_s": float, "max_steps": float, "max_cases": float}}
 
 
 def _load_random_study(path: Path, text: str, doc: dict) -> Study:
@@ -451,13 +516,17 @@ def _load_random_study(path: Path, text: str, doc: dict) -> Study:
             errors.append(f"ensemble.{key} = {value} is out of range: allowed >= {low}")
     if "samples" not in ensemble:
         errors.append("ensemble.samples: missing")
+    _check_tables_and_values(doc, ("run",), errors, _RANDOM["run"])
     axes = _sweep_lists(doc.get("sweep", {}), {"parameters": _PARAMETER_TYPES, "vehicle": _VEHICLE_TYPES,
                                                "road": ROAD_KEYS}, errors,
                         lambda table, key, v: _value_error(table, key, v) if table == "vehicle" else None)
+    if isinstance(ensemble.get("samples"), int) and not isinstance(ensemble["samples"], bool):
+        _check_case_count(doc, [len(items) for _, _, items in axes], ensemble["samples"], errors)
     if errors:
         raise StudyFileError(f"{path}:\n  " + "\n  ".join(errors))
     model_name = doc.get("model", {}).get("name", "coupled")
-    step = doc.get("run", {}).get("step_s")
+    run = doc.get("run", {})
+    step, max_steps = run.get("step_s"), (int(run["max_steps"]) if "max_steps" in run else None)
     samples, seed = ensemble["samples"], ensemble.get("seed", 0)
     cases, ensembles = [], []
     for combo in itertools.product(*[items for _, _, items in axes]):
@@ -473,8 +542,9 @@ def _load_random_study(path: Path, text: str, doc: dict) -> Study:
         where = f"sweep case {coordinates}" if coordinates else "road"
         try:
             spec_model({"model": {"name": model_name}, "parameters": params, "vehicle": vehicle})
-            check_random_road(road, step)
-            members = ensemble_cases(model_name, road, samples, seed, params, step, vehicle)
+            check_random_road(road, step, max_steps)
+            members = ensemble_cases(model_name, road, samples, seed, params, step, vehicle, max_steps,
+                                     max_cases=int(run.get("max_cases", MAX_CASES)))
         except (ParameterError, ValueError) as err:
             errors.append(f"{where}: {err}")
             continue

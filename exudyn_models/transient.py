@@ -7,6 +7,8 @@ the same force laws the connectors use.
 """
 from __future__ import annotations
 
+import functools
+import math
 import time
 from dataclasses import dataclass, field
 
@@ -39,6 +41,35 @@ unchanged to three digits (the step's own error dominates)."""
 
 DEFAULT_SPECTRAL_RADIUS = 0.9
 """Generalized-alpha spectral radius at infinite frequency (slight damping of the 88 Hz mode)."""
+
+STEPS_PER_MODE_PERIOD = 8
+"""A step must leave at least this many steps per period of the model's highest natural
+frequency (linearized at static equilibrium, :func:`highest_frequency_hz`). From the
+amplification matrix of the generalized-alpha scheme at spectral radius 0.9, the numerical
+frequency of a mode with N steps per period is low by 36 % at N = 2 (the sampling limit,
+below which the mode aliases), 15 % at N = 4, 4.8 % at N = 8 and 2.5 % at N = 11.3 (the
+88.7 Hz mode of the paper's models at the default 1 ms step, which meets the accuracy targets
+of scripts/step_convergence.py). N = 8 keeps the error of the stiffest mode below 5 %: it
+allows up to 1.41 ms for the paper's models, so the default 1 ms and every step of
+scripts/step_convergence.py (<= 1 ms) pass, while a step that aliases the mode is refused."""
+
+MAX_STEPS = 1_000_000
+"""Default ``max_steps`` of a run (cost limit). A 10 km profile at 60 km/h at 1 ms, 600,000
+steps, runs (coupled model: 16 s wall, 0.58 GB peak resident memory with the summary and ISO
+2631-1 values, tests/test_run_guards.py, slow); 1e6 steps keep the histories near 0.7 GB
+(coupled) or 1.4 GB (half car) by :func:`history_bytes_per_step`. A request beyond, like the
+1e9 steps of a 3 s run at 3 ns, is refused before any work: raise max_steps if you mean it."""
+
+BYTES_PER_VALUE = 8
+"""A stored history value is a float64."""
+
+GRID_TOLERANCE = 0.01
+"""A stored sample within this fraction of a step of a grid time k step_s is that grid point
+(:func:`grid_indices`)."""
+
+MAX_DISPLACEMENT_M = 1e3
+"""A displacement beyond this [m] is not a motion of a car on a road but a diverged solver
+(a 1 m bump that throws the car 32 m stays well inside)."""
 
 
 @dataclass
@@ -96,8 +127,108 @@ class TransientResult:
         raise KeyError(f"model {self.model.name} has no element {number}")
 
 
-def check_run_grid(road, duration_s: float, step_s: float, rear_delay_s: float = 0.0) -> None:
-    """Raise ParameterError unless 0 < step_s <= min(duration_s, tau / MIN_STEPS_PER_CROSSING),
+def _base_road(road):
+    """The road behind a :class:`~exudyn_models.road.Delayed` one (its limits are the same)."""
+    while hasattr(road, "road") and hasattr(road, "delay_s"):
+        road = road.road
+    return road
+
+
+@functools.lru_cache(maxsize=1024)
+def highest_frequency_hz(model: ChainModel) -> float:
+    """Highest undamped natural frequency [Hz] of the model linearized at static equilibrium
+    (K phi = omega^2 M phi, :mod:`exudyn_models.modes`); cached per model (models are
+    immutable). The stoppers and contacts are taken as at equilibrium: an engaged stopper of
+    the paper's car adds a wheel mode near sqrt((k1 + k2c) / m1) / 2 pi = 19.5 Hz, far below
+    the 88.7 Hz pelvis mode."""
+    import scipy.linalg as sla
+
+    from .linearization import tangent_matrices
+
+    system = tangent_matrices(model)
+    w2 = sla.eigh(system.K, system.M, eigvals_only=True)
+    return float(np.sqrt(max(float(np.max(w2)), 0.0)) / (2 * np.pi))
+
+
+def road_step_limit(road) -> tuple[float, str]:
+    """(largest step [s], reason) that resolves the road's shortest wavelength at its speed:
+    tau / MIN_STEPS_PER_CROSSING for an irregularity of eq. (8), period / MIN_STEPS_PER_CROSSING
+    for a harmonic road, the median point spacing in time (dz / v0) for a tabulated road or
+    profile (linear between points: a longer step skips points, aliasing the shortest waves
+    of the table, 2 dz / v0 long). inf for a road at rest."""
+    base = _base_road(road)
+    tau = getattr(base, "tau_s", None)
+    if tau is not None:
+        return tau / MIN_STEPS_PER_CROSSING, (f"the road's crossing time tau = {tau:.3g} s needs at least "
+                                              f"{MIN_STEPS_PER_CROSSING} steps")
+    period = getattr(base, "period_s", None)
+    if period is not None:
+        return period / MIN_STEPS_PER_CROSSING, (f"the road's period {period:.3g} s needs at least "
+                                                 f"{MIN_STEPS_PER_CROSSING} steps")
+    t = getattr(base, "t_s", None)
+    if t is not None and len(t) >= 2:
+        spacing = float(np.median(np.diff(np.asarray(t, dtype=float))))
+        speed = getattr(base, "speed_m_s", None)
+        at = f" ({spacing * speed:.3g} m at {speed * 3.6:.3g} km/h)" if speed else ""
+        # the table's own rounding (t = k dt in floating point) must not refuse a step equal to dt
+        return spacing * (1 + 1e-6), f"the road's point spacing in time, {spacing:.3g} s{at}, needs one step per point"
+    return math.inf, "the road is at rest"
+
+
+def mode_step_limit(model: ChainModel) -> tuple[float, str]:
+    """(largest step [s], reason): STEPS_PER_MODE_PERIOD steps per period of the highest natural frequency."""
+    f = highest_frequency_hz(model)
+    if not f > 0:
+        return math.inf, "the model has no elastic mode"
+    return 1.0 / (STEPS_PER_MODE_PERIOD * f), (f"the model's highest natural frequency, {f:.4g} Hz, needs at least "
+                                               f"{STEPS_PER_MODE_PERIOD} steps per period")
+
+
+def max_step_s(model: ChainModel | None, road, comfort: bool = False) -> tuple[float, str]:
+    """(largest allowed step [s], its reason): the tightest of the road's shortest wavelength
+    (:func:`road_step_limit`), the model's highest mode (:func:`mode_step_limit`, skipped for
+    ``model`` None) and, if ``comfort``, the ISO 2631-1 Wk band
+    (:data:`postprocess.comfort.WK_MAX_STEP_S`)."""
+    limits = [road_step_limit(road)]
+    if model is not None:
+        limits.append(mode_step_limit(model))
+    if comfort:
+        from postprocess.comfort import WK_BAND_EDGE_HZ, WK_MAX_ERROR, WK_MAX_STEP_S
+
+        limits.append((WK_MAX_STEP_S, f"the ISO 2631-1 Wk filter is within {WK_MAX_ERROR:.0%} of the analog Wk up to "
+                                      f"{WK_BAND_EDGE_HZ:g} Hz only at sampling rates >= {1 / WK_MAX_STEP_S:.4g} Hz"))
+    return min(limits, key=lambda limit: limit[0])
+
+
+def history_bytes_per_step(model: ChainModel) -> int:
+    """Estimated memory [bytes] per step of a run: Exudyn's sensors (time and value of x, v, a
+    of every coordinate) and the result's t, x, v, a, d, d', F, x_base, v_base."""
+    n, e = model.dofs, len(model.elements)
+    return BYTES_PER_VALUE * (3 * 2 * n + 1 + 3 * n + 3 * e + 2)
+
+
+def check_steps(model: ChainModel | None, duration_s: float, step_s: float, max_steps: int = MAX_STEPS) -> int:
+    """The number of steps of the run, duration_s / step_s; ParameterError (with the estimate
+    and the memory of the histories) if it exceeds ``max_steps``. Computed in floating point
+    first: step_s = 1e-320 gives inf steps, not an OverflowError."""
+    if not (isinstance(max_steps, (int, np.integer)) and not isinstance(max_steps, bool) and max_steps >= 1):
+        raise ParameterError(f"max_steps = {max_steps!r} is out of range: allowed an integer >= 1")
+    estimate = duration_s / step_s
+    if not estimate <= max_steps:
+        per_step = history_bytes_per_step(model) if model is not None else 0
+        memory = f" (about {estimate * per_step / 1e9:.3g} GB of histories, {per_step} bytes per step)" \
+            if per_step and math.isfinite(estimate) else ""
+        count = f"{estimate:.3g}" if math.isfinite(estimate) else "more than 1e+308"
+        raise ParameterError(f"step_s = {step_s} for duration_s = {duration_s} would take {count} steps{memory}: "
+                             f"allowed max_steps = {max_steps}; raise max_steps if you mean it")
+    return int(round(estimate))
+
+
+def check_run_grid(road, duration_s: float, step_s: float, rear_delay_s: float = 0.0, model: ChainModel | None = None,
+                   comfort: bool = False, max_steps: int = MAX_STEPS) -> None:
+    """Raise ParameterError unless 0 < step_s <= duration_s, the run takes at most ``max_steps``
+    steps (:func:`check_steps`) and step_s <= :func:`max_step_s` (the road's shortest
+    wavelength, the model's highest mode if ``model`` is given, the Wk band if ``comfort``);
     and, for an irregularity reaching a rear axle ``rear_delay_s`` later, unless the run lasts
     until the rear wheel has crossed it (duration_s >= rear_delay_s + tau)."""
     check_positive("duration_s", duration_s)
@@ -107,33 +238,103 @@ def check_run_grid(road, duration_s: float, step_s: float, rear_delay_s: float =
         raise ParameterError(f"duration_s = {duration_s} is out of range: allowed >= {rear_delay_s + tau:.3g} s (the "
                              f"rear axle meets the irregularity {rear_delay_s:.3g} s after the front one, wheelbase / "
                              f"v0, and takes {tau:.3g} s to cross it)")
-    shortest = min(duration_s, getattr(road, "tau_s", duration_s) / MIN_STEPS_PER_CROSSING)
-    if step_s > shortest:
-        raise ParameterError(f"step_s = {step_s} is out of range: allowed 0 < step_s <= {shortest:.3g} s "
-                             f"(the duration, and tau / {MIN_STEPS_PER_CROSSING} for the road's crossing time)")
+    if step_s > duration_s:
+        raise ParameterError(f"step_s = {step_s} is out of range: allowed 0 < step_s <= {duration_s:.3g} s (the duration)")
+    check_steps(model, duration_s, step_s, max_steps)           # before the modes: cheap, and catches 1e-320
+    limit, reason = max_step_s(model, road, comfort)
+    if step_s > limit:
+        raise ParameterError(f"step_s = {step_s} is out of range: allowed <= {limit:.3g} s ({reason})")
 
 
-def default_step_s(road) -> float:
-    """DEFAULT_STEP_S, or tau / STEPS_PER_CROSSING for an irregularity crossed faster than 25 ms."""
-    return min(DEFAULT_STEP_S, getattr(road, "tau_s", np.inf) / STEPS_PER_CROSSING)
+def default_step_s(road, model: ChainModel | None = None) -> float:
+    """DEFAULT_STEP_S, or tau / STEPS_PER_CROSSING for an irregularity crossed faster than 25 ms;
+    no longer than :func:`max_step_s` of the road (a finely tabulated road: its point spacing)
+    and, given ``model``, of its highest mode (a model stiffer than the paper's)."""
+    step = min(DEFAULT_STEP_S, getattr(road, "tau_s", np.inf) / STEPS_PER_CROSSING)
+    return min(step, max_step_s(model, road)[0])
+
+
+def grid_indices(t_stored: np.ndarray, step_s: float, steps: int, output_every: int = 1) -> tuple[np.ndarray, int]:
+    """(indices of the stored samples at t = k step_s, k = 0, output_every, ..., steps; the
+    number of samples off that grid).
+
+    Exudyn writes a sensor sample after every step, and again at the end time; its time is the
+    sum of the steps, so the last one may repeat the previous sample a rounding error later
+    (from about 300 s at 1 ms, when the error exceeds the uniformity tolerance of HIC, eq. (9)).
+    A step that Exudyn halved after a Newton failure adds samples between grid points. Both
+    are dropped here, keeping per grid time the sample nearest to it; a grid point without a
+    sample raises RuntimeError naming its time. A sample within 1 % of a step of k step_s
+    counts as on the grid: the summed times drift by up to about n^2 h eps (2e-4 h after 1e6
+    steps), while a halved step lands at least h / 2^m off (m halvings, 1 % for m = 6)."""
+    t_stored = np.asarray(t_stored, dtype=float)
+    k = np.rint(t_stored / step_s)
+    offset = np.abs(t_stored - k * step_s)
+    on_grid = offset <= GRID_TOLERANCE * step_s
+    wanted = np.flatnonzero(on_grid & (k % output_every == 0) & (k >= 0) & (k <= steps))
+    order = wanted[np.lexsort((offset[wanted], k[wanted]))]     # by grid time, nearest first
+    _, first = np.unique(k[order], return_index=True)
+    indices = order[first]
+    expected = steps // output_every + 1
+    if len(indices) != expected:
+        have = set(k[indices].astype(np.int64).tolist())
+        missing = next(j for j in range(0, steps + 1, output_every) if j not in have)
+        raise RuntimeError(f"Exudyn's output has no sample at t = {missing * step_s:.6g} s (step_s = {step_s}): "
+                           f"the solver left the uniform grid ({int(np.sum(~on_grid))} samples off it, the first at "
+                           f"t = {t_stored[np.argmax(~on_grid)]:.6g} s; it halves "
+                           "its step when Newton does not converge: the step is too long for the stiffest element "
+                           "or a parameter is extreme)")
+    return indices, int(np.sum(~on_grid))
+
+
+def check_finite_states(model: ChainModel, road, t: np.ndarray, x: np.ndarray, v: np.ndarray, a: np.ndarray,
+                        step_s: float) -> None:
+    """RuntimeError at the first time the states are non-finite or a displacement exceeds
+    MAX_DISPLACEMENT_M: the solver diverged (it is not a grid problem)."""
+    bad = ~(np.isfinite(x).all(axis=1) & np.isfinite(v).all(axis=1) & np.isfinite(a).all(axis=1))
+    bad |= np.nan_to_num(np.abs(x), nan=np.inf).max(axis=1) > MAX_DISPLACEMENT_M
+    if bad.any():
+        i = int(np.argmax(bad))
+        raise RuntimeError(f"Exudyn's solver diverged at t = {t[i]:.6g} s for {model.name} ({model.variant}) with "
+                           f"{_road_name(road)} at step_s = {step_s}: the states became non-finite or larger than "
+                           f"{MAX_DISPLACEMENT_M:g} m; likely the step is too long for the stiffest element (highest "
+                           f"natural frequency {highest_frequency_hz(model):.4g} Hz) or a parameter is extreme")
+
+
+def _road_name(road) -> str:
+    try:
+        return str(road.describe())
+    except Exception:              # a description must never hide the real error
+        return type(road).__name__
 
 
 def run_transient(model: ChainModel, road, duration_s: float = 3.0, step_s: float | None = None,
                   user_functions: str = "symbolic", spectral_radius: float = DEFAULT_SPECTRAL_RADIUS,
-                  output_every: int = 1, initial_state=None) -> TransientResult:
+                  output_every: int = 1, initial_state=None, max_steps: int = MAX_STEPS,
+                  comfort: bool = False) -> TransientResult:
     """Integrate the model over ``duration_s`` with the base following ``road``.
 
     It starts from static equilibrium, or from ``initial_state`` = (x0 [m], v0 [m/s]) at t = 0.
-    ``step_s`` None takes :func:`default_step_s`.
+    ``step_s`` None takes :func:`default_step_s`. Before any work the grid is checked
+    (:func:`check_run_grid`: the road, the highest mode, the Wk band if ``comfort`` (the run's
+    accelerations will be Wk-weighted), at most ``max_steps`` steps); after the run, that the
+    solver kept the uniform grid and did not diverge.
     """
     import exudyn as exu
 
-    step_s = default_step_s(road) if step_s is None else step_s
-    check_run_grid(road, duration_s, step_s, float(np.max(model.base_delays_s(getattr(road, "speed_m_s", None)))))
+    given = step_s
+    step_s = default_step_s(road, model) if step_s is None else step_s
     if not 0.0 <= spectral_radius <= 1.0:
         raise ValueError(f"spectral_radius = {spectral_radius} is out of range: allowed 0 .. 1")
-    if int(output_every) < 1:
+    if isinstance(output_every, bool) or int(output_every) != output_every or int(output_every) < 1:
         raise ValueError(f"output_every = {output_every} is out of range: allowed an integer >= 1")
+    output_every = int(output_every)
+    try:
+        check_run_grid(road, duration_s, step_s, float(np.max(model.base_delays_s(getattr(road, "speed_m_s", None)))),
+                       model=model, comfort=comfort, max_steps=max_steps)
+    except ParameterError as err:
+        if given is None and step_s < DEFAULT_STEP_S:    # say why the default step became so short
+            raise ParameterError(f"{err} (the default step, shortened because {max_step_s(model, road)[1]})") from None
+        raise
     steps = int(round(duration_s / step_s))
     x0, v0 = (static_equilibrium(model).x, None) if initial_state is None else initial_state
     with build_exudyn_system(model, x0, v0, base_motion=road, user_functions=user_functions) as system:
@@ -154,19 +355,44 @@ def run_transient(model: ChainModel, road, duration_s: float = 3.0, step_s: floa
         ti.newton.relativeTolerance = NEWTON_RELATIVE_TOLERANCE
         ti.newton.absoluteTolerance = 1e-10
         settings.solution.file.write = False
-        settings.solution.sensors.writePeriod = step_s * int(output_every) * (1 - 1e-9)
+        # every step is stored and the grid picked explicitly (grid_indices): a write period
+        # of output_every steps drifted against the summed step times and, past about 300 s,
+        # let a duplicate sample through
+        settings.solution.sensors.writePeriod = 0.0
         start = time.perf_counter()
-        ok = mbs.SolveDynamic(settings, solverType=exu.DynamicSolverType.GeneralizedAlpha)
+        # Exudyn prints "DYNAMIC SOLVER FAILED" and raises SolverError (or returns False)
+        solver_error = getattr(exu, "SolverError", None) or getattr(exu.exudynCPP, "SolverError", RuntimeError)
+        try:
+            ok, cause = mbs.SolveDynamic(settings, solverType=exu.DynamicSolverType.GeneralizedAlpha), None
+        except solver_error as err:
+            ok, cause = False, err
         wall = time.perf_counter() - start
         if not ok:
-            raise RuntimeError(f"Exudyn's generalized-alpha solver failed for {model.name} ({model.variant}) "
-                               f"with {road.describe()} at step_s = {step_s}")
+            reached = _solver_time(mbs)
+            raise RuntimeError(f"Exudyn's generalized-alpha solver failed (DYNAMIC SOLVER FAILED) at t = {reached} of "
+                               f"{duration_s} s for {model.name} ({model.variant}) with {_road_name(road)} at "
+                               f"step_s = {step_s}: Newton did not converge even with reduced steps; likely the step "
+                               f"is too long for the stiffest element (highest natural frequency "
+                               f"{highest_frequency_hz(model):.4g} Hz) or a parameter is extreme") from cause
+        t_stored = mbs.GetSensorStoredData(sensors["x"][0])[:, 0]
         data = {}
         for q, sl in sensors.items():
             stored = [mbs.GetSensorStoredData(s) for s in sl]
             data[q] = np.stack([stored[k][:, c] for k, c in columns], axis=1)
-        t = mbs.GetSensorStoredData(sensors["x"][0])[:, 0]
+            del stored
+    check_finite_states(model, road, t_stored, data["x"], data["v"], data["a"], step_s)
+    keep, off_grid = grid_indices(t_stored, step_s, steps, output_every)
+    t = np.arange(0, steps + 1, output_every) * step_s            # the exact grid of the kept samples
     return TransientResult.from_states(
-        model, road, t, data["x"], data["v"], data["a"],
+        model, road, t, data["x"][keep], data["v"][keep], data["a"][keep],
         {"step_s": step_s, "user_functions": user_functions, "solver": "Exudyn GeneralizedAlpha",
-         "spectral_radius": spectral_radius, "wall_time_s": wall, "steps": steps})
+         "spectral_radius": spectral_radius, "wall_time_s": wall, "steps": steps,
+         "solver_reduced_steps": off_grid})
+
+
+def _solver_time(mbs) -> str:
+    """The time [s] the dynamic solver reached, as text ('unknown' if Exudyn does not say)."""
+    try:
+        return f"{float(mbs.sys['dynamicSolver'].it.currentTime):.6g} s"
+    except Exception:              # the failure message must not fail itself
+        return "an unknown time"

@@ -19,6 +19,21 @@ COMFORT_KEYS = ("weighted_rms_m_s2", "mtvv_m_s2", "vdv_m_s1_75", "crest_factor")
 """Keys of :func:`comfort_measures`."""
 RUNNING_RMS_TAU_S = 1.0
 """Integration time of the running RMS (ISO 2631-1, 6.3.1)."""
+WK_BAND_EDGE_HZ = 20.0
+"""Upper edge [Hz] of the band in which the digital Wk must follow the analog one: on the class
+B profile of studies/data at 60 km/h, 0.2 % of the seat's Wk-weighted power of the coupled
+model lies above 20 Hz (Wk has fallen to 0.64 there and keeps falling as 1/f)."""
+WK_MAX_ERROR = 0.05
+"""Largest relative error of the digital filter's magnitude against the analog |Wk| over
+0.5 Hz .. WK_BAND_EDGE_HZ."""
+WK_MIN_SAMPLING_HZ = 160.0
+"""Lowest sampling rate [Hz] accepted by :func:`weighted`. Measured (tests/test_comfort.py):
+the pre-warped bilinear filter is within WK_MAX_ERROR of the analog Wk over 0.5-20 Hz from
+150.2 Hz on (4.4 % at 160 Hz, 0.11 % at 1 kHz, the default 1 ms step); below, the frequency
+warping squeezes the band towards Nyquist (peaks 10x wrong at 2 Hz, a 0.5 s step; the
+filter is unstable below about 2 x 6.3 Hz, its pre-warping frequency)."""
+WK_MAX_STEP_S = 1.0 / WK_MIN_SAMPLING_HZ
+"""Largest time step [s] of a signal to be Wk-weighted (6.25 ms)."""
 
 
 def _wk_polynomials():
@@ -43,8 +58,23 @@ def wk_weighting(frequency_hz) -> np.ndarray:
     return np.abs(np.polyval(num, s) / np.polyval(den, s))
 
 
+def check_wk_sampling(fs_hz: float) -> None:
+    """Raise ValueError unless fs_hz >= WK_MIN_SAMPLING_HZ: a coarser signal cannot represent
+    the Wk band (the filter would return silently wrong values, or diverge)."""
+    if not (isinstance(fs_hz, (int, float, np.floating, np.integer)) and np.isfinite(fs_hz)
+            and fs_hz >= WK_MIN_SAMPLING_HZ * (1 - 1e-9)):      # 1 / median(diff(t)) of a 6.25 ms grid
+        step = f"{1.0 / fs_hz:.4g} s" if isinstance(fs_hz, (int, float, np.floating, np.integer)) and fs_hz > 0 \
+            else "undefined"
+        raise ValueError(f"fs_hz = {fs_hz} Hz (a time step of {step}) is out of range for the ISO 2631-1 Wk filter: "
+                         f"allowed a sampling rate >= {WK_MIN_SAMPLING_HZ:g} Hz, a step <= {WK_MAX_STEP_S:.4g} s "
+                         f"(the digital filter is within {WK_MAX_ERROR:.0%} of the analog Wk up to "
+                         f"{WK_BAND_EDGE_HZ:g} Hz only there)")
+
+
 def weighted(acceleration_m_s2: np.ndarray, fs_hz: float) -> np.ndarray:
-    """The Wk-weighted acceleration history a_w(t) (causal filter, second-order sections)."""
+    """The Wk-weighted acceleration history a_w(t) (causal filter, second-order sections);
+    ValueError for a sampling rate below WK_MIN_SAMPLING_HZ (:func:`check_wk_sampling`)."""
+    check_wk_sampling(fs_hz)
     return sosfilt(_bilinear_prewarped_sos(*_wk_polynomials(), fs_hz, 6.3), np.asarray(acceleration_m_s2, dtype=float))
 
 

@@ -11,6 +11,19 @@ from .injury import head_injury_criterion
 LOAD_MASSES = ("pelvis", "torso", "viscera")
 """Masses whose peak load (mass x peak absolute acceleration) the paper reports (Figs. 7-9)."""
 
+AIRBORNE_FRACTION = 0.5
+"""A tyre off the road, or a passenger off the seat, for more than this fraction of the run is
+reported: the model (point contacts, eqs. (2)-(7), about static equilibrium) describes a car on
+the road with a seated passenger, not a ballistic flight."""
+BODY_RISE_LIMIT_M = 1.0
+"""A body rising more than this [m] above its static position is reported: five times the
+suspension's extension travel (d2c - d2e = 0.18 m): the whole car has left the road."""
+STOPPER_OVERTRAVEL_FACTOR = 10.0
+"""A stopper compressed beyond its clearance by more than this many times its own deflection
+scale, static suspension load / stopper stiffness (6.3 mm for the paper's car), is reported:
+the stopper then carries more than 10 static loads (10 g on the sprung mass), where a real
+rubber bump stop (a few cm long) is crushed solid and the linear stopper of eq. (3) means nothing."""
+
 
 def peak_abs_accelerations(result) -> dict[str, float]:
     """Peak |absolute acceleration| [m/s^2] of every mass."""
@@ -38,6 +51,7 @@ def transient_summary(result) -> dict:
     if "head" in result.mass_names:
         hic, window = head_injury_criterion(result.t, result.of_mass("a", "head"))
         summary.update(hic15=hic, hic15_window_s=list(window))
+    summary["warnings"] = physics_warnings(result)
     numbers = [e.number for e in result.model.elements]
     if 2 in numbers:
         summary.update(_suspension_measures(result, 2))
@@ -49,13 +63,14 @@ def transient_summary(result) -> dict:
         if number in loss:
             summary[f"{key}_s"] = total_duration_s(loss[number])
             summary[f"{key}_intervals"] = [list(iv) for iv in loss[number]]
-    named = [(n, offset) for n, offset in result.model.passengers if n]
-    if named:                                # a half car: per axle and per passenger
+    axles = [(axle, offset) for axle, offset in (("front", 100), ("rear", 200)) if offset + 1 in numbers]
+    if axles:                                # a half car (with or without passengers): per axle
         summary["axles"] = {axle: {**_suspension_measures(result, offset + 2),         # a linearized tyre never lifts off
                                    "tyre_liftoff_s": total_duration_s(loss.get(offset + 1, [])),
                                    "tyre_liftoff_intervals": [list(iv) for iv in loss.get(offset + 1, [])]}
-                            for axle, offset in (("front", 100), ("rear", 200)) if offset + 1 in numbers}
-        summary["passengers"] = {n: passenger_measures(result, n, offset) for n, offset in named}
+                            for axle, offset in axles}
+        summary["passengers"] = {n: passenger_measures(result, n, offset)
+                                 for n, offset in result.model.passengers if n}
     return summary
 
 
@@ -80,3 +95,75 @@ def passenger_measures(result, name: str, offset: int) -> dict:
             "hic15": hic, "hic15_window_s": list(window), "seat_travel_m": float(d3.max() - d3.min()),
             "seat_separation_s": total_duration_s(separation),
             "seat_separation_intervals": [list(iv) for iv in separation]}
+
+
+def physics_warnings(result) -> list[str]:
+    """What in a run leaves the range in which the model means anything (the result stands, the
+    reader is told): a stopper driven far beyond its clearance, a tyre off the road or a
+    passenger off the seat for most of the run, a body thrown upwards by metres, a solver that
+    had to shorten its step. Each says what, how much and what it means."""
+    out = []
+    numbers = [e.number for e in result.model.elements]
+    for number in numbers:
+        if number % 100 == 2:
+            out += _stopper_warnings(result, number)
+    duration = float(result.t[-1] - result.t[0])
+    for number, intervals in sorted(result.contact_loss.items()):
+        lost = total_duration_s(intervals)
+        if duration > 0 and lost > AIRBORNE_FRACTION * duration:
+            out.append(_airborne_warning(result, number, lost, duration))
+    if "body" in result.mass_names:
+        x = result.of_mass("x", "body")
+        rise = float(np.max(x - x[0]))
+        if rise > BODY_RISE_LIMIT_M:
+            out.append(f"the body rises {rise:.3g} m above its start (allowed {BODY_RISE_LIMIT_M:g} m): the car is "
+                       "thrown off the road; the model's peaks and contact times describe a ballistic flight, not ride")
+    reduced = int(result.settings.get("solver_reduced_steps", 0) or 0)
+    if reduced:
+        out.append(f"Exudyn shortened its step {reduced} times (Newton did not converge at step_s = "
+                   f"{result.settings.get('step_s')} s): the run is stiff for this step; check with a shorter step_s")
+    return out
+
+
+def _airborne_warning(result, number: int, lost: float, duration: float) -> str:
+    what = {1: "the tyre is off the road", 4: "the passenger is off the seat (pelvis-seat separation)"}
+    where = {1: "front ", 2: "rear "}.get(number // 100, "")
+    name = dict((offset, n) for n, offset in result.model.passengers).get(number - number % 100, "")
+    subject = (f"the {where}tyre is off the road" if number % 100 == 1 else
+               f"passenger {name!r} is off the seat (pelvis-seat separation)" if name else what.get(number % 100, ""))
+    subject = subject or f"contact element {number} is open"
+    return (f"{subject} {lost:.3g} s of the {duration:.3g} s run ({100 * lost / duration:.0f} %, more than "
+            f"{100 * AIRBORNE_FRACTION:.0f} %): the model describes contact about static equilibrium, not flight; "
+            "its peaks and comfort values mean little here")
+
+
+def _stopper_warnings(result, number: int) -> list[str]:
+    """A suspension stopper (eq. (3)) driven beyond its clearance by more than
+    STOPPER_OVERTRAVEL_FACTOR x (static load / stopper stiffness)."""
+    from exudyn_models.statics import static_equilibrium
+
+    law = result.model.element(number)
+    if not hasattr(law, "k2c"):                 # a linearized suspension has no stoppers to overrun
+        return []
+    index = [e.number for e in result.model.elements].index(number)
+    try:
+        statics = static_equilibrium(result.model)
+    except ValueError:                          # no static equilibrium: nothing to scale with
+        return []
+    load, d_static = abs(float(statics.F[index])), float(statics.d[index])
+    d = result.of_element("d", number)
+    axle = {1: "front ", 2: "rear "}.get(number // 100, "")
+    out = []
+    if not law.d2e <= d_static <= law.d2c:      # the car rests on a stopper: overloaded (masses, g)
+        out.append(f"at static equilibrium the {axle}suspension deflects {d_static:.3g} m, outside its clearances "
+                   f"{law.d2e:g} .. {law.d2c:g} m: the car rests on a stopper under {load:.3g} N; the masses or g "
+                   "overload it and the results do not describe a car on its springs")
+    for side, over, stiffness in (("compression", float(d.max() - law.d2c), law.k2c),
+                                  ("extension", float(law.d2e - d.min()), law.k2e)):
+        scale = load / stiffness if stiffness > 0 else np.inf
+        if over > STOPPER_OVERTRAVEL_FACTOR * scale:
+            out.append(f"the {axle}suspension's {side} stopper is driven {over:.3g} m beyond its clearance, "
+                       f"{over / scale:.3g} times its deflection scale (static load {load:.3g} N / stiffness "
+                       f"{stiffness:.3g} N/m = {scale:.3g} m; allowed {STOPPER_OVERTRAVEL_FACTOR:g}): the stopper "
+                       f"carries {over / scale:.3g} static loads, beyond what the linear stopper of eq. (3) represents")
+    return out

@@ -4,15 +4,20 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import signal
 import sys
 from pathlib import Path
 
+from exudyn_models import json_output
+
 from exudyn_models.exudyn_system import USER_FUNCTIONS
+from exudyn_models.limits import MAX_CASES
 from exudyn_models.linearization import CALIBRATIONS
 from exudyn_models.models import MODELS
 from exudyn_models.parameters import DAMPER_LAWS, ParameterError
-from exudyn_models.transient import DEFAULT_STEP_S, STEPS_PER_CROSSING
+from exudyn_models.study import CasesFailed
+from exudyn_models.transient import DEFAULT_STEP_S, MAX_STEPS, STEPS_PER_CROSSING, check_run_grid, default_step_s
 
 
 class _Parser(argparse.ArgumentParser):
@@ -64,6 +69,17 @@ def _writable_folder(path: str) -> Path:
     return folder
 
 
+def _plan(command: str, **items) -> dict:
+    """What ``--dry-run`` prints: the checked request and its size, nothing run."""
+    return {"command": command, "dry_run": True, **items}
+
+
+def _print_warnings(warnings: list) -> None:
+    """A result's warnings (the model left its meaningful range, ...) on stderr, where they never mix with --json."""
+    for w in warnings:
+        print(f"warning: {w}", file=sys.stderr)
+
+
 def _cmd_modes(args) -> dict:
     from exudyn_models.exudyn_system import exudyn_natural_frequencies_hz
     from exudyn_models.linearization import linearized
@@ -73,6 +89,8 @@ def _cmd_modes(args) -> dict:
     from .paper import PAPER_FREQUENCIES_HZ
 
     model = _model(args)
+    if args.dry_run:
+        return _plan("modes", model=model.name, coordinates=model.dofs)
     md = modes(model, args.calibration)
     state = static_equilibrium(model)
     exudyn_hz = exudyn_natural_frequencies_hz(linearized(model, args.calibration, state=state), state.x)
@@ -112,15 +130,24 @@ def _cmd_bump(args) -> dict:
         raise ValueError("give --frequency, or --speed-kmh and --length (omega = pi v0 / l)")
     args.frequency = road.frequency_hz
     model = _model(args)
-    model.base_delays_s(road.speed_m_s)       # a half car needs --speed-kmh with --length
+    delays = model.base_delays_s(road.speed_m_s)       # a half car needs --speed-kmh with --length
+    step = default_step_s(road, model) if args.step is None else args.step
+    steps_factor = 3 if args.check_accuracy else 1     # the half-step run doubles the steps
+    check_run_grid(road, args.duration, step, float(max(delays)), model=model,
+                   max_steps=max(1, args.max_steps // steps_factor))
+    if args.dry_run:
+        return _plan("bump", model=model.name, road=road.describe(), duration_s=args.duration, step_s=step,
+                     steps=steps_factor * round(args.duration / step))
     if args.check_accuracy:
         from exudyn_models.accuracy import step_halving_estimate
 
         result, accuracy = step_halving_estimate(model, road, args.duration, args.step,
-                                                 user_functions=args.user_functions)
+                                                 user_functions=args.user_functions, max_steps=args.max_steps)
     else:
-        result = run_transient(model, road, args.duration, args.step, user_functions=args.user_functions)
+        result = run_transient(model, road, args.duration, args.step, user_functions=args.user_functions,
+                               max_steps=args.max_steps)
     summary = transient_summary(result)
+    _print_warnings(summary.get("warnings", []))
     if args.check_accuracy:
         summary["accuracy"] = accuracy
     if args.out:
@@ -138,7 +165,7 @@ def _cmd_bump(args) -> dict:
             files.append(plot_transient_histories(
                 [result], [label], args.out / "histories.png",
                 f"x_g = {args.amplitude:g} m, {args.damper} damper", t_over_tau_max=args.duration / road.tau_s))
-        (args.out / "summary.json").write_text(json.dumps(summary, indent=2))
+        (args.out / "summary.json").write_text(json_output.dumps(summary, indent=2))
         summary["files"] = [str(f) for f in files] + [str(args.out / "summary.json")]
     if not args.json:
         p = summary["peak_abs_acceleration_m_s2"]
@@ -146,7 +173,7 @@ def _cmd_bump(args) -> dict:
         print("peak |acceleration| [m/s^2]: " + ", ".join(f"{k} {v:.2f}" for k, v in p.items()))
         if summary["peak_load_N"]:                 # a half car reports them per passenger below
             print("peak load [N]: " + ", ".join(f"{k} {v:.0f}" for k, v in summary["peak_load_N"].items()))
-        if "passengers" in summary:                    # a half car
+        if "axles" in summary:                         # a half car, with or without passengers
             for axle, q in summary["axles"].items():
                 print(f"{axle} axle: d2 range [m] {q['d2_min_m']:.4f} .. {q['d2_max_m']:.4f}, "
                       f"tyre lift-off {q['tyre_liftoff_s'] * 1e3:.1f} ms")
@@ -180,18 +207,26 @@ def _cmd_run(args) -> dict:
     from exudyn_models.study import run_study
     from exudyn_models.study_file import load_study
 
-    study = load_study(args.study)
-    for w in study.attributes.get("warnings", []):
-        print(f"warning: {w}", file=sys.stderr)
+    study = load_study(args.study, max_cases=args.max_cases)
+    _print_warnings(study.attributes.get("warnings", []))
+    if args.dry_run:
+        return _plan("run", study=study.name, cases=len(study.cases), grid_axes=study.grid_axes,
+                     analysis=study.cases[0].spec["analysis"] if study.cases else None)
     (args.out / "study.toml").write_text(study.attributes["study_file"])
     summary = run_study(study.cases, args.out, run_case, workers=args.workers, scheduler=args.scheduler,
                         progress=not args.quiet, name=study.name, attributes=study.attributes,
-                        grid_axes=study.grid_axes)
+                        grid_axes=study.grid_axes, case_timeout_s=args.case_timeout)
+    if summary.failed:
+        args.exit_status = EXIT_CASES_FAILED
     if not args.json:
         print(f"{study.name}: {summary.total} cases, {summary.skipped} already done, {summary.computed} computed, "
               f"{len(summary.failed)} failed, {summary.wall_time_s:.1f} s ({summary.workers})")
         for f in summary.failed:
             print(f"  failed {f['case_id']} {f['coordinates']}: {f['error']}")
+        for q in summary.quarantined:
+            print(f"  quarantined {q['file']} ({q['reason']}): recomputed; the file is kept as {q['moved_to']}")
+        for w in summary.warned:
+            print(f"  warning {w['case_id']} {w['coordinates']}: " + "; ".join(w["warnings"]))
         if summary.results_file:
             print(f"wrote {summary.results_file}")
     result = summary.as_dict()
@@ -237,11 +272,16 @@ def _study_ensembles(study, out: Path, quiet: bool) -> list:
 
 
 def _cmd_seat_map(args) -> dict:
-    from .section31 import seat_map
+    from .section31 import seat_grid, seat_map
 
+    grid = seat_grid(tuple(args.kappa3), tuple(args.zeta3), args.max_cases or MAX_CASES)
+    if args.dry_run:
+        return _plan("seat-map", cases=len(grid[0]) * len(grid[1]), kappa3=grid[0].tolist(), zeta3=grid[1].tolist())
     report = seat_map(args.out, args.amplitude, args.frequency, tuple(args.kappa3), tuple(args.zeta3),
                       args.hic_limit, args.pelvis_load_limit, args.seat_travel_limit, args.damper, args.workers,
-                      progress=not args.json)
+                      progress=not args.json, max_cases=args.max_cases or MAX_CASES)
+    if report["failed"]:
+        args.exit_status = EXIT_CASES_FAILED
     if not args.json:
         print(f"seat map: {report['feasible_points']} of {report['total_points']} grid points within the limits "
               f"(HIC15 <= {args.hic_limit}, pelvis peak load <= {args.pelvis_load_limit} N, "
@@ -267,6 +307,15 @@ def _cmd_sweep(args):
     from .section32 import sweep_command
 
     directions = ("up", "down") if args.direction == "both" else (args.direction,)
+    if args.dry_run:
+        from exudyn_models.harmonic import sweep_frequencies
+
+        from .section32 import sweep_cases
+
+        cases = sweep_cases([args.amplitude], args.fmin, args.fmax, args.df, directions, args.model, args.damper,
+                            args.speed_kmh, _vehicle(args))
+        return _plan("sweep", cases=len(cases), frequencies_per_direction=len(
+            sweep_frequencies(args.fmin, args.fmax, args.df, "up")), directions=list(directions))
     with tempfile.TemporaryDirectory() as tmp:
         out = args.out or Path(tmp)
         points, files, summary = sweep_command(out, args.amplitude, args.fmin, args.fmax, args.df, directions,
@@ -290,8 +339,14 @@ def _cmd_sweep(args):
 
 
 def _cmd_branch(args) -> dict:
+    from exudyn_models.shooting import check_branch
+
     from .section32 import branch_command
 
+    check_branch(args.fstart, args.fstop, args.period, args.ds)
+    if args.dry_run:
+        _model(args).base_delays_s(None if args.speed_kmh is None else args.speed_kmh / 3.6)
+        return _plan("branch", fstart_hz=args.fstart, fstop_hz=args.fstop, period=args.period, ds=args.ds)
     ds, bifurcations, files, wall = branch_command(args.out, args.amplitude, args.fstart, args.fstop, args.period,
                                                    args.ds, args.model, args.damper, progress=not args.json,
                                                    speed_kmh=args.speed_kmh, vehicle=_vehicle(args))
@@ -331,16 +386,23 @@ def _cmd_random(args) -> dict:
     model = _model(args)
     if args.sample is not None:
         return _rerun_sample(args, road)
-    cases = ensemble_cases(args.model, road, args.samples, args.seed, {"damper": args.damper}, vehicle=_vehicle(args))
+    cases = ensemble_cases(args.model, road, args.samples, args.seed, {"damper": args.damper}, vehicle=_vehicle(args),
+                           max_steps=args.max_steps, max_cases=args.max_cases or MAX_CASES)
+    if args.dry_run:
+        return _plan("random", model=model.name, road=road, samples=len(cases),
+                     steps_per_sample=round(road["length_m"] / (road["speed_kmh"] / 3.6) / DEFAULT_STEP_S))
     with tempfile.TemporaryDirectory() as tmp:
         out = args.out or Path(tmp)
-        run = run_study(cases, out, run_case, workers=args.workers, progress=not args.json, name="random road")
+        run = run_study(cases, out, run_case, workers=args.workers, progress=not args.json, name="random road",
+                        case_timeout_s=args.case_timeout)
+        if run.failed:
+            args.exit_status = EXIT_CASES_FAILED
         title = f"road {args.road_class or args.sg_ref}, {args.speed_kmh:g} km/h, {args.model} model, {args.damper} damper"
         summary, files = write_ensemble(out, cases, model, road, "ensemble", title)
         summary.update(wall_time_s=run.wall_time_s, failed=run.failed)
         if args.out:
             summary["files"] = [str(f) for f in files]
-            (out / "ensemble.json").write_text(json.dumps(summary, indent=1))
+            (out / "ensemble.json").write_text(json_output.dumps(summary, indent=1))
     if not args.json:
         print(f"{summary['samples']} samples, {summary['large_amplitude_samples']} of large amplitude "
               f"(indices {summary['large_amplitude_indices']}), {run.wall_time_s:.1f} s ({run.workers})")
@@ -371,7 +433,10 @@ def _rerun_sample(args, road: dict) -> dict:
     if args.out is None:
         raise ValueError("--sample needs --out (it writes the sample's histories)")
     case = ensemble_cases(args.model, road, args.samples, args.seed, {"damper": args.damper},
-                          vehicle=_vehicle(args))[args.sample]
+                          vehicle=_vehicle(args), max_steps=args.max_steps,
+                          max_cases=args.max_cases or MAX_CASES)[args.sample]
+    if args.dry_run:
+        return _plan("random", road=road, sample=args.sample, seed=case.spec["sample"]["seed"])
     model, result, harmonics = run_sample(case.spec)
     files = write_histories(result, args.out, stem=f"sample_{args.sample}_histories")
     path = args.out / f"sample_{args.sample}_harmonics.csv"
@@ -395,23 +460,27 @@ def _cmd_profile(args) -> dict:
     from exudyn_models.random_ensemble import comfort_scalars
     from exudyn_models.road_profile import (RAMP_S, linear_comparison, profile_road, profile_warnings, read_profile,
                                             roughness)
-    from exudyn_models.transient import DEFAULT_STEP_S, run_transient
+    from exudyn_models.transient import run_transient
     from postprocess.summary import transient_summary
 
     distance, elevation = read_profile(args.file)
     model = _model(args)
-    step = args.step or DEFAULT_STEP_S
     road = profile_road(distance, elevation, args.speed_kmh / 3.6, args.detrend, f"profile {args.file.name}")
-    model.base_delays_s(road.speed_m_s)
+    step = default_step_s(road, model) if args.step is None else args.step
+    delays = model.base_delays_s(road.speed_m_s)
+    check_run_grid(road, float(road.t_s[-1]), step, float(max(delays)), model=model, comfort=True,
+                   max_steps=args.max_steps)
+    if args.dry_run:
+        return _plan("profile", model=model.name, file=str(args.file), points=len(distance),
+                     duration_s=float(road.t_s[-1]), step_s=step, steps=round(float(road.t_s[-1]) / step))
     try:
         rough = roughness(distance, elevation, args.detrend)
     except ValueError as err:                 # too short or too coarse to classify: the run goes on
         rough = {"error": str(err)}
-    warnings = profile_warnings(distance, elevation, road.speed_m_s, args.detrend)
-    for w in warnings if not args.json else ():
-        print(f"warning: {w}", file=sys.stderr)
-    result = run_transient(model, road, float(road.t_s[-1]), step)
+    result = run_transient(model, road, float(road.t_s[-1]), step, max_steps=args.max_steps, comfort=True)
     summary = transient_summary(result)
+    warnings = profile_warnings(distance, elevation, road.speed_m_s, args.detrend) + summary.get("warnings", [])
+    _print_warnings(warnings)
     summary["road"] = {"file": str(args.file), "points": len(distance), "length_m": float(distance[-1] - distance[0]),
                        "speed_kmh": args.speed_kmh, "detrend": args.detrend, "ramp_s": RAMP_S}
     summary["roughness"] = {k: v for k, v in rough.items() if not isinstance(v, type(distance))}
@@ -428,7 +497,7 @@ def _cmd_profile(args) -> dict:
                                       f"{args.damper} damper"))
         files.append(args.out / "summary.json")
         summary["files"] = [str(f) for f in files]
-        (args.out / "summary.json").write_text(json.dumps(summary, indent=2))
+        (args.out / "summary.json").write_text(json_output.dumps(summary, indent=2))
     if not args.json:
         r = summary["roughness"]
         print(f"{args.file.name}: {summary['road']['length_m']:.1f} m, {len(distance)} points at "
@@ -455,6 +524,8 @@ def _cmd_profile(args) -> dict:
 def _cmd_reproduce(args) -> dict:
     from .paper import reproduce
 
+    if args.dry_run:
+        return _plan("reproduce", harmonic=not args.no_harmonic, random=not args.no_random)
     return reproduce(args.out, progress=not args.json, workers=args.workers, harmonic=not args.no_harmonic,
                      random=not args.no_random)
 
@@ -474,17 +545,50 @@ def _number(name: str, strict: bool):
     return parse
 
 
-def _count(name: str):
-    """argparse type: an integer >= 1."""
+def _count(name: str, low: int = 1):
+    """argparse type: an integer >= low (written 12 or 1e6)."""
     def parse(text):
         try:
             value = int(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} must be an integer, got {text!r}")
-        if value < 1:
-            raise argparse.ArgumentTypeError(f"{name} = {text} is out of range: allowed an integer >= 1")
+            try:
+                number = float(text)
+            except ValueError:
+                number = math.nan
+            if not (math.isfinite(number) and number.is_integer()):
+                raise argparse.ArgumentTypeError(f"{name} must be an integer, got {text!r}") from None
+            value = int(number)
+        if value < low:
+            raise argparse.ArgumentTypeError(f"{name} = {text} is out of range: allowed an integer >= {low}")
         return value
     return parse
+
+
+def _finite(name: str):
+    """argparse type: any finite number."""
+    def parse(text):
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be a number, got {text!r}") from None
+        if not math.isfinite(value):
+            raise argparse.ArgumentTypeError(f"{name} = {text} is out of range: allowed a finite number")
+        return value
+    return parse
+
+
+def _add_limits(p, steps: bool = False, cases: bool = False, timeout: bool = False) -> None:
+    """The cost-limit options of a subcommand (:mod:`exudyn_models.limits`)."""
+    if steps:
+        p.add_argument("--max-steps", type=_count("--max-steps"), default=MAX_STEPS,
+                       help=f"refuse a run of more time steps than this (default {MAX_STEPS:,})")
+    if cases:
+        p.add_argument("--max-cases", type=_count("--max-cases"),
+                       help=f"refuse a study of more cases than this (default: a study file's [run] max_cases, "
+                            f"else {MAX_CASES:,})")
+    if timeout:
+        p.add_argument("--case-timeout", type=_number("--case-timeout", strict=True), metavar="S",
+                       help="record a case still running after S seconds as failed (TimeoutError) and go on")
 
 
 HARMONIC_MODELS = ("coupled", "biodynamic", "half-car")
@@ -518,8 +622,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="instead of --frequency: vehicle speed v0 [km/h], with --length")
     b.add_argument("--length", type=_number("--length", strict=True),
                    help="instead of --frequency: irregularity length l [m]; omega = pi v0 / l")
-    b.add_argument("--phase", type=float, default=0.0, help="phi [rad]: 0 bump (default), pi pothole")
-    b.add_argument("--pothole", action="store_const", dest="phase", const=math.pi, help="same as --phase pi")
+    phase = b.add_mutually_exclusive_group()
+    phase.add_argument("--phase", type=_finite("--phase"), default=0.0, help="phi [rad]: 0 bump (default), pi pothole")
+    phase.add_argument("--pothole", action="store_const", dest="phase", const=math.pi, help="same as --phase pi")
     b.add_argument("--duration", type=_number("--duration", strict=True), default=3.0, help="simulated time [s] (default 3)")
     b.add_argument("--step", type=_number("--step", strict=True),
                    help=f"time step [s] (default {DEFAULT_STEP_S:g}, or tau / {STEPS_PER_CROSSING} if shorter)")
@@ -601,7 +706,7 @@ def build_parser() -> argparse.ArgumentParser:
                          "(default), or per rad/m (2 pi times rougher)")
     rd.add_argument("--speed-kmh", type=_number("--speed-kmh", strict=True), required=True, help="v0 [km/h]")
     rd.add_argument("--samples", type=_count("--samples"), default=10, help="number of samples (default 10)")
-    rd.add_argument("--seed", type=int, default=0, help="ensemble seed (default 0)")
+    rd.add_argument("--seed", type=_count("--seed", low=0), default=0, help="ensemble seed (default 0)")
     rd.add_argument("--length", type=_number("--length", strict=True), default=2000.0,
                     help="road length L per sample [m] (default 2000)")
     rd.add_argument("--fmax", type=_number("--fmax", strict=True), default=25.0, help="highest road frequency [Hz]")
@@ -610,7 +715,7 @@ def build_parser() -> argparse.ArgumentParser:
     rd.add_argument("--damper", choices=DAMPER_LAWS, default="constant")
     rd.add_argument("--workers", type=_count("--workers"), help="dask workers (default: all cores); 1 serial")
     rd.add_argument("--out", type=_writable_folder, help="folder for the samples, ensemble.nc, ensemble_psd.png")
-    rd.add_argument("--sample", type=int, help="rerun only sample K of the ensemble (same --seed, --samples) "
+    rd.add_argument("--sample", type=_count("--sample", low=0), help="rerun only sample K of the ensemble (same --seed, --samples) "
                     "and write its histories and road harmonics to --out")
     rd.add_argument("--json", action="store_true", help="print the ensemble summary as one JSON object")
     rd.set_defaults(run=_cmd_random)
@@ -652,6 +757,14 @@ def build_parser() -> argparse.ArgumentParser:
     sm.add_argument("--json", action="store_true", help="print the report as one JSON object")
     sm.set_defaults(run=_cmd_seat_map)
     r.set_defaults(run=_cmd_reproduce)
+    _add_limits(b, steps=True)
+    _add_limits(s, cases=True, timeout=True)
+    _add_limits(rd, steps=True, cases=True, timeout=True)
+    _add_limits(pr, steps=True)
+    _add_limits(sm, cases=True)
+    for command in sub.choices.values():
+        command.add_argument("--dry-run", action="store_true",
+                             help="check the input and print what would run (cases, steps), without running it")
     return parser
 
 
@@ -659,21 +772,45 @@ def _interrupt(signum, frame):
     raise KeyboardInterrupt
 
 
+EXIT_OK, EXIT_CASES_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
+"""Exit statuses: all done; done, but some cases failed (their records are in failures/); bad
+input (one line on stderr, nothing run); an internal error (a bug: please report it);
+interrupted (Ctrl-C or SIGTERM: finished cases are kept)."""
+
+
+def _one_line(err: BaseException) -> str:
+    """An error message on one line (a study file's list of problems joined by '; ')."""
+    parts = [part.strip() for part in str(err).splitlines() if part.strip()]
+    text = "".join(p + (" " if p.endswith(":") else "; ") for p in parts[:-1]) + (parts[-1] if parts else "")
+    return text or type(err).__name__
+
+
 def main(argv=None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     signal.signal(signal.SIGTERM, _interrupt)     # a scheduler's kill ends like Ctrl-C
+    args.exit_status = EXIT_OK
     try:
         result = args.run(args)
+        text = json_output.dumps(result) if args.json else None
     except KeyboardInterrupt:
         print("ridebio: interrupted; finished cases are kept: rerun the same command to resume", file=sys.stderr)
-        return 130
-    except (ParameterError, ValueError, OSError, RuntimeError) as err:
-        print(f"ridebio: error: {err}", file=sys.stderr)
-        return 2
-    if args.json:
-        print(json.dumps(result))
-    return 0
+        return EXIT_INTERRUPTED
+    except CasesFailed as err:
+        print(f"ridebio: error: {_one_line(err)}", file=sys.stderr)
+        return EXIT_CASES_FAILED
+    except (ParameterError, ValueError, OSError, RuntimeError, MemoryError) as err:
+        print(f"ridebio: error: {_one_line(err)}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except Exception as err:  # noqa: BLE001 - a bug: one line for the user, the traceback on request
+        if os.environ.get("RIDEBIO_DEBUG"):
+            raise
+        print(f"ridebio: internal error: {type(err).__name__}: {_one_line(err)} (a bug: please report it; "
+              "RIDEBIO_DEBUG=1 shows the traceback)", file=sys.stderr)
+        return EXIT_INTERNAL
+    if text is not None:
+        print(text)
+    return args.exit_status
 
 
 if __name__ == "__main__":

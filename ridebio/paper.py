@@ -7,12 +7,13 @@ about these figures next to what our model gives.
 """
 from __future__ import annotations
 
-import json
 import sys
 import time
 from pathlib import Path
 
 import numpy as np
+
+from exudyn_models import json_output
 
 PAPER_FREQUENCIES_HZ = {
     "quarter-car": [0.97, 9.53],
@@ -72,7 +73,7 @@ def figure_2(out: Path, progress: bool) -> list[Path]:
                 values, f, out / f"{stem}.png", label,
                 f"Fig. 2{panel}: coupled model, {calibration} calibration",
                 marker_value=getattr(PAPER_DEFAULTS, name), paper_hz=paper))
-    files[0].write_text(json.dumps({"model": "coupled", "base_parameters": PAPER_DEFAULTS.as_dict(),
+    files[0].write_text(json_output.dumps({"model": "coupled", "base_parameters": PAPER_DEFAULTS.as_dict(),
                                     "sweeps": {k: {"min": float(v[0].min()), "max": float(v[0].max()),
                                                    "points": len(v[0]), "calibrations": list(v[3])}
                                                for k, v in sweeps.items()}}, indent=1))
@@ -108,7 +109,7 @@ def figures_3_4(out: Path, progress: bool) -> tuple[list[Path], dict]:
                 results, [f"{f:g} Hz" for f in BUMP_FREQUENCIES_HZ], out / f"{figure}_xg{amplitude:g}_{damper}.png",
                 rf"Fig. {figure[-1]}: bump $\hat{{x}}_g$ = {amplitude:g} m, {damper} suspension damper",
                 t_over_tau_max=10.0))
-    (out / "data" / "figs03_04_summaries.json").write_text(json.dumps(summaries, indent=1))
+    (out / "data" / "figs03_04_summaries.json").write_text(json_output.dumps(summaries, indent=1))
     return files, summaries
 
 
@@ -207,7 +208,7 @@ def reproduce(out: Path, progress: bool = True, workers: int | None = None, harm
     (out / "data").mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
     table, freq_data = natural_frequency_table()
-    (out / "data" / "natural_frequencies.json").write_text(json.dumps(freq_data, indent=1))
+    (out / "data" / "natural_frequencies.json").write_text(json_output.dumps(freq_data, indent=1))
     files = figure_2(out, progress)
     bump_files, summaries = figures_3_4(out, progress)
     files += bump_files

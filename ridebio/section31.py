@@ -10,14 +10,15 @@ The paper does not list its kappa3 and zeta3 values; ours are in the constants b
 from __future__ import annotations
 
 import copy
-import json
 import math
 from pathlib import Path
 
 import numpy as np
 
+from exudyn_models import json_output
 from exudyn_models.cases import DEFAULT_SPEC, run_case, transient_case
-from exudyn_models.study import run_study
+from exudyn_models.limits import MAX_CASES, check_count
+from exudyn_models.study import CasesFailed, run_study
 
 KAPPA3 = tuple(np.round(np.arange(0.10, 2.0001, 0.05), 4))
 """kappa3 of Figs. 7-8: 0.10 to 2.00 in steps of 0.05."""
@@ -53,7 +54,7 @@ def run_seat_grid(out: Path, amplitude_m, frequency_hz, kappa3_values, zeta3_val
                         attributes={"study_name": name, "amplitude_m": amplitude_m, "frequency_hz": frequency_hz,
                                     "damper": damper}, grid_axes=["kappa3", "zeta3"])
     if summary.failed:
-        raise RuntimeError(f"{name}: {len(summary.failed)} cases failed, first: {summary.failed[0]['error']}")
+        raise CasesFailed(f"{name}: {len(summary.failed)} cases failed, first: {summary.failed[0]['error']}")
     with xr.open_dataset(summary.results_file) as ds:
         return ds.load(), summary
 
@@ -124,7 +125,7 @@ def figures_7_8_9(out: Path, workers=None, progress=True, dampers=("constant", "
             "change_zeta3_0.2_to_2": {q: {str(k): change(ds[q].sel(kappa3=k).values, high) for k in KAPPA3_CURVES}
                                       for q in SWEEP_QUANTITIES},
         }
-    (out / "data" / "figs07_09_numbers.json").write_text(json.dumps(numbers, indent=1))
+    (out / "data" / "figs07_09_numbers.json").write_text(json_output.dumps(numbers, indent=1))
     return files, numbers
 
 
@@ -176,13 +177,29 @@ def figures_5_6(out: Path, dampers=("constant", "bilinear")):
             "small_bump_biodynamic_linearized": deviation(run_transient(model, small, 2.0),
                                                           run_transient(bio, small, 2.0)),
         }
-    (out / "data" / "figs05_06_numbers.json").write_text(json.dumps(numbers, indent=1))
+    (out / "data" / "figs05_06_numbers.json").write_text(json_output.dumps(numbers, indent=1))
     return files, numbers
+
+
+def seat_grid(kappa3=(0.1, 2.0, 20), zeta3=(0.05, 2.0, 12), max_cases=MAX_CASES) -> tuple[np.ndarray, np.ndarray]:
+    """The (kappa3, zeta3) values of a seat map from (MIN, MAX, N) each: kappa3 linear, zeta3
+    logarithmic, rounded to 6 digits; ValueError for a range or N that cannot give a grid."""
+    for name, (lo, hi, n) in (("kappa3", kappa3), ("zeta3", zeta3)):
+        if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi and float(n).is_integer() and n >= 2):
+            raise ValueError(f"--{name} {lo} {hi} {n} is out of range: allowed 0 < MIN < MAX and N >= 2")
+    check_count("cases", kappa3[2] * zeta3[2], max_cases, f"a grid of {kappa3[2]:g} kappa3 x {zeta3[2]:g} zeta3 values",
+                "--max-cases")
+    k_values = np.round(np.linspace(kappa3[0], kappa3[1], int(kappa3[2])), 6)
+    z_values = np.round(np.geomspace(zeta3[0], zeta3[1], int(zeta3[2])), 6)
+    for name, values in (("kappa3", k_values), ("zeta3", z_values)):
+        if len(np.unique(values)) < len(values):
+            raise ValueError(f"--{name}: the grid's values coincide at 6 digits: allowed a wider range or a smaller N")
+    return k_values, z_values
 
 
 def seat_map(out: Path, amplitude_m=0.10, frequency_hz=10.0, kappa3=(0.1, 2.0, 20), zeta3=(0.05, 2.0, 12),
              hic_limit=None, pelvis_load_limit_N=None, seat_travel_limit_m=None, damper="constant",
-             workers=None, progress=True):
+             workers=None, progress=True, max_cases=MAX_CASES):
     """HIC15 and pelvis peak load over a (kappa3, zeta3) grid, the region within the limits and the best point.
 
     Limits (None: no limit) apply to HIC15, the pelvis peak load [N] and the seat suspension
@@ -191,11 +208,7 @@ def seat_map(out: Path, amplitude_m=0.10, frequency_hz=10.0, kappa3=(0.1, 2.0, 2
     """
     from postprocess.plots import plot_seat_map
 
-    for name, (lo, hi, n) in (("kappa3", kappa3), ("zeta3", zeta3)):
-        if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi and float(n).is_integer() and n >= 2):
-            raise ValueError(f"--{name} {lo} {hi} {n} is out of range: allowed 0 < MIN < MAX and N >= 2")
-    k_values = np.round(np.linspace(kappa3[0], kappa3[1], int(kappa3[2])), 6)
-    z_values = np.round(np.geomspace(zeta3[0], zeta3[1], int(zeta3[2])), 6)
+    k_values, z_values = seat_grid(kappa3, zeta3, max_cases)
     ds, summary = run_seat_grid(out / "cases_grid", amplitude_m, frequency_hz, k_values, z_values, damper, workers,
                                 progress, "seat-map")
     hic, load = ds.hic15.values, ds.peak_load_pelvis_N.values
@@ -231,9 +244,9 @@ def seat_map(out: Path, amplitude_m=0.10, frequency_hz=10.0, kappa3=(0.1, 2.0, 2
               "seat_travel_limit_m": seat_travel_limit_m,
               "grid": {"kappa3": k_values.tolist(), "zeta3": z_values.tolist()},
               "feasible_points": int(feasible.sum()), "total_points": int(feasible.size), "best": best,
-              "wall_time_s": summary.wall_time_s,
+              "wall_time_s": summary.wall_time_s, "failed": summary.failed,
               "files": [str(figure), str(out / "seat_map.nc"), str(out / "seat_map.json")]}
-    (out / "seat_map.json").write_text(json.dumps(report, indent=1))
+    (out / "seat_map.json").write_text(json_output.dumps(report, indent=1))
     return report
 
 

@@ -11,10 +11,12 @@ from pathlib import Path
 
 import numpy as np
 
+from exudyn_models import json_output
 from exudyn_models.cases import case_key, case_parameters, run_case, spec_model
 from exudyn_models.frequency_response import linear_harmonic_response
+from exudyn_models.harmonic import sweep_frequencies
 from exudyn_models.models import build_model
-from exudyn_models.study import make_case, run_study
+from exudyn_models.study import CasesFailed, make_case, run_study
 
 DIRECTIONS = ("up", "down")
 
@@ -25,6 +27,7 @@ def sweep_cases(amplitudes, fmin_hz, fmax_hz, df_hz, directions=DIRECTIONS, mode
     ``vehicle`` changes its ``[vehicle]`` values."""
     spec_model({"model": {"name": model}, "parameters": {}, "vehicle": vehicle}).base_delays_s(
         None if speed_kmh is None else speed_kmh / 3.6)                                  # a missing speed fails here
+    sweep_frequencies(fmin_hz, fmax_hz, df_hz, "up")                                  # ranges and size, before any run
     cases = []
     for amplitude in amplitudes:
         for direction in directions:
@@ -48,7 +51,8 @@ def run_sweeps(out: Path, amplitudes, fmin_hz, fmax_hz, df_hz, directions=DIRECT
     cases = sweep_cases(amplitudes, fmin_hz, fmax_hz, df_hz, directions, model, damper, speed_kmh, vehicle)
     summary = run_study(cases, out, run_case, workers=workers, progress=progress, name=f"sweeps {model}")
     if summary.failed:
-        raise RuntimeError(f"{len(summary.failed)} sweeps failed, first: {summary.failed[0]['error']}")
+        raise CasesFailed(f"{len(summary.failed)} sweeps failed, first: {summary.failed[0]['error']} "
+                          f"(records in {Path(out) / 'failures'})")
     sweeps = {}
     for case in cases:
         with xr.open_dataset(Path(out) / "cases" / f"{case.case_id}.nc") as ds:
@@ -181,7 +185,7 @@ def sweep_command(out: Path, amplitude, fmin, fmax, df, directions, model, calib
     at = "" if speed_kmh is None else f", {speed_kmh:g} km/h"
     files += sweep_figures(Path(out), sweeps, linear, f"{model} model{at}, {damper} damper", "sweep", built)
     points = sweep_points_json(sweeps)
-    (Path(out) / "sweep_points.json").write_text(json.dumps(points, indent=1))
+    (Path(out) / "sweep_points.json").write_text(json_output.dumps(points, indent=1))
     files.append(Path(out) / "sweep_points.json")
     return points, files, summary
 
@@ -304,7 +308,7 @@ def figures_10_13(out: Path, workers=None, progress=True, damper="constant"):
         numbers[f"small_amplitude_vs_linear_{calibration}"] = {
             "amplitude_m": min(AMPLITUDES_M), "max_rel_difference_pelvis_transmissibility": float(rel[regular].max()),
             "points_compared": int(regular.sum()), "points": int(len(rel))}
-    (out / "data" / f"figs10_13_numbers_{damper}.json").write_text(json.dumps(numbers, indent=1))
+    (out / "data" / f"figs10_13_numbers_{damper}.json").write_text(json_output.dumps(numbers, indent=1))
     return files, numbers
 
 

@@ -11,10 +11,11 @@ from pathlib import Path
 
 import numpy as np
 
+from exudyn_models import json_output
 from exudyn_models.cases import case_parameters, run_case
 from exudyn_models.models import build_model
 from exudyn_models.random_ensemble import ensemble_cases, ensemble_summary
-from exudyn_models.study import run_study
+from exudyn_models.study import CasesFailed, run_study
 
 LENGTH_M = 1000.0
 F_MAX_HZ = 25.0
@@ -30,7 +31,7 @@ def run_ensemble(out: Path, name: str, road: dict, samples=SAMPLES, seed=0, damp
     summary = run_study(cases, out / "data" / f"ensemble_{name}", run_case, workers=workers,
                         progress=progress, name=f"random road {name}")
     if summary.failed:
-        raise RuntimeError(f"{name}: {len(summary.failed)} samples failed, first: {summary.failed[0]['error']}")
+        raise CasesFailed(f"{name}: {len(summary.failed)} samples failed, first: {summary.failed[0]['error']}")
     return cases, build_model("coupled", case_parameters({"damper": damper}))
 
 
@@ -57,7 +58,7 @@ def write_ensemble(out: Path, cases, model, road: dict, label: str, title: str) 
         np.savetxt(path, harmonics, delimiter=",", header=f"sample {index}, seed {seed}, road {json.dumps(road)}\n"
                    "n,omega_rad_s,amplitude_m,phase_rad (eq. (12): x_g = sum amplitude sin(omega t + phase))")
         files.append(path)
-    files[1].write_text(json.dumps(summary, indent=1))
+    files[1].write_text(json_output.dumps(summary, indent=1))
     return summary, files
 
 
@@ -107,7 +108,7 @@ def figures_14_16(out: Path, workers=None, progress=True, damper="constant", sg_
     files.append(plot_psd_family([(f"{v} km/h, m = {m}", results[f"BC_{v}"][m][1]) for v in (60, 120) for m in (10, 100, 300)],
                                  ("wheel", "pelvis"), out / f"fig16_{variant}.png",
                                  f"Fig. 16: class B-C (S_g = 32e-6), 60 and 120 km/h, {damper} damper"))
-    (out / "data" / f"figs14_16_numbers_{variant}.json").write_text(json.dumps(numbers, indent=1))
+    (out / "data" / f"figs14_16_numbers_{variant}.json").write_text(json_output.dumps(numbers, indent=1))
     return files, numbers
 
 

@@ -50,7 +50,7 @@ def test_bump_json_keys_and_files(tmp_path):
     (["modes", "--model", "bus"], "invalid choice"),
     (["bump", "--amplitude", "-0.1", "--frequency", "10"], "--amplitude"),
     (["bump", "--amplitude", "0.1", "--frequency", "0"], "--frequency"),
-    (["bump", "--amplitude", "0.1", "--frequency", "10", "--phase", "nan"], "phase_rad"),
+    (["bump", "--amplitude", "0.1", "--frequency", "10", "--phase", "nan"], "--phase"),
     (["bump", "--amplitude", "0.1", "--frequency", "10", "--step", "0.05"], "step_s"),
 ])
 def test_bad_input_one_line_error(args, words):

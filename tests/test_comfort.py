@@ -45,3 +45,34 @@ def test_wk_filter_is_stable_and_exact_at_any_sampling_rate(fs):
     for f, tolerance in ((1.0, 1e-3), (6.3, 1e-3), (16.0, 0.03 if fs < 500 else 2e-3)):
         aw = weighted(np.sin(2 * np.pi * f * t), fs)[int(5 * fs):]
         assert np.sqrt(2 * np.mean(aw**2)) == pytest.approx(float(wk_weighting(f)), rel=tolerance), f
+
+
+def _digital_over_analog_error(fs, band_hz=(0.5, 20.0)):
+    """Largest |(|H_d| / |Wk|) - 1| over the band: the filter's frequency response at fs against
+    the analog Wk magnitude (which test_wk_weighting_matches_the_standard_table ties to ISO's table)."""
+    from scipy.signal import sosfreqz
+
+    from postprocess.comfort import _bilinear_prewarped_sos, _wk_polynomials
+
+    f = np.geomspace(*band_hz, 400)
+    _, h = sosfreqz(_bilinear_prewarped_sos(*_wk_polynomials(), fs, 6.3), worN=2 * np.pi * f / fs)
+    return float(np.max(np.abs(np.abs(h) / wk_weighting(f) - 1)))
+
+
+def test_the_lowest_sampling_rate_keeps_wk_within_its_tolerance_up_to_the_band_edge():
+    from postprocess.comfort import WK_BAND_EDGE_HZ, WK_MAX_ERROR, WK_MIN_SAMPLING_HZ
+
+    assert _digital_over_analog_error(WK_MIN_SAMPLING_HZ, (0.5, WK_BAND_EDGE_HZ)) <= WK_MAX_ERROR
+    assert _digital_over_analog_error(0.9 * WK_MIN_SAMPLING_HZ, (0.5, WK_BAND_EDGE_HZ)) > WK_MAX_ERROR
+    assert _digital_over_analog_error(1000.0) < 0.002                # the default 1 ms step
+
+
+@pytest.mark.parametrize("fs", [10.0, 2.0, 100.0])
+def test_a_sampling_rate_that_cannot_represent_wk_is_refused(fs):
+    """At 10 Hz (a 0.1 s step) the filter returned a weighted RMS of 1e26 m/s^2; at 2 Hz peaks 10x wrong."""
+    a = np.sin(2 * np.pi * 0.7 * np.arange(0, 60, 1 / fs))
+    with pytest.raises(ValueError, match=rf"fs_hz = {fs} Hz \(a time step of {1 / fs:.4g} s\) is out of range .*"
+                                         r"allowed a sampling rate >= 160 Hz, a step <= 0.00625 s"):
+        comfort_measures(a, fs)
+    with pytest.raises(ValueError, match="fs_hz"):
+        seat(a, a, fs)

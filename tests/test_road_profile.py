@@ -11,7 +11,7 @@ from exudyn_models.models import coupled_model
 from exudyn_models.random_road import density_per_rad, synthesise_profile
 from exudyn_models.road import Delayed, IsolatedIrregularity
 from exudyn_models.road_profile import prepared_elevation, profile_road, read_profile, roughness
-from exudyn_models.transient import run_transient
+from exudyn_models.transient import default_step_s, run_transient
 
 
 def test_profile_file_is_read_with_header_comments_and_any_separator(tmp_path):
@@ -98,14 +98,17 @@ def test_the_run_may_end_between_table_points():
 
 def test_run_over_a_profile_equals_the_analytic_road():
     """A flat profile with the eq. (8) bump 25 m in, sampled every 2 mm and crossed at 30 km/h,
-    against the analytic bump delayed by 25 m / v0 (3 s, after the 2-s fade-in). Measured: peaks
-    within 1.5e-4, lift-off times within 1 us."""
+    against the analytic bump delayed by 25 m / v0 (3 s, after the 2-s fade-in), both at the
+    step the profile needs (its point spacing in time). Measured at 1 ms: peaks within 1.5e-4,
+    lift-off times within 1 us."""
     v0, z0 = 30 / 3.6, 25.0
     bump = IsolatedIrregularity.from_speed(0.05, v0, 0.5)
     z = np.arange(0.0, 60.0, 0.002)
     road = profile_road(z, bump.position((z - z0) / v0), v0, detrend="none")
     model = coupled_model()
-    ours, reference = run_transient(model, road, 6.0), run_transient(model, Delayed(bump, z0 / v0), 6.0)
+    step = default_step_s(road, model)              # the 0.24 ms point spacing: one step per point
+    assert step == pytest.approx(0.002 / v0, rel=1e-6)
+    ours, reference = run_transient(model, road, 6.0), run_transient(model, Delayed(bump, z0 / v0), 6.0, step)
     for name in ("wheel", "pelvis", "head"):
         peak = np.abs(reference.of_mass("a", name)).max()
         assert np.abs(ours.of_mass("a", name)).max() == pytest.approx(peak, rel=1e-3), name
@@ -195,3 +198,34 @@ def test_linear_comparison_on_a_profile():
     lin = linearized(model)
     c = linear_comparison(lin, run_transient(lin, road, float(road.t_s[-1])))
     assert c["rms_acceleration_m_s2"]["pelvis"] == pytest.approx(c["linear_rms_acceleration_m_s2"]["pelvis"], rel=1e-6)
+
+
+def test_a_bom_and_inline_comments_keep_every_row(tmp_path):
+    path = tmp_path / "bom.csv"
+    path.write_bytes("\ufeff0.0, 0.001  # start\n0.5,0.002 # second\n# a comment line\n1.0,0.0\n".encode("utf-8"))
+    z, e = read_profile(path)
+    np.testing.assert_array_equal(z, [0.0, 0.5, 1.0])
+    np.testing.assert_array_equal(e, [0.001, 0.002, 0.0])
+    path.write_bytes("\ufeffdistance_m,elevation_m # header\n0 0 # start\n1 0.5\n".encode("utf-8"))
+    z, e = read_profile(path)                                  # the one header line is still allowed
+    np.testing.assert_array_equal(z, [0.0, 1.0])
+
+
+def test_only_regular_files_of_limited_size_are_read(tmp_path, monkeypatch):
+    import os
+
+    import exudyn_models.road_profile as rp
+
+    with pytest.raises(ValueError, match="a directory: allowed a regular text file"):
+        read_profile(tmp_path)
+    fifo = tmp_path / "fifo"
+    os.mkfifo(fifo)
+    with pytest.raises(ValueError, match="not a regular file"):          # must not block on open()
+        read_profile(fifo)
+    with pytest.raises(ValueError, match="not a regular file"):
+        read_profile("/dev/zero")
+    path = tmp_path / "big.csv"
+    path.write_text("0 0\n1 0\n2 0\n")
+    monkeypatch.setattr(rp, "MAX_PROFILE_BYTES", 8)
+    with pytest.raises(ValueError, match=r"12 bytes is out of range: allowed <= 8 bytes \(MAX_PROFILE_BYTES\)"):
+        read_profile(path)

@@ -140,7 +140,7 @@ def test_valid_study_file_runs(tmp_path):
     ('[sweep.road]\nfrequency_hz = [10.0, "x"]\n', "sweep.road.frequency_hz[1]: expected a number"),
     ('[run]\nstep_s = 0.01\n', "base case: step_s = 0.01 is out of range"),
     ('[roads]\n', "roads: unknown table"),
-    ('[parameters]\nd2e = 0.5\n', "parameters.d2e: d2e = 0.5 is out of range"),
+    ('[parameters]\nd2e = 0.5\n', "parameters: d2e = 0.5 is out of range"),
     ('[parameters]\nk3 = 0.0\n', "parameters.k3: k3 = 0.0 is out of range"),
     ('[road]\namplitude_m = 0.1\nspeed_kmh = -5.0\nlength_m = 1.0\n', "road.speed_kmh: speed_kmh = -5.0 is out of range"),
     ('[run]\nduration_s = 0.0005\n', "base case: step_s = 0.001 is out of range"),
@@ -169,12 +169,71 @@ def crash_the_worker(spec):
     return run_case(spec)
 
 
-def test_a_case_that_kills_its_worker_harms_no_other_case(tmp_path):
+def check_a_case_that_kills_its_worker_harms_no_other_case(tmp_path):
     cases = small_cases(6)
     summary = run_study(cases, tmp_path, crash_the_worker, workers=2, progress=False)
     failed = {f["case_id"] for f in summary.failed}
     assert failed == {c.case_id for c in cases if c.coordinates["zeta3"] == 1.0}
     assert summary.computed == 3
+
+
+@pytest.mark.parametrize("repeat", range(3))
+def test_a_case_that_kills_its_worker_harms_no_other_case(tmp_path, repeat):
+    """Repeated: the hang it once caught (a replacement worker under the name of one its nanny
+    was restarting, refused by the scheduler: "name taken") came in one run of a few."""
+    check_a_case_that_kills_its_worker_harms_no_other_case(tmp_path)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("repeat", range(20))
+def test_a_case_that_kills_its_worker_harms_no_other_case_many_times(tmp_path, repeat):
+    check_a_case_that_kills_its_worker_harms_no_other_case(tmp_path)
+
+
+def test_a_cluster_without_workers_fails_the_cases_instead_of_waiting(tmp_path, monkeypatch):
+    from distributed import Client, LocalCluster
+
+    import exudyn_models.study as study
+
+    monkeypatch.setattr(study, "NO_WORKER_TIMEOUT_S", 1.0)
+    cases = small_cases(2)
+    with LocalCluster(n_workers=0, processes=False, dashboard_address=None) as cluster, Client(cluster) as client:
+        summary = run_study(cases, tmp_path, run_case, scheduler=client, progress=False)
+    assert summary.computed == 0 and len(summary.failed) == 2
+    assert all(f["error"] == "RuntimeError: no live dask worker for 1 s; the case was not run" for f in summary.failed)
+
+
+def sleep_on_the_stiff_seat(spec):
+    """A runner whose case with zeta3 = 1 hangs (a solver that never converges, say)."""
+    if spec["parameters"]["zeta3"] == 1.0:
+        time.sleep(600)
+    return run_case(spec)
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_a_case_past_its_timeout_is_recorded_and_the_others_carry_on(tmp_path, workers):
+    cases = small_cases(4)                       # zeta3 = 0.25, 1.0, 0.25, 1.0
+    summary = run_study(cases, tmp_path, sleep_on_the_stiff_seat, workers=workers, progress=False, case_timeout_s=2)
+    hung = [c for c in cases if c.coordinates["zeta3"] == 1.0]
+    assert summary.computed == 2 and {f["case_id"] for f in summary.failed} == {c.case_id for c in hung}
+    assert all(f["error"] == "TimeoutError: case exceeded case_timeout_s = 2 s" for f in summary.failed)
+    record = json.loads((tmp_path / "failures" / f"{hung[0].case_id}.json").read_text())
+    assert record["spec"] == hung[0].spec and record["wall_time_s"] >= 2
+    ds = xr.open_dataset(summary.results_file)
+    assert list(ds.status.values) == ["done", "failed", "done", "failed"]
+
+
+@pytest.mark.parametrize("value", [0, -1.0, float("nan"), float("inf"), "5", True])
+def test_case_timeout_is_validated(tmp_path, value):
+    with pytest.raises(ValueError, match=r"case_timeout_s = .* is out of range: allowed a finite number > 0"):
+        run_study(small_cases(1), tmp_path / "o", run_case, workers=1, progress=False, case_timeout_s=value)
+    assert not (tmp_path / "o").exists()
+
+
+def test_a_local_cluster_has_a_sane_size(tmp_path):
+    with pytest.raises(ValueError, match=r"workers = 100000 is out of range: allowed 1 \.\. \d+ on a local cluster"):
+        run_study(small_cases(1), tmp_path / "o", run_case, workers=100000, progress=False)
+    assert not (tmp_path / "o").exists()
 
 
 def test_grid_keeps_the_study_order_and_a_failed_case_keeps_its_place(tmp_path):

@@ -1,0 +1,171 @@
+"""The study store trusts no file it finds: a damaged, copied, edited or stale record is moved to
+quarantine/ with a warning and its case computed again, and a killed study still finishes."""
+import copy
+import json
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from exudyn_models.cases import DEFAULT_SPEC, run_case, transient_case
+from exudyn_models.study import make_case, run_study
+from exudyn_models.study_file import load_study
+
+
+def cheap_cases(n=3, histories=False):
+    cases = []
+    for k3 in (1e5, 5e5, 2e6)[:n]:
+        spec = copy.deepcopy(DEFAULT_SPEC)
+        spec["parameters"]["k3"] = k3
+        spec["run"]["duration_s"] = 0.3
+        spec["output"] = {"histories": histories}
+        cases.append(transient_case(spec, {"k3": k3}))
+    return cases
+
+
+def scalars(path):
+    with xr.open_dataset(path) as ds:
+        return {name: ds[name].values.copy() for name in ds.data_vars if ds[name].dtype.kind == "f"}
+
+
+def truncate(path):
+    path.write_bytes(path.read_bytes()[: path.stat().st_size // 2])
+
+
+def edit(path, change):
+    record = json.loads(path.read_text())
+    change(record)
+    path.write_text(json.dumps(record))
+
+
+DAMAGE = {
+    "truncated": (truncate, "not valid JSON"),
+    "empty": (lambda p: p.write_text(""), "an empty file"),
+    "another case's": (lambda p: shutil.copy(p.with_name(sorted(q.name for q in p.parent.glob("*.json") if q != p)[0]), p),
+                       "is not the file's"),
+    "spec edited": (lambda p: edit(p, lambda r: r["spec"]["parameters"].update(k3=3e5)), "its spec is not the case's"),
+    "scalar edited": (lambda p: edit(p, lambda r: r["scalars"].update(hic15="0.1")), "scalars.hic15 = '0.1'"),
+    "older format": (lambda p: edit(p, lambda r: r.pop("store_format")), "store_format = None"),
+    "not an object": (lambda p: p.write_text("[1, 2]"), "not a JSON object"),
+}
+
+
+@pytest.mark.parametrize("kind", DAMAGE)
+def test_a_bad_case_record_is_quarantined_and_its_case_recomputed(tmp_path, capsys, kind):
+    cases = cheap_cases()
+    first = run_study(cases, tmp_path, run_case, workers=1, progress=False)
+    expected = scalars(first.results_file)
+    damage, reason = DAMAGE[kind]
+    bad = tmp_path / "cases" / f"{cases[1].case_id}.json"
+    damage(bad)
+    capsys.readouterr()
+    again = run_study(cases, tmp_path, run_case, workers=1, progress=False)
+    assert again.skipped == 2 and again.computed == 1 and not again.failed
+    [entry] = again.quarantined
+    assert entry["file"] == str(bad) and reason in entry["reason"]
+    assert (tmp_path / "quarantine").is_dir() and len(list((tmp_path / "quarantine").iterdir())) == 1
+    assert f"warning: {bad}: " in capsys.readouterr().err
+    assert json.loads((tmp_path / "summary.json").read_text())["quarantined"] == [entry]
+    got = scalars(again.results_file)
+    assert got.keys() == expected.keys() and all(np.array_equal(got[k], expected[k], equal_nan=True) for k in got)
+    assert run_study(cases, tmp_path, run_case, workers=1, progress=False).quarantined == []   # the new one holds
+
+
+def test_missing_or_damaged_histories_make_the_record_incomplete(tmp_path, capsys):
+    cases = cheap_cases(2, histories=True)
+    run_study(cases, tmp_path, run_case, workers=1, progress=False)
+    gone, cut = (tmp_path / "cases" / f"{c.case_id}.nc" for c in cases)
+    gone.unlink()
+    truncate(cut)
+    again = run_study(cases, tmp_path, run_case, workers=1, progress=False)
+    assert again.computed == 2 and not again.failed
+    reasons = {e["file"]: e["reason"] for e in again.quarantined}
+    assert f"{gone.name}, its dataset (histories), is missing" in reasons[str(gone.with_suffix(".json"))]
+    assert "does not open as NetCDF" in reasons[str(cut.with_suffix(".json"))]
+    assert "belongs to" in reasons[str(cut)]                 # the damaged .nc goes with its record
+    assert "does not open as NetCDF" in capsys.readouterr().err
+    with xr.open_dataset(cut) as ds:
+        assert ds.sizes["time"] > 0
+
+
+def test_a_bad_failure_record_is_quarantined_and_the_case_retried(tmp_path):
+    bad = copy.deepcopy(cheap_cases(1)[0].spec)
+    bad["parameters"]["k3"] = -1.0                # fails on the worker
+    cases = [make_case(bad, {"k3": -1.0})] + cheap_cases(1)
+    run_study(cases, tmp_path, run_case, workers=1, progress=False)
+    failure = tmp_path / "failures" / f"{cases[0].case_id}.json"
+    truncate(failure)
+    again = run_study(cases, tmp_path, run_case, workers=1, progress=False)
+    assert [e["file"] for e in again.quarantined] == [str(failure)]
+    assert again.computed == 0 and len(again.failed) == 1 and "k3 = -1.0 is out of range" in again.failed[0]["error"]
+    assert json.loads(failure.read_text())["store_format"] == 1
+
+
+def test_stray_files_of_a_killed_write_do_not_stop_a_rerun(tmp_path):
+    cases = cheap_cases(2)
+    run_study(cases, tmp_path, run_case, workers=1, progress=False)
+    dead = tmp_path / "cases" / f"{cases[0].case_id}.json.tmp999999999"   # no such process
+    dead.write_text('{"case_')
+    (tmp_path / "cases" / "notes.txt").write_text("mine")                 # not the store's: left alone
+    again = run_study(cases, tmp_path, run_case, workers=1, progress=False)
+    assert again.skipped == 2 and not again.quarantined and not dead.exists()
+    assert (tmp_path / "cases" / "notes.txt").read_text() == "mine"
+
+
+STUDY = """
+[study]
+name = "fault-injection"
+[road]
+type = "bump"
+amplitude_m = 0.05
+frequency_hz = 10.0
+[run]
+duration_s = 2.0
+step_s = 0.0001
+[sweep.parameters]
+k3 = [1e5, 2e5, 3e5, 4e5, 5e5, 6e5, 7e5, 8e5, 9e5, 1e6, 1.1e6, 1.2e6]
+"""
+
+
+def test_a_killed_and_damaged_study_reruns_to_the_uninterrupted_results(tmp_path):
+    """SIGKILL part-way, one case file truncated and another case's file copied over a third's
+    name: the rerun quarantines both, recomputes them, and gives the uninterrupted numbers."""
+    study = tmp_path / "study.toml"
+    study.write_text(STUDY)
+    ids = {c.case_id for c in load_study(study).cases}
+
+    def command(out):
+        return [sys.executable, "-m", "ridebio.cli", "run", str(study), "--out", str(out), "--workers", "1", "--quiet"]
+
+    out = tmp_path / "out"
+    proc = subprocess.Popen(command(out), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 60
+    while time.time() < deadline and len(list((out / "cases").glob("*.json"))) < 4:
+        time.sleep(0.005)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    written = sorted((out / "cases").glob("*.json"))
+    assert 4 <= len(written) < 12, "the kill should land part-way"
+    truncate(written[0])
+    shutil.copy(written[1], written[2])
+    done = subprocess.run(command(out), capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    reasons = {e["file"]: e["reason"] for e in summary["quarantined"]}
+    assert reasons.keys() == {str(written[0]), str(written[2])}
+    assert "not valid JSON" in reasons[str(written[0])] and "is not the file's" in reasons[str(written[2])]
+    for path in (written[0], written[2]):
+        assert f"warning: {path}: " in done.stderr
+    with xr.open_dataset(out / "results.nc") as ds:
+        assert sorted(ds.case_id.values.tolist()) == sorted(ids) and set(ds.status.values) == {"done"}
+    reference = tmp_path / "reference"
+    subprocess.run(command(reference), capture_output=True, text=True, timeout=120, check=True)
+    got, expected = scalars(out / "results.nc"), scalars(reference / "results.nc")
+    assert got.keys() == expected.keys() and len(got) > 5
+    for name in got:
+        np.testing.assert_array_equal(got[name], expected[name], err_msg=name)
