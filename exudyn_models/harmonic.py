@@ -230,11 +230,15 @@ def sweep_frequencies(fmin_hz: float, fmax_hz: float, df_hz: float, direction: s
 
     for name, value in (("fmin_hz", fmin_hz), ("fmax_hz", fmax_hz), ("df_hz", df_hz)):
         check_positive(name, value)
+    fmin_hz, fmax_hz, df_hz = float(fmin_hz), float(fmax_hz), float(df_hz)     # a TOML integer may exceed int64
     check_forcing_frequency("fmin_hz", fmin_hz)
     if fmax_hz < fmin_hz:
         raise ValueError(f"fmax_hz = {fmax_hz} is out of range: allowed >= fmin_hz = {fmin_hz}")
     if direction not in ("up", "down"):
         raise ValueError(f"direction = {direction!r} is unknown: allowed up, down")
+    if fmax_hz > fmin_hz and df_hz > fmax_hz - fmin_hz:
+        raise ValueError(f"df_hz = {df_hz:g} is out of range: allowed <= fmax_hz - fmin_hz = {fmax_hz - fmin_hz:g} "
+                         "(a larger step never reaches fmax_hz; for one frequency give fmin_hz = fmax_hz)")
     check_count("frequencies", (fmax_hz - fmin_hz) / df_hz + 1, MAX_SWEEP_FREQUENCIES,
                 f"{fmin_hz:g} to {fmax_hz:g} Hz in steps of df_hz = {df_hz:g} Hz; a larger df_hz or a narrower range")
     f = np.round(fmin_hz + df_hz * np.arange(int(math.floor((fmax_hz - fmin_hz) / df_hz + 1e-9)) + 1), 10)

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 
-from .parameters import ParameterError
+from .parameters import ParameterError, is_finite_number
 
 MAX_CASES = 20_000
 """Default largest number of cases of one study (``[run] max_cases``, ``--max-cases``): a
@@ -33,15 +33,15 @@ def check_count(name: str, count: float, limit: int, what: str, override: str | 
     """Raise ParameterError if ``count`` exceeds ``limit``, naming what was asked and how to
     raise the limit (``override``) if the user means it."""
     if count > limit:
-        shown = f"{count:.3g}" if count >= 1e6 or not float(count).is_integer() else f"{int(count)}"
+        count = float(count) if count < 1e308 else math.inf       # a TOML integer can exceed any float
+        shown = f"{count:.3g}" if count >= 1e6 or not count.is_integer() else f"{int(count)}"
         hint = f"; set {override} if you mean it" if override else ""
         raise ParameterError(f"{name} = {shown} ({what}) is out of range: allowed <= {limit}{hint}")
 
 
 def check_max_setting(name: str, value) -> int:
     """A ``max_*`` override: an integer >= 1 (a TOML float such as 1e7 is accepted if whole)."""
-    ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value) \
-        and value >= 1 and float(value).is_integer()
+    ok = is_finite_number(value) and value >= 1 and float(value).is_integer()
     if not ok:
         raise ParameterError(f"{name} = {value!r} is out of range: allowed a whole number >= 1")
     return int(value)

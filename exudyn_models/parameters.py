@@ -19,8 +19,14 @@ class ParameterError(ValueError):
     """A parameter value outside its allowed range."""
 
 
-def _is_number(value) -> bool:
-    return isinstance(value, (int, float)) and not isinstance(value, bool)
+def is_finite_number(value) -> bool:
+    """A finite int or float (not a bool; an int too large for a float is not finite)."""
+    if not isinstance(value, (int, float)) or isinstance(value, bool):
+        return False
+    try:
+        return math.isfinite(value)
+    except OverflowError:
+        return False
 
 
 def _require(name: str, value, allowed: str, ok: bool) -> None:
@@ -31,19 +37,19 @@ def _require(name: str, value, allowed: str, ok: bool) -> None:
 def check_positive(name: str, value) -> None:
     """Raise ParameterError unless value is a finite number > 0."""
     _require(name, value, "a finite number > 0",
-             _is_number(value) and math.isfinite(value) and value > 0)
+             is_finite_number(value) and value > 0)
 
 
 def check_non_negative(name: str, value) -> None:
     """Raise ParameterError unless value is a finite number >= 0."""
     _require(name, value, "a finite number >= 0",
-             _is_number(value) and math.isfinite(value) and value >= 0)
+             is_finite_number(value) and value >= 0)
 
 
 def check_finite(name: str, value) -> None:
     """Raise ParameterError unless value is a finite number."""
     _require(name, value, "a finite number",
-             _is_number(value) and math.isfinite(value))
+             is_finite_number(value))
 
 
 _CHECKS = {"positive": check_positive, "non-negative": check_non_negative, "finite": check_finite}
@@ -162,7 +168,9 @@ SEAT_STIFFNESS_REFERENCE_N_M = 500e3
 def seat_stiffness_from_kappa3(kappa3: float) -> float:
     """k3 = kappa3^2 k_s [N/m] for a normalised seat stiffness kappa3 > 0."""
     check_positive("kappa3", kappa3)
-    return kappa3**2 * SEAT_STIFFNESS_REFERENCE_N_M
+    k3 = float(kappa3) ** 2 * SEAT_STIFFNESS_REFERENCE_N_M if kappa3 < 1e150 else math.inf
+    _require("kappa3", kappa3, "a number > 0 with k3 = kappa3^2 x 500 kN/m finite", math.isfinite(k3) and k3 > 0)
+    return k3
 
 
 @dataclass(frozen=True)
@@ -211,7 +219,7 @@ class HalfCarParameters:
         _require("passengers", self.passengers, "distinct names", len(set(names)) == len(names))
         for name, x in self.passengers:
             _require(f"passengers[{name!r}] x", x, f"-{self.rear_axle_m} .. {self.front_axle_m} m (between the axles)",
-                     _is_number(x) and -self.rear_axle_m <= x <= self.front_axle_m)
+                     is_finite_number(x) and -self.rear_axle_m <= x <= self.front_axle_m)
 
     def replace(self, **changes) -> "HalfCarParameters":
         names = {f.name for f in dataclasses.fields(self)}
@@ -249,7 +257,7 @@ def vehicle_parameters(changes: dict, base: HalfCarParameters = HALF_CAR_DEFAULT
     else:
         _require("passengers", passengers, "a list of [name, x] pairs (x in m, forward of the centre of mass)",
                  isinstance(passengers, (list, tuple)) and all(
-                     isinstance(q, (list, tuple)) and len(q) == 2 and isinstance(q[0], str) and q[0] and _is_number(q[1])
+                     isinstance(q, (list, tuple)) and len(q) == 2 and isinstance(q[0], str) and q[0] and is_finite_number(q[1])
                      for q in passengers))
         passengers = tuple((str(n), float(x)) for n, x in passengers)
     names = [n for n, _ in passengers]
@@ -258,9 +266,9 @@ def vehicle_parameters(changes: dict, base: HalfCarParameters = HALF_CAR_DEFAULT
         name = key.removesuffix(SEAT_POSITION_SUFFIX)
         if name not in names:
             raise ParameterError(f"{key}: no passenger {name!r}; passengers: {', '.join(names) or 'none'}")
-        _require(key, x, "a number [m]", _is_number(x))
+        _require(key, x, "a finite number [m]", is_finite_number(x))
     passengers = tuple((n, float(seats.get(n + SEAT_POSITION_SUFFIX, x))) for n, x in passengers)
     for key, value in changes.items():
         if key in {f.name for f in dataclasses.fields(HalfCarParameters)}:
-            _require(key, value, "a number", _is_number(value))
+            _require(key, value, "a finite number", is_finite_number(value))
     return base.replace(passengers=passengers, **changes)

@@ -63,13 +63,21 @@ def check_random_road(road: dict, step_s: float | None = None, max_steps: int | 
         check_positive(f"road.{key}", road[key])
     step = DEFAULT_STEP_S if step_s is None else step_s
     check_positive("run.step_s", step)
-    sg_ref = road_sg_ref(road)
+    road_sg_ref(road)                                 # a known class or a positive S_g
     v0 = road["speed_kmh"] / 3.6
     duration = road["length_m"] / v0
     check_count("steps", duration / step, MAX_STEPS if max_steps is None else max_steps,
                 f"a sample of {road['length_m']:g} m at {road['speed_kmh']:g} km/h lasts {duration:.4g} s, "
                 f"at step_s = {step:g} s", "[run] max_steps (--max-steps)")
-    synthesise_profile(sg_ref, v0, road["length_m"], road["f_max_hz"], step, seed=0)
+    fundamental = 1.0 / duration                      # the road's lowest frequency v0 / L [Hz]
+    if not road["f_max_hz"] >= fundamental:
+        raise ValueError(f"road.f_max_hz = {road['f_max_hz']} is out of range: allowed >= the fundamental v0 / L = "
+                         f"{fundamental:.4g} Hz")
+    harmonics = road["f_max_hz"] * duration           # eq. (12)'s N, before rounding down
+    if not (math.isfinite(harmonics) and round(duration / step) >= 2 * (math.floor(harmonics) + 1)):
+        # the sampling of synthesise_profile's inverse FFT
+        raise ValueError(f"road.f_max_hz = {road['f_max_hz']} is out of range: allowed below about "
+                         f"1 / (2 step_s) = {1 / (2 * step):.4g} Hz at step_s = {step:g} s (the road table's sampling)")
     shortest = (DISCARD_S + 2 * WELCH_SEGMENT_S) * v0
     if road["length_m"] < shortest:
         raise ValueError(f"length_m = {road['length_m']} is out of range: allowed >= {shortest:.0f} m at "

@@ -79,7 +79,11 @@ class IsolatedIrregularity:
         """Irregularity of length l [m] crossed at speed v0 [m/s]: omega = pi v0 / l."""
         check_positive("speed_m_s", speed_m_s)
         check_positive("length_m", length_m)
-        return cls(amplitude_m, speed_m_s / (2.0 * length_m), phase_rad, speed_m_s)
+        frequency = speed_m_s / (2.0 * length_m)
+        if not (math.isfinite(frequency) and frequency > 0):
+            raise ParameterError(f"length_m = {length_m!r} is out of range at speed_m_s = {speed_m_s!r}: allowed a "
+                                 f"length whose crossing frequency v0 / (2 l) is finite and > 0")
+        return cls(amplitude_m, frequency, phase_rad, speed_m_s)
 
     @property
     def omega_rad_s(self) -> float:

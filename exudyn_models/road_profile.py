@@ -123,7 +123,7 @@ def profile_road(distance_m, elevation_m, speed_m_s: float, detrend: str = "line
     z = np.asarray(distance_m, dtype=float)
     t = (z - z[0]) / speed_m_s
     if t[-1] <= 2 * RAMP_S:
-        raise ParameterError(f"the profile lasts {t[-1]:.3g} s at {speed_m_s * 3.6:g} km/h: allowed more than "
+        raise ParameterError(f"the profile lasts {t[-1]:.3g} s at speed_kmh = {speed_m_s * 3.6:g} km/h: allowed more than "
                              f"{2 * RAMP_S:g} s (the first {RAMP_S:g} s fade it in); a longer profile or a lower speed")
     return TabulatedRoad(tuple(t), tuple(ramp_in(t, prepared_elevation(z, elevation_m, detrend), RAMP_S)),
                          description, speed_m_s)

@@ -17,6 +17,7 @@ from scipy.optimize import brentq
 
 from .mathops import NUMPY
 from .models import ChainModel
+from .parameters import ParameterError
 
 
 @dataclass(frozen=True)
@@ -45,19 +46,38 @@ def carried_forces(model: ChainModel) -> np.ndarray:
     return F
 
 
+ELEMENT_PARAMETERS = {1: "k1", 2: "k2, k2c, k2e, d2c, d2e", 3: "k3", 4: "kc, a4p", 5: "k5_0, k5_1, k5_2",
+                      6: "k6", 7: "k7"}
+"""The paper's stiffness parameters of each element (by its paper number, the last two digits
+on a half car), named when the statics cannot be solved."""
+
+
+def _cannot_carry(element, force_N: float, why: str) -> ParameterError:
+    symbols = ELEMENT_PARAMETERS.get(element.number % 100)
+    return ParameterError(f"static equilibrium: element {element.name!r} cannot carry {force_N:.4g} N, the weight above "
+                          f"it ({why}): check its parameters{f' ({symbols})' if symbols else ''}, the masses "
+                          "(m1, m2, m3, m4, m5, m6, m7, or the vehicle's) and g")
+
+
 def _deformation_for_force(element, force_N: float) -> float:
     def residual(d):
-        return float(element.force(np.float64(d), np.float64(0.0), NUMPY)) - force_N
+        value = float(element.force(np.float64(d), np.float64(0.0), NUMPY)) - force_N
+        if not np.isfinite(value):
+            raise _cannot_carry(element, force_N, f"its force law is not finite at d = {d:.3g} m")
+        return value
 
+    if not np.isfinite(force_N):
+        raise _cannot_carry(element, force_N, "not a finite force")
     if force_N == 0.0:
         return 0.0
     step = 1e-4 if force_N > 0 else -1e-4         # a tension (only in a bilateral element) stretches it
     far = step
-    while residual(far) * np.sign(step) < 0.0:
-        far *= 2.0
-        if abs(far) > 1e3:
-            raise ValueError(f"element {element.name!r} cannot carry {force_N:.1f} N")
-    return brentq(residual, min(0.0, far), max(0.0, far), xtol=1e-15, rtol=1e-15, maxiter=200)
+    with np.errstate(all="ignore"):               # an extreme parameter overflows: reported by residual
+        while residual(far) * np.sign(step) < 0.0:
+            far *= 2.0
+            if abs(far) > 1e3:
+                raise _cannot_carry(element, force_N, "within 1 km of deformation")
+        return brentq(residual, min(0.0, far), max(0.0, far), xtol=1e-15, rtol=1e-15, maxiter=200)
 
 
 @functools.lru_cache(maxsize=1024)

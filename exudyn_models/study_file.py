@@ -36,8 +36,8 @@ from .cases import (DEFAULT_SPEC, RUN_LIMITS, SCALARS, SCHEMA, build_case_model,
                     case_parameters, scalar_names, spec_model, transient_case)
 from .limits import MAX_CASES, check_count, check_max_setting
 from .models import MODELS, build_model
-from .parameters import (SEAT_POSITION_SUFFIX, HalfCarParameters, ModelParameters, ParameterError, check_non_negative,
-                         check_parameter, check_positive, vehicle_parameters)
+from .parameters import (SEAT_POSITION_SUFFIX, HalfCarParameters, ModelParameters, ParameterError, is_finite_number,
+                         check_non_negative, check_parameter, check_positive, vehicle_parameters)
 from .transient import MAX_STEPS, check_run_grid, default_step_s
 
 _PARAMETER_TYPES = {f.name: (str if f.name == "damper" else float) for f in dataclasses.fields(ModelParameters)}
@@ -91,7 +91,7 @@ def _type_error(path: str, value, expected) -> str | None:
         return None if ok else f"{path}: expected an integer, got {type(value).__name__} {value!r}"
     if expected is float:
         ok = isinstance(value, (int, float)) and not isinstance(value, bool)
-        if ok and not math.isfinite(value):
+        if ok and not is_finite_number(value):
             return f"{path} = {value!r} is out of range: allowed a finite number"
         return None if ok else f"{path}: expected a number, got {type(value).__name__} {value!r}"
     return None if isinstance(value, expected) else f"{path}: expected {expected.__name__}, got {type(value).__name__} {value!r}"

@@ -7,6 +7,7 @@ import math
 import os
 import signal
 import sys
+import warnings
 from pathlib import Path
 
 from exudyn_models import json_output
@@ -791,8 +792,14 @@ def main(argv=None) -> int:
     signal.signal(signal.SIGTERM, _interrupt)     # a scheduler's kill ends like Ctrl-C
     args.exit_status = EXIT_OK
     try:
-        result = args.run(args)
+        with warnings.catch_warnings(record=True) as caught:   # numpy's overflow notes on absurd input
+            warnings.simplefilter("always")
+            for category in (DeprecationWarning, PendingDeprecationWarning, FutureWarning):   # libraries' notes
+                warnings.simplefilter("ignore", category)
+            result = args.run(args)
         text = json_output.dumps(result) if args.json else None
+        for message in dict.fromkeys(f"{w.category.__name__}: {w.message}" for w in caught):
+            print(f"warning: {message}", file=sys.stderr)     # one line each, after a successful run
     except KeyboardInterrupt:
         print("ridebio: interrupted; finished cases are kept: rerun the same command to resume", file=sys.stderr)
         return EXIT_INTERRUPTED
