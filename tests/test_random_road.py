@@ -171,7 +171,7 @@ def test_saved_harmonics_rebuild_the_sample_road():
     ({"road_class": "A", "sg_ref": 4e-6, "speed_kmh": 60.0, "length_m": 1000.0, "f_max_hz": 25.0}, "exactly one"),
     ({"road_class": "A", "speed_kmh": 120.0, "length_m": 300.0, "f_max_hz": 25.0}, "length_m = 300.0 is out of range"),
     ({"road_class": "A", "speed_kmh": 120.0, "length_m": 1000.0}, "road.f_max_hz: missing"),
-    ({"road_class": "A", "speed_kmh": 120.0, "length_m": 1000.0, "f_max_hz": 600.0}, "dt_s = 0.001 is out of range"),
+    ({"road_class": "A", "speed_kmh": 120.0, "length_m": 1000.0, "f_max_hz": 600.0}, "road.f_max_hz = 600.0 is out of range"),
 ])
 def test_bad_ensemble_roads_are_rejected_before_running(road, message):
     from exudyn_models.random_ensemble import ensemble_cases
