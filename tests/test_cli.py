@@ -182,3 +182,62 @@ def test_vehicle_option_sets_the_half_car_and_is_refused_elsewhere():
     assert p.returncode == 2 and "the coupled model takes no vehicle parameters" in p.stderr
     p = run("modes", "--model", "half-car", "--vehicle", "rear_x_m")
     assert p.returncode == 2 and "expected KEY=VALUE" in p.stderr
+
+
+STUDY_OF_THREE = """[road]
+type = "bump"
+amplitude_m = 0.05
+frequency_hz = 10.0
+[run]
+duration_s = 0.5
+[sweep.parameters]
+k3 = [2e5, 5e5, 1e6]
+"""
+
+
+def test_a_study_with_failed_cases_exits_1_after_writing_what_finished(tmp_path):
+    """Every case past its timeout fails: the study still writes results.nc and summary.json, and exits 1."""
+    study = tmp_path / "study.toml"
+    study.write_text(STUDY_OF_THREE)
+    p = run("run", str(study), "--out", str(tmp_path / "out"), "--workers", "1", "--case-timeout", "0.001",
+            "--quiet", "--json")
+    assert p.returncode == 1, p.stderr
+    summary = json.loads(p.stdout)
+    assert summary["total"] == 3 and len(summary["failed"]) == 3
+    assert all("TimeoutError" in f["error"] for f in summary["failed"])
+    assert json.loads((tmp_path / "out" / "summary.json").read_text())["failed"] == summary["failed"]
+    assert len(list((tmp_path / "out" / "failures").glob("*.json"))) == 3
+    p = run("run", str(study), "--out", str(tmp_path / "out"), "--workers", "1", "--quiet")    # no timeout: all done
+    assert p.returncode == 0, p.stderr
+    assert not list((tmp_path / "out" / "failures").glob("*.json"))
+
+
+def test_half_car_without_passengers_reports_its_axles(tmp_path):
+    """passengers=[] once raised KeyError 'd2_min_m' in the printout and lost the axles block in --json."""
+    args = ["bump", "--model", "half-car", "--vehicle", "passengers=[]", "--amplitude", "0.05", "--speed-kmh", "20",
+            "--length", "0.5", "--duration", "1.5"]
+    p = run(*args)
+    assert p.returncode == 0, p.stderr
+    assert "front axle" in p.stdout and "rear axle" in p.stdout
+    out = json.loads(run(*args, "--json").stdout)
+    assert set(out["axles"]) == {"front", "rear"} and out["passengers"] == {}
+    assert out["axles"]["front"]["tyre_liftoff_s"] >= 0 and out["warnings"] == []
+
+
+def test_json_output_is_strict_and_warnings_reach_stderr():
+    """A 1 m bump throws the car: the summary warns (also on stderr), and the JSON holds no NaN or Infinity."""
+    p = run("bump", "--amplitude", "1.0", "--frequency", "5", "--json")
+    assert p.returncode == 0, p.stderr
+    out = json.loads(p.stdout, parse_constant=lambda c: pytest.fail(f"non-JSON constant {c}"))
+    assert out["warnings"] and all(f"warning: {w}" in p.stderr for w in out["warnings"])
+
+
+def test_dry_run_checks_and_runs_nothing(tmp_path):
+    """--dry-run prints the plan (with the run's size) and writes nothing; the same input without it runs."""
+    out = tmp_path / "o"
+    p = run("bump", "--amplitude", "0.1", "--frequency", "10", "--out", str(out), "--dry-run", "--json")
+    assert p.returncode == 0, p.stderr
+    plan = json.loads(p.stdout)
+    assert plan["dry_run"] and plan["steps"] == 3000 and not list(out.iterdir())
+    p = run("bump", "--amplitude", "0.1", "--frequency", "10", "--step", "1e-9", "--dry-run")
+    assert p.returncode == 2 and "max_steps" in p.stderr and len(p.stderr.strip().splitlines()) == 1
