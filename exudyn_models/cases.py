@@ -98,7 +98,7 @@ SCHEMA = {
     "road": {"type": ROAD_TYPES, "amplitude_m": float, "frequency_hz": float, "phase_rad": float,
              "speed_kmh": float, "length_m": float, "file": str, "detrend": ("linear", "none")},
     "run": {"duration_s": float, "step_s": float, "user_functions": ("symbolic", "python"), "check_accuracy": bool,
-            "max_steps": float, "max_cases": float},
+            "max_steps": float, "max_cases": float, "case_timeout_s": float},
     "output": {"histories": bool, "quantities": list},
 }
 """Allowed keys of a case spec: a tuple lists the allowed values, a type the allowed type.
@@ -186,8 +186,9 @@ def build_case_model(spec: dict):
     return linearized(model, m["calibration"], elements, keep_contacts=True)
 
 
-RUN_LIMITS = ("max_steps", "max_cases")
-"""``[run]`` keys that bound the cost of a study (:mod:`exudyn_models.limits`); not part of a case's id."""
+RUN_LIMITS = ("max_steps", "max_cases", "case_timeout_s")
+"""``[run]`` keys that bound the cost of a study (:mod:`exudyn_models.limits`, the study engine's
+per-case timeout); not part of a case's id."""
 
 CASE_FORMAT_VERSIONS = {"transient": 6, "harmonic-sweep": 5, "random-road": 5}
 """Part of every case id, per analysis: raise it when a change of the code changes a case's

@@ -81,6 +81,8 @@ class Study:
     ensembles: tuple = ()
     """Random-road studies: one entry per ensemble, {"label", "coordinates", "model", "parameters", "vehicle",
     "road", "cases" (indices into ``cases``)}, for the ensemble reductions after the run."""
+    case_timeout_s: float | None = None
+    """``[run] case_timeout_s``: a case still running after it is recorded as failed (TimeoutError)."""
 
 
 def _type_error(path: str, value, expected) -> str | None:
@@ -138,7 +140,7 @@ def _validate_case(spec: dict) -> None:
 _ROAD_RANGES = {"amplitude_m": check_non_negative, "frequency_hz": check_positive, "speed_kmh": check_positive,
                 "length_m": check_positive}
 _RUN_RANGES = {"duration_s": check_positive, "step_s": check_positive, "max_steps": check_max_setting,
-               "max_cases": check_max_setting}
+               "max_cases": check_max_setting, "case_timeout_s": check_positive}
 
 
 def _value_error(table: str, key: str, value) -> str | None:
@@ -256,7 +258,8 @@ def load_study(path: Path, max_cases: int | None = None) -> Study:
     base["analysis"] = doc.get("study", {}).get("analysis", base["analysis"])
     for table in ("model", "parameters", "vehicle", "run", "output"):
         base[table].update(doc.get(table, {}))
-    base["run"].pop("max_cases", None)               # the study's, not a case's
+    for key in ("max_cases", "case_timeout_s"):       # the study's, not a case's
+        base["run"].pop(key, None)
     if "road" in doc:                          # a road given replaces the default road whole
         base["road"] = dict(doc["road"])
     if base["road"].get("type") == "profile":
@@ -300,7 +303,7 @@ def load_study(path: Path, max_cases: int | None = None) -> Study:
         speed = road.get("speed_kmh")
         attributes["warnings"] = profile_warnings(road["distance_m"], road["elevation_m"],
                                                   None if speed is None else speed / 3.6, road.get("detrend", "linear"))
-    return Study(study.get("name", path.stem), cases, names, attributes)
+    return Study(study.get("name", path.stem), cases, names, attributes, case_timeout_s=_case_timeout(doc))
 
 
 def _check_parameter_set(doc: dict, errors: list) -> None:
@@ -312,6 +315,12 @@ def _check_parameter_set(doc: dict, errors: list) -> None:
         case_parameters(table)
     except (ParameterError, ValueError) as err:
         errors.append(f"parameters: {err}")
+
+
+def _case_timeout(doc: dict) -> float | None:
+    """``[run] case_timeout_s`` of a validated study file (None: no timeout)."""
+    run = doc.get("run") if isinstance(doc.get("run"), dict) else {}
+    return None if run.get("case_timeout_s") is None else float(run["case_timeout_s"])
 
 
 def _check_case_count(doc: dict, axis_lengths: list, per_combination: int, errors: list) -> None:
@@ -427,7 +436,7 @@ def _sweep_lists(sweep, schemas: dict, errors: list, value_error=None) -> list:
 _HARMONIC = {"model": {"name": ("coupled", "biodynamic", "half-car")},
              "road": {"type": ("harmonic",), "amplitude_m": float, "speed_kmh": float},
              "frequencies": {"fmin_hz": float, "fmax_hz": float, "df_hz": float, "direction": ("up", "down", "both")},
-             "run": {"user_functions": ("symbolic", "python"), "max_cases": float}}
+             "run": {"user_functions": ("symbolic", "python"), "max_cases": float, "case_timeout_s": float}}
 
 
 def _load_harmonic_study(path: Path, text: str, doc: dict) -> Study:
@@ -440,6 +449,7 @@ def _load_harmonic_study(path: Path, text: str, doc: dict) -> Study:
     from .study import make_case
 
     errors = _check_form(doc, {"frequencies"}, _HARMONIC)
+    _check_tables_and_values(doc, ("run",), errors, _HARMONIC["run"])
     road = doc.get("road", {}) if isinstance(doc.get("road"), dict) else {}
     freq = doc.get("frequencies", {}) if isinstance(doc.get("frequencies"), dict) else {}
     for key in ("fmin_hz", "fmax_hz", "df_hz"):
@@ -494,11 +504,12 @@ def _load_harmonic_study(path: Path, text: str, doc: dict) -> Study:
     study = doc.get("study", {})
     attributes = {"study_name": study.get("name", path.stem), "description": study.get("description", ""),
                   "study_file": text}
-    return Study(study.get("name", path.stem), cases, [k for _, k, _ in axes] + ["direction"], attributes)
+    return Study(study.get("name", path.stem), cases, [k for _, k, _ in axes] + ["direction"], attributes,
+                 case_timeout_s=_case_timeout(doc))
 
 
 _RANDOM = {"model": {"name": ("coupled", "quarter-car", "half-car")}, "ensemble": {"samples": int, "seed": int},
-           "run": {"step_s": float, "max_steps": float, "max_cases": float}}
+           "run": {"step_s": float, "max_steps": float, "max_cases": float, "case_timeout_s": float}}
 
 
 def _load_random_study(path: Path, text: str, doc: dict) -> Study:
@@ -558,4 +569,4 @@ def _load_random_study(path: Path, text: str, doc: dict) -> Study:
     attributes = {"study_name": study.get("name", path.stem), "description": study.get("description", ""),
                   "study_file": text}
     return Study(study.get("name", path.stem), cases, [k for _, k, _ in axes] + ["sample"], attributes,
-                 tuple(ensembles))
+                 tuple(ensembles), _case_timeout(doc))

@@ -216,7 +216,8 @@ def _cmd_run(args) -> dict:
     (args.out / "study.toml").write_text(study.attributes["study_file"])
     summary = run_study(study.cases, args.out, run_case, workers=args.workers, scheduler=args.scheduler,
                         progress=not args.quiet, name=study.name, attributes=study.attributes,
-                        grid_axes=study.grid_axes, case_timeout_s=args.case_timeout)
+                        grid_axes=study.grid_axes,
+                        case_timeout_s=study.case_timeout_s if args.case_timeout is None else args.case_timeout)
     if summary.failed:
         args.exit_status = EXIT_CASES_FAILED
     if not args.json:
@@ -589,7 +590,8 @@ def _add_limits(p, steps: bool = False, cases: bool = False, timeout: bool = Fal
                             f"else {MAX_CASES:,})")
     if timeout:
         p.add_argument("--case-timeout", type=_number("--case-timeout", strict=True), metavar="S",
-                       help="record a case still running after S seconds as failed (TimeoutError) and go on")
+                       help="record a case still running after S seconds as failed (TimeoutError) and go on "
+                            "(default: a study file's [run] case_timeout_s, else none)")
 
 
 HARMONIC_MODELS = ("coupled", "biodynamic", "half-car")

@@ -212,6 +212,17 @@ def test_a_study_with_failed_cases_exits_1_after_writing_what_finished(tmp_path)
     assert not list((tmp_path / "out" / "failures").glob("*.json"))
 
 
+def test_a_study_file_sets_the_case_timeout(tmp_path):
+    """[run] case_timeout_s applies like --case-timeout; an invalid one is refused naming the key."""
+    study = tmp_path / "study.toml"
+    study.write_text(STUDY_OF_THREE.replace("duration_s = 0.5", "duration_s = 0.5\ncase_timeout_s = 0.001"))
+    p = run("run", str(study), "--out", str(tmp_path / "out"), "--workers", "1", "--quiet", "--json")
+    assert p.returncode == 1 and len(json.loads(p.stdout)["failed"]) == 3, p.stderr
+    study.write_text(STUDY_OF_THREE.replace("duration_s = 0.5", "duration_s = 0.5\ncase_timeout_s = -1"))
+    p = run("run", str(study), "--out", str(tmp_path / "out2"), "--dry-run")
+    assert p.returncode == 2 and "run.case_timeout_s" in p.stderr
+
+
 def test_half_car_without_passengers_reports_its_axles(tmp_path):
     """passengers=[] once raised KeyError 'd2_min_m' in the printout and lost the axles block in --json."""
     args = ["bump", "--model", "half-car", "--vehicle", "passengers=[]", "--amplitude", "0.05", "--speed-kmh", "20",
