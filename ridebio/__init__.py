@@ -1,0 +1,59 @@
+"""ridebio: nonlinear biodynamics of seated passengers riding quarter and half cars, in Exudyn.
+
+The entry points a scenario script needs, by name::
+
+    import ridebio as rb
+    model = rb.coupled_model(rb.PAPER_DEFAULTS.replace(k3=2.5e5))
+    result = rb.run_transient(model, rb.IsolatedIrregularity.bump(0.10, 10.0), duration_s=3.0)
+    print(rb.transient_summary(result)["hic15"])
+
+Names are imported on first use (PEP 562), so ``import ridebio`` and the command line start
+without loading Exudyn, xarray or dask.
+"""
+from __future__ import annotations
+
+import importlib
+
+_EXPORTS = {
+    # parameters (paper Section 3; the half car's vehicle)
+    "ModelParameters": "exudyn_models.parameters", "PAPER_DEFAULTS": "exudyn_models.parameters",
+    "HalfCarParameters": "exudyn_models.parameters", "HALF_CAR_DEFAULTS": "exudyn_models.parameters",
+    "ParameterError": "exudyn_models.parameters",
+    # models: compositions of masses and compliant elements, and their linearizations (eq. (1))
+    "coupled_model": "exudyn_models.models", "biodynamic_model": "exudyn_models.models",
+    "quarter_car_model": "exudyn_models.models", "half_car_model": "exudyn_models.models",
+    "build_model": "exudyn_models.models", "linearized": "exudyn_models.linearization",
+    # roads: eq. (8), harmonic, tabulated and measured profiles
+    "IsolatedIrregularity": "exudyn_models.road", "HarmonicRoad": "exudyn_models.road",
+    "TabulatedRoad": "exudyn_models.road", "read_profile": "exudyn_models.road_profile",
+    "profile_road": "exudyn_models.road_profile",
+    # analyses
+    "static_equilibrium": "exudyn_models.statics", "modes": "exudyn_models.modes",
+    "receptance": "exudyn_models.frequency_response", "run_transient": "exudyn_models.transient",
+    "steady_state": "exudyn_models.harmonic", "frequency_sweep": "exudyn_models.harmonic",
+    "sweep_frequencies": "exudyn_models.harmonic", "poincare_section": "exudyn_models.harmonic",
+    "shoot": "exudyn_models.shooting", "continue_branch": "exudyn_models.shooting",
+    "ensemble_cases": "exudyn_models.random_ensemble",
+    # studies
+    "load_study": "exudyn_models.study_file", "run_study": "exudyn_models.study",
+    "run_case": "exudyn_models.cases",
+    # results and what is computed from them
+    "TransientResult": "exudyn_models.transient", "transient_summary": "postprocess.summary",
+    "head_injury_criterion": "postprocess.injury", "comfort_measures": "postprocess.comfort",
+    "to_dataset": "postprocess.histories", "write_histories": "postprocess.histories",
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str):
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module 'ridebio' has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value                    # imported once
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted([*globals(), *__all__])

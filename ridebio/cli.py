@@ -596,30 +596,49 @@ def _add_limits(p, steps: bool = False, cases: bool = False, timeout: bool = Fal
 
 HARMONIC_MODELS = ("coupled", "biodynamic", "half-car")
 """Models with a passenger, whose steady state under a harmonic road the sweeps classify."""
+HARMONIC_MODEL_HELP = ("coupled passenger on a quarter car (default), the biodynamic model driven at its base "
+                       "(Fig. 11), or the half car (needs --speed-kmh)")
+
+
+def _shared_options() -> tuple[argparse.ArgumentParser, ...]:
+    """The options several subcommands share, as argparse parents: (output, vehicle, damper, workers)."""
+    output = argparse.ArgumentParser(add_help=False)
+    output.add_argument("--json", action="store_true", help="print the result as one JSON object on stdout")
+    output.add_argument("--dry-run", action="store_true",
+                        help="check the input and print what would run (cases, steps), without running it")
+    vehicle = argparse.ArgumentParser(add_help=False)
+    vehicle.add_argument("--vehicle", type=_vehicle_change, action="append", metavar="KEY=VALUE", help=VEHICLE_HELP)
+    damper = argparse.ArgumentParser(add_help=False)
+    damper.add_argument("--damper", choices=DAMPER_LAWS, default="constant",
+                        help="suspension damper: constant c2 (default) or bilinear, eq. (4): c2c in compression, "
+                             "c2e in extension")
+    workers = argparse.ArgumentParser(add_help=False)
+    workers.add_argument("--workers", type=_count("--workers"),
+                         help="worker processes of a local dask cluster (default: all cores); 1 runs serially")
+    return output, vehicle, damper, workers
 
 
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="ridebio", description="Nonlinear passenger-seat-quarter-car biodynamics (Exudyn).")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    OUTPUT, VEHICLE, DAMPER, WORKERS = _shared_options()
 
     m = sub.add_parser("modes", help="natural frequencies of a linearized model",
-                       description="Natural frequencies and mode shapes of a model linearized at static equilibrium.")
-    m.add_argument("--model", choices=list(MODELS), default="coupled")
-    m.add_argument("--vehicle", type=_vehicle_change, action="append", metavar="KEY=VALUE", help=VEHICLE_HELP)
+                       description="Natural frequencies and mode shapes of a model linearized at static equilibrium.", parents=[OUTPUT, VEHICLE, DAMPER])
+    m.add_argument("--model", choices=list(MODELS), default="coupled",
+                   help="coupled 7-DOF passenger on a quarter car (default), the biodynamic model alone (base "
+                        "fixed), the quarter car alone, or the half car with its passengers")
     m.add_argument("--calibration", choices=CALIBRATIONS, default="tangent",
                    help="tangent: static tangent of every element (default); paper: seat-pelvis "
                         "stiffness 58.3 kN/m, which reproduces the paper's table")
-    m.add_argument("--damper", choices=DAMPER_LAWS, default="constant")
-    m.add_argument("--json", action="store_true", help="print one JSON object")
     m.set_defaults(run=_cmd_modes)
 
     b = sub.add_parser("bump", help="one transient bump or pothole run (eq. (8))",
-                       description="Run the coupled model over an isolated road irregularity, eq. (8).")
+                       description="Run the coupled model over an isolated road irregularity, eq. (8).", parents=[OUTPUT, VEHICLE, DAMPER])
     b.add_argument("--amplitude", type=_number("--amplitude", strict=False), required=True, help="x_g [m]")
     b.add_argument("--model", choices=["coupled", "half-car"], default="coupled",
                    help="coupled quarter car (default) or the half car with a driver and a rear passenger "
                         "(needs --speed-kmh and --length: the rear wheel meets the bump wheelbase / v0 later)")
-    b.add_argument("--vehicle", type=_vehicle_change, action="append", metavar="KEY=VALUE", help=VEHICLE_HELP)
     b.add_argument("--frequency", type=_number("--frequency", strict=True), help="omega / 2 pi [Hz]")
     b.add_argument("--speed-kmh", type=_number("--speed-kmh", strict=True),
                    help="instead of --frequency: vehicle speed v0 [km/h], with --length")
@@ -633,75 +652,65 @@ def build_parser() -> argparse.ArgumentParser:
                    help=f"time step [s] (default {DEFAULT_STEP_S:g}, or tau / {STEPS_PER_CROSSING} if shorter)")
     b.add_argument("--check-accuracy", action="store_true",
                    help="also run at half the step and report the estimated errors (key 'accuracy')")
-    b.add_argument("--damper", choices=DAMPER_LAWS, default="constant")
     b.add_argument("--user-functions", choices=USER_FUNCTIONS, default="symbolic",
                    help="Exudyn user functions: compiled symbolic (default) or Python")
     b.add_argument("--out", type=_writable_folder, help="folder for histories (.nc, .csv), plot and summary")
-    b.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     b.set_defaults(run=_cmd_bump)
 
     s = sub.add_parser("run", help="run a study file (TOML) through the study engine",
-                       description="Run every case of a study file; resumes where a previous run stopped.")
+                       description="Run every case of a study file; resumes where a previous run stopped.", parents=[OUTPUT])
     s.add_argument("study", type=Path, help="study file (TOML), see studies/")
     s.add_argument("--out", type=_writable_folder, required=True, help="output folder (cases/, results.nc, summary.json)")
     s.add_argument("--workers", type=_count("--workers"),
                    help="worker processes of a local dask cluster (default: all cores); 1 runs serially in-process")
     s.add_argument("--scheduler", help="address of an existing dask scheduler, e.g. tcp://host:8786")
     s.add_argument("--quiet", action="store_true", help="no progress bar")
-    s.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     s.set_defaults(run=_cmd_run)
 
     r = sub.add_parser("reproduce", help="write every implemented figure of the paper and a report",
-                       description="Reproduce the implemented figures (Fig. 2, Figs. 3-9, the seat map) and write report.md.")
+                       description="Reproduce the implemented figures (Fig. 2, Figs. 3-9, the seat map) and write report.md.", parents=[OUTPUT])
     r.add_argument("--out", type=_writable_folder, required=True, help="output folder")
     r.add_argument("--workers", type=_count("--workers"), help="workers of the sweeps (default: all cores)")
     r.add_argument("--no-harmonic", action="store_true",
                    help="skip Figs. 10-13 (the harmonic sweeps take about 5 minutes on 2 cores)")
     r.add_argument("--no-random", action="store_true",
                    help="skip Figs. 14-16 (the random-road ensembles take about 10 minutes on 2 cores)")
-    r.add_argument("--json", action="store_true", help="print the list of written files as JSON")
 
     sw = sub.add_parser("sweep", help="harmonic road: steady state over a frequency range (sequential continuation)",
                         description="Steady-state response to a harmonic road, frequency by frequency, each starting "
-                                    "from the previous one's final state (Section 3.2).")
+                                    "from the previous one's final state (Section 3.2).", parents=[OUTPUT, VEHICLE, DAMPER, WORKERS])
     sw.add_argument("--amplitude", type=_number("--amplitude", strict=True), required=True, help="x_g [m]")
     sw.add_argument("--fmin", type=_number("--fmin", strict=True), required=True, help="lowest frequency [Hz]")
     sw.add_argument("--fmax", type=_number("--fmax", strict=True), required=True, help="highest frequency [Hz]")
     sw.add_argument("--df", type=_number("--df", strict=True), required=True, help="frequency step [Hz]")
-    sw.add_argument("--direction", choices=["up", "down", "both"], default="both")
-    sw.add_argument("--model", choices=HARMONIC_MODELS, default="coupled")
-    sw.add_argument("--vehicle", type=_vehicle_change, action="append", metavar="KEY=VALUE", help=VEHICLE_HELP)
+    sw.add_argument("--direction", choices=["up", "down", "both"], default="both",
+                    help="sweep up, down, or both (default), each continued from its own end")
+    sw.add_argument("--model", choices=HARMONIC_MODELS, default="coupled", help=HARMONIC_MODEL_HELP)
     sw.add_argument("--speed-kmh", type=_number("--speed-kmh", strict=True),
                     help="v0 [km/h]: the road's wavelength is v0 / f; the half car needs it (rear axle delay)")
     sw.add_argument("--calibration", choices=CALIBRATIONS, default="tangent",
                     help="calibration of the linear comparison curves (the nonlinear model is not changed)")
-    sw.add_argument("--damper", choices=DAMPER_LAWS, default="constant")
-    sw.add_argument("--workers", type=_count("--workers"), help="dask workers (default: all cores); 1 serial")
     sw.add_argument("--out", type=_writable_folder, help="folder for sweep_*.nc, the figures and sweep_points.json")
-    sw.add_argument("--json", action="store_true", help="print one JSON list, one object per frequency")
     sw.set_defaults(run=_cmd_sweep)
 
     br = sub.add_parser("branch", help="harmonic road: follow periodic orbits by shooting, with their stability",
                         description="Shooting (Newton on the stroboscopic map) and pseudo-arclength continuation of a "
-                                    "period-n branch, with Floquet multipliers and bifurcations.")
+                                    "period-n branch, with Floquet multipliers and bifurcations.", parents=[OUTPUT, VEHICLE, DAMPER])
     br.add_argument("--amplitude", type=_number("--amplitude", strict=True), required=True, help="x_g [m]")
     br.add_argument("--fstart", type=_number("--fstart", strict=True), required=True,
                     help="frequency [Hz] of the first orbit (taken from a settled integration)")
     br.add_argument("--fstop", type=_number("--fstop", strict=True), required=True, help="frequency [Hz] to continue to")
     br.add_argument("--period", type=_count("--period"), default=1, help="orbit period in forcing periods (default 1)")
     br.add_argument("--ds", type=_number("--ds", strict=True), default=0.05, help="continuation step (default 0.05)")
-    br.add_argument("--model", choices=HARMONIC_MODELS, default="coupled")
-    br.add_argument("--vehicle", type=_vehicle_change, action="append", metavar="KEY=VALUE", help=VEHICLE_HELP)
+    br.add_argument("--model", choices=HARMONIC_MODELS, default="coupled", help=HARMONIC_MODEL_HELP)
     br.add_argument("--speed-kmh", type=_number("--speed-kmh", strict=True),
                     help="v0 [km/h]: the road's wavelength is v0 / f; the half car needs it (rear axle delay)")
-    br.add_argument("--damper", choices=DAMPER_LAWS, default="constant")
     br.add_argument("--out", type=_writable_folder, help="folder for branch.nc and branch.png")
-    br.add_argument("--json", action="store_true", help="print the branch and its bifurcations as one JSON object")
     br.set_defaults(run=_cmd_branch)
 
     rd = sub.add_parser("random", help="random road: a Monte Carlo ensemble against linear theory (Section 3.3)",
                         description="Ensemble of random road samples (eqs. (10), (12)) through the study engine; "
-                                    "acceleration PSDs against eq. (11), large-amplitude samples.")
+                                    "acceleration PSDs against eq. (11), large-amplitude samples.", parents=[OUTPUT, VEHICLE, DAMPER, WORKERS])
     rd.add_argument("--road-class", choices=list("ABCDEFGH"), help="road class (S_g(Omega_ref) = 4e-6 x 4^k)")
     rd.add_argument("--sg-ref", type=_number("--sg-ref", strict=True), help="S_g(Omega_ref) [m^2/(cycle/m)] instead of a class")
     rd.add_argument("--sg-unit", choices=["cycle", "rad"], default="cycle",
@@ -713,36 +722,31 @@ def build_parser() -> argparse.ArgumentParser:
     rd.add_argument("--length", type=_number("--length", strict=True), default=2000.0,
                     help="road length L per sample [m] (default 2000)")
     rd.add_argument("--fmax", type=_number("--fmax", strict=True), default=25.0, help="highest road frequency [Hz]")
-    rd.add_argument("--model", choices=["coupled", "quarter-car", "half-car"], default="coupled")
-    rd.add_argument("--vehicle", type=_vehicle_change, action="append", metavar="KEY=VALUE", help=VEHICLE_HELP)
-    rd.add_argument("--damper", choices=DAMPER_LAWS, default="constant")
-    rd.add_argument("--workers", type=_count("--workers"), help="dask workers (default: all cores); 1 serial")
+    rd.add_argument("--model", choices=["coupled", "quarter-car", "half-car"], default="coupled",
+                    help="coupled passenger on a quarter car (default), the quarter car alone, or the half car")
     rd.add_argument("--out", type=_writable_folder, help="folder for the samples, ensemble.nc, ensemble_psd.png")
     rd.add_argument("--sample", type=_count("--sample", low=0), help="rerun only sample K of the ensemble (same --seed, --samples) "
                     "and write its histories and road harmonics to --out")
-    rd.add_argument("--json", action="store_true", help="print the ensemble summary as one JSON object")
     rd.set_defaults(run=_cmd_random)
 
     pr = sub.add_parser("profile", help="a measured road profile (distance, elevation file) crossed at constant speed",
                         description="Run a model over a measured road profile: a two-column file of distance [m] and "
                                     "elevation [m] (commas, semicolons, tabs or spaces; # comments; one header line). "
                                     "The elevation is taken relative to the first point, detrended and faded in over "
-                                    "the first 2 s.")
+                                    "the first 2 s.", parents=[OUTPUT, VEHICLE, DAMPER])
     pr.add_argument("file", type=Path, help="profile file: distance [m], elevation [m] per line")
     pr.add_argument("--speed-kmh", type=_number("--speed-kmh", strict=True), required=True, help="v0 [km/h]")
-    pr.add_argument("--model", choices=["coupled", "half-car"], default="coupled")
-    pr.add_argument("--vehicle", type=_vehicle_change, action="append", metavar="KEY=VALUE", help=VEHICLE_HELP)
-    pr.add_argument("--damper", choices=DAMPER_LAWS, default="constant")
+    pr.add_argument("--model", choices=["coupled", "half-car"], default="coupled",
+                    help="coupled passenger on a quarter car (default) or the half car with its passengers")
     pr.add_argument("--detrend", choices=["linear", "none"], default="linear",
                     help="remove the profile's linear trend (grade), default, or keep it")
     pr.add_argument("--step", type=_number("--step", strict=True), help="time step [s] (default 1 ms)")
     pr.add_argument("--out", type=_writable_folder, help="folder for histories (.nc, .csv), profile_run.png, summary.json")
-    pr.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     pr.set_defaults(run=_cmd_profile)
 
     sm = sub.add_parser("seat-map", help="HIC15 and pelvis peak load over seat stiffness and damping",
                         description="Map HIC15 and the pelvis peak load over (kappa3, zeta3) for one bump, shade the "
-                                    "region within the limits and report the best point (smallest pelvis load).")
+                                    "region within the limits and report the best point (smallest pelvis load).", parents=[OUTPUT, DAMPER, WORKERS])
     sm.add_argument("--amplitude", type=_number("--amplitude", strict=True), default=0.10, help="x_g [m] (default 0.10)")
     sm.add_argument("--frequency", type=_number("--frequency", strict=True), default=10.0, help="[Hz] (default 10)")
     sm.add_argument("--kappa3", type=float, nargs=3, default=[0.1, 2.0, 20], metavar=("MIN", "MAX", "N"),
@@ -754,10 +758,7 @@ def build_parser() -> argparse.ArgumentParser:
                     help="largest acceptable pelvis peak load [N]")
     sm.add_argument("--seat-travel-limit", type=_number("--seat-travel-limit", strict=True),
                     help="largest acceptable seat suspension travel, max d3 - min d3 [m]")
-    sm.add_argument("--damper", choices=DAMPER_LAWS, default="constant")
-    sm.add_argument("--workers", type=_count("--workers"), help="dask workers (default: all cores); 1 serial")
     sm.add_argument("--out", type=_writable_folder, required=True, help="output folder")
-    sm.add_argument("--json", action="store_true", help="print the report as one JSON object")
     sm.set_defaults(run=_cmd_seat_map)
     r.set_defaults(run=_cmd_reproduce)
     _add_limits(b, steps=True)
@@ -765,9 +766,6 @@ def build_parser() -> argparse.ArgumentParser:
     _add_limits(rd, steps=True, cases=True, timeout=True)
     _add_limits(pr, steps=True)
     _add_limits(sm, cases=True)
-    for command in sub.choices.values():
-        command.add_argument("--dry-run", action="store_true",
-                             help="check the input and print what would run (cases, steps), without running it")
     return parser
 
 
