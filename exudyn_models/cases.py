@@ -1,33 +1,30 @@
-"""One case of a study: a plain, JSON-serialisable specification and the function that runs it.
-
-A case spec is a dict::
-
-    {"analysis": "transient",
-     "model": {"name": "coupled", "variant": "nonlinear", "calibration": "tangent"},
-     "parameters": {"k3": 2e5, "damper": "bilinear"},       # changes to the paper's defaults
-     "road": {"type": "bump", "amplitude_m": 0.1, "frequency_hz": 10.0},
-     "run": {"duration_s": 3.0, "step_s": None, "user_functions": "symbolic"},
-     "output": {"histories": False}}
+"""One case of a study: running a case spec (:mod:`exudyn_models.case_spec`) of any analysis,
+and the scalars a transient case gives.
 
 ``run_case`` needs nothing but the spec, so a case runs the same on any worker of a cluster.
+The spec's own vocabulary (:data:`DEFAULT_SPEC`, :data:`SCHEMA`, :func:`case_key`,
+:func:`spec_model`, ...) is imported here too, so that ``exudyn_models.cases`` is the one
+import a study needs.
 """
 from __future__ import annotations
 
-import math
+from postprocess.comfort import COMFORT_KEYS, comfort_scalars
+from postprocess.histories import to_dataset
+from postprocess.summary import transient_summary
 
-from .linearization import CALIBRATIONS, linearized
-from .models import MODELS, build_model
-from .parameters import (HALF_CAR_DEFAULTS, PAPER_DEFAULTS, HalfCarParameters, ParameterError, check_positive,
-                         seat_stiffness_from_kappa3, vehicle_parameters)
-from .road import IsolatedIrregularity
-from .transient import MAX_STEPS, default_step_s, run_transient
+from .accuracy import step_halving_estimate
+from .case_spec import (CASE_FORMAT_VERSIONS, DEFAULT_SPEC, ROAD_TYPES, RUN_LIMITS, SCHEMA, VARIANTS, build_case_model,
+                        build_road, case_duration_s, case_key, case_parameters, case_vehicle, spec_model)
+from .harmonic import run_sweep_case
+from .random_ensemble import run_random_case
+from .road_profile import RAMP_S
+from .study import make_case
+from .transient import MAX_STEPS, run_transient
 
-VARIANTS = {"nonlinear": None, "linearized": "all", "biodynamic-linearized": {4, 5, 6, 7}}
-"""Model variants: as written, linearized at static equilibrium (eq. (1), bilateral), or only
-the biodynamic part (elements 4-7) linearized, its seat contact still separating (Fig. 6)."""
-
-ROAD_TYPES = ("bump", "pothole", "irregularity", "profile")
-"""Eq. (8) roads, and a measured profile (``file``, read by the study file into the spec)."""
+__all__ = ["AXLE_SCALARS", "CASE_FORMAT_VERSIONS", "DEFAULT_SPEC", "MASSES", "PASSENGER_SCALARS", "ROAD_TYPES",
+           "RUN_LIMITS", "SCALARS", "SCHEMA", "VARIANTS", "build_case_model", "build_road", "case_duration_s",
+           "case_key", "case_parameters", "case_vehicle", "comfort_names", "run_case", "scalar_names", "spec_model",
+           "transient_case", "transient_scalars"]
 
 MASSES = ("wheel", "body", "seat", "pelvis", "torso", "viscera", "head")
 SCALARS = tuple(f"peak_abs_acceleration_{m}_m_s2" for m in MASSES) + (
@@ -45,9 +42,8 @@ PASSENGER_SCALARS = ("hic15", "peak_load_pelvis_N", "peak_load_torso_N", "peak_l
 
 
 def comfort_names(model) -> tuple[str, ...]:
-    """The ISO 2631-1 scalars of a run over a measured profile (:func:`comfort_scalars`)."""
-    from postprocess.comfort import COMFORT_KEYS
-
+    """The ISO 2631-1 scalars of a run over a measured profile
+    (:func:`postprocess.comfort.comfort_scalars`)."""
     if not model.passengers:                               # a car without passenger: its floor only
         return tuple(f"iso2631_floor_{k}" for k in COMFORT_KEYS) if "body" in model.mass_names else ()
     prefixes = [f"{n}_" if n else "" for n, _ in model.passengers]
@@ -92,147 +88,8 @@ def transient_scalars(summary: dict) -> dict:
             scalars.update({f"{name}_{k}": v for k, v in _measures(part).items()})
     return scalars
 
-SCHEMA = {
-    "analysis": ("transient", "harmonic-sweep", "random-road"),
-    "model": {"name": tuple(MODELS), "variant": tuple(VARIANTS), "calibration": CALIBRATIONS},
-    "road": {"type": ROAD_TYPES, "amplitude_m": float, "frequency_hz": float, "phase_rad": float,
-             "speed_kmh": float, "length_m": float, "file": str, "detrend": ("linear", "none")},
-    "run": {"duration_s": float, "step_s": float, "user_functions": ("symbolic", "python"), "check_accuracy": bool,
-            "max_steps": float, "max_cases": float, "case_timeout_s": float},
-    "output": {"histories": bool, "quantities": list},
-}
-"""Allowed keys of a case spec: a tuple lists the allowed values, a type the allowed type.
-``parameters`` takes any field of :class:`~exudyn_models.parameters.ModelParameters`, and
-``kappa3`` (normalised seat stiffness, Section 3.1) instead of k3."""
-
-DEFAULT_SPEC = {
-    "analysis": "transient",
-    "model": {"name": "coupled", "variant": "nonlinear", "calibration": "tangent"},
-    "parameters": {},
-    "vehicle": {},
-    "road": {"type": "bump", "amplitude_m": 0.1, "frequency_hz": 10.0},
-    "run": {"duration_s": 3.0, "step_s": None, "user_functions": "symbolic"},
-    "output": {"histories": False},
-}
-
-
-def build_road(road: dict):
-    """The road of a spec's ``road`` table: eq. (8) from a frequency, or a speed [km/h] and a
-    length [m]; or a measured profile (``distance_m``, ``elevation_m`` as read from ``file``,
-    ``speed_kmh``, ``detrend``: :func:`exudyn_models.road_profile.profile_road`)."""
-    kind = road.get("type", "bump")
-    if kind == "profile":
-        from .road_profile import profile_road
-
-        if "distance_m" not in road or "speed_kmh" not in road:
-            raise ParameterError("road: a profile needs file (or distance_m and elevation_m) and speed_kmh")
-        unused = sorted(set(road) & {"amplitude_m", "frequency_hz", "phase_rad", "length_m"})
-        if unused:
-            raise ParameterError(f"road.{unused[0]} is not used by a profile road")
-        check_positive("road.speed_kmh", road["speed_kmh"])
-        return profile_road(road["distance_m"], road["elevation_m"], road["speed_kmh"] / 3.6, road.get("detrend", "linear"),
-                            f"profile {road.get('file', '')}".strip())
-    phase = {"bump": 0.0, "pothole": math.pi}.get(kind, road.get("phase_rad", 0.0))
-    if kind != "irregularity" and "phase_rad" in road:
-        raise ParameterError(f"road.phase_rad is only allowed with road.type = 'irregularity', not {kind!r}")
-    unused = sorted(set(road) & {"file", "detrend", "distance_m", "elevation_m"})
-    if unused:
-        raise ParameterError(f"road.{unused[0]} is only used by road.type = 'profile', not {kind!r}")
-    if "amplitude_m" not in road:
-        raise ParameterError(f"road.amplitude_m: missing (the height x_g of the {kind} [m], eq. (8))")
-    if "frequency_hz" in road and ("speed_kmh" in road or "length_m" in road):
-        raise ParameterError("road: give frequency_hz, or speed_kmh with length_m, not both")
-    if "frequency_hz" in road:
-        return IsolatedIrregularity(road["amplitude_m"], road["frequency_hz"], phase)
-    if "speed_kmh" in road and "length_m" in road:
-        check_positive("road.speed_kmh", road["speed_kmh"])
-        return IsolatedIrregularity.from_speed(road["amplitude_m"], road["speed_kmh"] / 3.6, road["length_m"], phase)
-    raise ParameterError("road: needs frequency_hz, or speed_kmh and length_m")
-
-
-def case_parameters(parameters: dict):
-    """ModelParameters from a spec's ``parameters`` table; ``kappa3`` sets k3 = kappa3^2 k_s."""
-    changes = dict(parameters)
-    if "kappa3" in changes:
-        if "k3" in changes:
-            raise ParameterError("parameters: give k3 or kappa3, not both")
-        changes["k3"] = seat_stiffness_from_kappa3(changes.pop("kappa3"))
-    return PAPER_DEFAULTS.replace(**changes)
-
-
-def case_vehicle(spec: dict) -> HalfCarParameters | None:
-    """The vehicle of a spec's ``vehicle`` table (None without one: the model's defaults)."""
-    vehicle = spec.get("vehicle") or {}
-    return vehicle_parameters(vehicle) if vehicle else None
-
-
-def spec_model(spec: dict):
-    """The model a spec names, with its parameters and vehicle (not linearized)."""
-    return build_model(spec["model"]["name"], case_parameters(spec.get("parameters", {})), case_vehicle(spec))
-
-
-def build_case_model(spec: dict):
-    """The (possibly linearized) model of a spec, validated."""
-    m = spec["model"]
-    model = spec_model(spec)
-    elements = VARIANTS[m["variant"]]
-    if elements is None:
-        return model
-    if elements != "all" and not {e.number % 100 for e in model.elements} & elements:
-        raise ParameterError(f"model.variant = {m['variant']!r} does not apply to model.name = {m['name']!r}: "
-                             "it has no biodynamic elements (allowed: nonlinear, linearized)")
-    if elements == "all":
-        return linearized(model, m["calibration"])
-    return linearized(model, m["calibration"], elements, keep_contacts=True)
-
-
-RUN_LIMITS = ("max_steps", "max_cases", "case_timeout_s")
-"""``[run]`` keys that bound the cost of a study (:mod:`exudyn_models.limits`, the study engine's
-per-case timeout); not part of a case's id."""
-
-CASE_FORMAT_VERSIONS = {"transient": 6, "harmonic-sweep": 5, "random-road": 5}
-"""Part of every case id, per analysis: raise it when a change of the code changes a case's
-results or the set of scalars, so resumed studies recompute instead of mixing old and new cases.
-Transient 6: per-axle and per-passenger scalars of the half car."""
-
-
-def case_duration_s(run: dict, road) -> float:
-    """The run's duration [s]: as given, or (None, a profile road) the time to cross the profile."""
-    from .road_profile import RAMP_S
-
-    if run.get("duration_s") is None:
-        if not hasattr(road, "t_s"):
-            raise ParameterError("run.duration_s: missing")
-        return float(road.t_s[-1])
-    if hasattr(road, "t_s") and not 2 * RAMP_S <= run["duration_s"] <= road.t_s[-1] + 1e-9:
-        raise ParameterError(f"run.duration_s = {run['duration_s']} is out of range: allowed {2 * RAMP_S:g} .. "
-                             f"{road.t_s[-1]:.4g} s (the first {RAMP_S:g} s fade the profile in; the profile ends then)")
-    return float(run["duration_s"])
-
-
-def case_key(spec: dict) -> dict:
-    """Everything that determines a case's result: the spec with every parameter resolved, the
-    format version of its analysis and, for a transient case, the road and the time step resolved."""
-    version = CASE_FORMAT_VERSIONS[spec["analysis"]]
-    parameters = case_parameters(spec.get("parameters", {})).as_dict()
-    vehicle = {}
-    if spec["model"]["name"] == "half-car":       # its vehicle, resolved (the defaults too)
-        vehicle = {"vehicle": (case_vehicle(spec) or HALF_CAR_DEFAULTS).as_dict()}
-    if spec["analysis"] != "transient":
-        run = {k: v for k, v in spec.get("run", {}).items() if k not in RUN_LIMITS}
-        return {**spec, "parameters": parameters, **vehicle, "version": version, **({"run": run} if "run" in spec else {})}
-    road = build_road(spec["road"])
-    run = {k: v for k, v in spec["run"].items() if k not in RUN_LIMITS}     # limits never change a result
-    run["step_s"] = run.get("step_s") or default_step_s(road)
-    described = spec["road"] if spec["road"].get("type") == "profile" else road.describe()   # a profile by its data
-    return {"version": version, "analysis": spec["analysis"], "model": spec["model"],
-            "parameters": parameters, **vehicle, "road": described, "run": run, "output": spec.get("output", {})}
-
-
 def transient_case(spec: dict, coordinates: dict | None = None):
     """A study case of a transient spec, identified by :func:`case_key`."""
-    from .study import make_case
-
     return make_case(spec, coordinates, key=case_key(spec))
 
 
@@ -246,22 +103,14 @@ def run_case(spec: dict) -> dict:
     max d3 - min d3 [m], total lift-off and separation times [s] and their interval counts; on a
     half car per axle and per passenger.
     """
-    from postprocess.summary import transient_summary
-
     if spec["analysis"] == "harmonic-sweep":
-        from .harmonic import run_sweep_case
-
         return run_sweep_case(spec)
     if spec["analysis"] == "random-road":
-        from .random_ensemble import run_random_case
-
         return run_random_case(spec)
     model = build_case_model(spec)
     road = build_road(spec["road"])
     run = {**spec["run"], "duration_s": case_duration_s(spec["run"], road)}
     if run.get("check_accuracy"):
-        from .accuracy import step_halving_estimate
-
         result, estimate = step_halving_estimate(model, road, run["duration_s"], run.get("step_s"),
                                                  user_functions=run["user_functions"],
                                                  max_steps=2 * int(run.get("max_steps", MAX_STEPS)))
@@ -273,9 +122,6 @@ def run_case(spec: dict) -> dict:
     summary = transient_summary(result)
     scalars = transient_scalars(summary)
     if spec["road"].get("type") == "profile":              # ride comfort over a measured road
-        from .random_ensemble import comfort_scalars
-        from .road_profile import RAMP_S
-
         scalars.update(comfort_scalars(model, result, RAMP_S))
     wanted = spec.get("output", {}).get("quantities")
     if wanted:
@@ -283,7 +129,5 @@ def run_case(spec: dict) -> dict:
     scalars.update({f"estimated_error_{k}": v for k, v in estimate.items() if k != "step_s"})
     dataset = None
     if spec.get("output", {}).get("histories"):
-        from postprocess.histories import to_dataset
-
         dataset = to_dataset(result)
     return {"scalars": scalars, "dataset": dataset, "settings": result.settings, "warnings": summary["warnings"]}

@@ -5,14 +5,16 @@ Like Modelica's ``Translational`` library, a compliant element has a lower and a
 Deformation d = x_lower - x_upper (compression positive); the force F > 0 pushes the flanges
 apart. In Exudyn every mass is a ``Node1D`` with an ``ObjectMass1D`` and a gravity
 ``LoadCoordinate``; every element is an ``ObjectConnectorCoordinateSpringDamper`` whose force is
-the element's law, run as a symbolic (compiled) or Python user function.
+the element's law, run as a symbolic (compiled) or Python user function. Exudyn is imported
+inside the methods that add to a system: models, statics and linearization run without it.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 
 from . import force_laws as law
-from .mathops import SYMBOLIC, MathOps
+from . import mathops
+from .mathops import MathOps
 
 BASE = "base"
 """Flange name of the prescribed base motion (the road, or the car floor of Fig. 11)."""
@@ -44,7 +46,7 @@ class Mass:
 
     def add_to_exudyn(self, mbs, positions, velocities, gravity_m_s2: float, ground_marker):
         """Add node, mass and weight; return (node, coordinate markers, object)."""
-        import exudyn.itemInterface as ei
+        import exudyn.itemInterface as ei      # Exudyn only when a system is built (see the module docstring)
 
         node = mbs.AddNode(ei.Node1D(referenceCoordinates=[0.0], initialCoordinates=[float(positions[0])],
                                      initialVelocities=[float(velocities[0])]))
@@ -56,7 +58,7 @@ class Mass:
         return node, [marker], body
 
     def point_marker(self, mbs, body, x_m: float):
-        import exudyn.itemInterface as ei
+        import exudyn.itemInterface as ei      # Exudyn only when a system is built (see the module docstring)
 
         return mbs.AddMarker(ei.MarkerBodyPosition(bodyNumber=body, localPosition=[0.0, 0.0, 0.0]))
 
@@ -89,7 +91,7 @@ class PitchBody:
         return (self.mass_kg, self.pitch_inertia_kg_m2)
 
     def add_to_exudyn(self, mbs, positions, velocities, gravity_m_s2: float, ground_marker):
-        import exudyn.itemInterface as ei
+        import exudyn.itemInterface as ei      # Exudyn only when a system is built (see the module docstring)
 
         node = mbs.AddNode(ei.NodeRigidBody2D(referenceCoordinates=[0.0, 0.0, 0.0],
                                               initialCoordinates=[0.0, float(positions[0]), float(positions[1])],
@@ -101,7 +103,7 @@ class PitchBody:
         return node, markers, body
 
     def point_marker(self, mbs, body, x_m: float):
-        import exudyn.itemInterface as ei
+        import exudyn.itemInterface as ei      # Exudyn only when a system is built (see the module docstring)
 
         return mbs.AddMarker(ei.MarkerBodyPosition(bodyNumber=body, localPosition=[x_m - self.x_m, 0.0, 0.0]))
 
@@ -145,7 +147,7 @@ class CompliantElement:
         With ``points`` the markers are body points (an end on a :class:`PitchBody`) and the
         connector is a ``CartesianSpringDamper`` acting along the vertical: d = y_lower - y_upper.
         """
-        import exudyn.itemInterface as ei
+        import exudyn.itemInterface as ei      # Exudyn only when a system is built (see the module docstring)
 
         element = self
         if points:
@@ -165,8 +167,8 @@ class CompliantElement:
 
     @staticmethod
     def _set_user_function(mbs, connector, user_function, ops: MathOps):
-        if ops is SYMBOLIC:
-            from exudyn.advancedUtilities import CreateSymbolicUserFunction
+        if ops is mathops.SYMBOLIC:              # built on first use (it imports Exudyn)
+            from exudyn.advancedUtilities import CreateSymbolicUserFunction     # Exudyn: as above
 
             user_function = CreateSymbolicUserFunction(mbs, user_function, "springForceUserFunction", connector)
         mbs.SetObjectParameter(connector, "springForceUserFunction", user_function)
@@ -191,7 +193,7 @@ class _LinearElement(CompliantElement):
         moving_base = self.lower == BASE and getattr(base_motion, "moves", True)
         if not native or moving_base or self.stiffness_N_m == 0.0:
             return super().add_to_exudyn(mbs, upper_marker, lower_marker, base_motion, ops, points)
-        import exudyn.itemInterface as ei
+        import exudyn.itemInterface as ei      # Exudyn only when a system is built (see the module docstring)
 
         if points:
             connector = mbs.AddObject(ei.CartesianSpringDamper(

@@ -3,7 +3,9 @@
 Masses become ``Node1D`` + ``ObjectMass1D`` with gravity loads, elements become
 ``CoordinateSpringDamper`` connectors running the element's force law as a symbolic
 (compiled, default) or Python user function, and the base is Exudyn's ground with the base
-motion inside the user function of each element attached to it.
+motion inside the user function of each element attached to it. Exudyn is imported by the
+functions that build a system, so that importing this module (the command line does, for
+:data:`USER_FUNCTIONS`) does not load it.
 """
 from __future__ import annotations
 
@@ -12,11 +14,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .components import BASE, PitchBody
-from .mathops import SCALAR, USER_FUNCTION_OPS
+from .mathops import SCALAR, USER_FUNCTIONS, user_function_ops  # noqa: F401 - USER_FUNCTIONS: ridebio.cli's choices
 from .models import ChainModel
 from .road import Delayed, Stationary
-
-USER_FUNCTIONS = tuple(USER_FUNCTION_OPS)
 
 
 @dataclass
@@ -63,12 +63,10 @@ class ExudynSystem:
 def build_exudyn_system(model: ChainModel, x0, v0=None, base_motion=None,
                         user_functions: str = "symbolic") -> ExudynSystem:
     """Assemble the model in Exudyn with initial displacements x0 [m] and velocities v0 [m/s]."""
-    import exudyn as exu
+    import exudyn as exu                  # Exudyn on first use (see the module docstring)
     import exudyn.itemInterface as ei
 
-    if user_functions not in USER_FUNCTION_OPS:
-        raise ValueError(f"user_functions = {user_functions!r} is unknown: allowed {', '.join(USER_FUNCTIONS)}")
-    ops = USER_FUNCTION_OPS[user_functions]
+    ops = user_function_ops(user_functions)
     base_motion = Stationary() if base_motion is None else base_motion
     v0 = np.zeros(model.dofs) if v0 is None else v0
     x0, v0 = np.asarray(x0, dtype=float), np.asarray(v0, dtype=float)
@@ -108,7 +106,7 @@ def build_exudyn_system(model: ChainModel, x0, v0=None, base_motion=None,
 
 def static_residual_N(model: ChainModel, x) -> np.ndarray:
     """Exudyn's ODE2 residual (net generalized force [N]) of every mass at rest at x."""
-    import exudyn as exu
+    import exudyn as exu                  # on first use, as in build_exudyn_system
 
     settings = exu.SimulationSettings()
     settings.staticSolver.verboseMode = 0
@@ -127,7 +125,7 @@ step: Exudyn's default 1e-7 moves the 0.88 Hz mode of the coupled model by 3e-5 
 
 
 def _eigen_settings():
-    import exudyn as exu
+    import exudyn as exu                  # on first use, as in build_exudyn_system
 
     settings = exu.SimulationSettings()
     settings.staticSolver.newton.numericalDifferentiation.relativeEpsilon = EIGEN_JACOBIAN_RELATIVE_EPSILON

@@ -18,15 +18,15 @@ import numpy as np
 from postprocess.dynamics import MAX_PERIOD, detect_period, zero_one_test
 
 from .exudyn_system import build_exudyn_system
-from .limits import MAX_SWEEP_FREQUENCIES, MIN_SWEEP_FREQUENCY_HZ, check_count
-from .parameters import ParameterError
+from .case_spec import spec_model
+from .integration import DEFAULT_STEP_S, SolverFailed, case_context, solve, steps_per_period
+from .limits import MAX_SWEEP_FREQUENCIES, check_count, check_forcing_frequency
+from .parameters import check_positive
 from .road import HarmonicRoad
+from .shooting import shoot
 from .statics import static_equilibrium
-from .transient import DEFAULT_SPECTRAL_RADIUS, NEWTON_RELATIVE_TOLERANCE, TransientResult
+from .transient import TransientResult
 
-MAX_STEP_S = 1e-3
-"""Largest time step, as for transient runs (scripts/step_convergence.py)."""
-MIN_STEPS_PER_PERIOD = 100
 MAX_PERIODS = 400
 """Periods after which a motion that has not repeated counts as non-periodic."""
 SETTLE_PERIODS = 10
@@ -44,19 +44,6 @@ ZERO_ONE_SAMPLES = 300
 """Stroboscopic samples (the last ones before MAX_PERIODS) fed to the 0-1 test."""
 KEEP_SAMPLES = 64
 """Stroboscopic samples kept per frequency (Poincare sections, bifurcation diagrams)."""
-
-
-def check_forcing_frequency(name: str, frequency_hz: float) -> None:
-    """Raise ParameterError below MIN_SWEEP_FREQUENCY_HZ (a steady state would take hours)."""
-    if not frequency_hz >= MIN_SWEEP_FREQUENCY_HZ:
-        raise ParameterError(f"{name} = {frequency_hz:g} is out of range: allowed >= {MIN_SWEEP_FREQUENCY_HZ:g} Hz "
-                             f"(one forcing period lasts {1 / frequency_hz:.3g} s, and a steady state up to "
-                             f"{MAX_PERIODS + WINDOW_PERIODS + MAX_PERIOD + 2} periods)")
-
-
-def steps_per_period(frequency_hz: float, max_step_s: float = MAX_STEP_S) -> int:
-    """Steps per forcing period: at least MIN_STEPS_PER_PERIOD and a step of at most max_step_s."""
-    return max(MIN_STEPS_PER_PERIOD, math.ceil(1.0 / (frequency_hz * max_step_s)))
 
 
 class _Monitor:
@@ -107,7 +94,6 @@ def _settle_by_shooting(model, road, state, period_range):
     Beside a Neimark-Sacker point the slowest multiplier is close to 1 (0.985 near 7.25 Hz at
     20 mm), and 400 periods leave a transient above the 1e-4 tolerance. Shooting from the final
     state finds the orbit; it is accepted if stable and within 1 % of the period's range."""
-    from .shooting import shoot
 
     try:
         orbit, mu, _ = shoot(model, road.amplitude_m, road.frequency_hz, state, max_iterations=8,
@@ -119,7 +105,7 @@ def _settle_by_shooting(model, road, state, period_range):
 
 
 def steady_state(model, road: HarmonicRoad, state=None, user_functions="symbolic",
-                 max_step_s: float = MAX_STEP_S) -> tuple[dict, tuple]:
+                 max_step_s: float = DEFAULT_STEP_S) -> tuple[dict, tuple]:
     """Steady response to one harmonic road from ``state`` = (x, v) at phase 0 (static equilibrium if None).
 
     The step is fixed (the monitor needs it); if Newton fails at a hard contact switch, the
@@ -132,19 +118,15 @@ def steady_state(model, road: HarmonicRoad, state=None, user_functions="symbolic
     final window (keys of :meth:`~exudyn_models.models.ChainModel.contact_elements`), and the
     last stroboscopic samples of the first passenger's pelvis (x4 [m], x4' [m/s]).
     """
-    import exudyn as exu
-
     for attempt in range(STEP_RETRIES + 1):
         try:
             return _steady_state(model, road, state, user_functions, max_step_s / 2**attempt)
-        except exu.SolverError:
+        except SolverFailed:
             if attempt == STEP_RETRIES:
                 raise
 
 
 def _steady_state(model, road, state, user_functions, max_step_s):
-    import exudyn as exu
-
     n = model.dofs
     state = (static_equilibrium(model).x, np.zeros(n)) if state is None else state
     spp = steps_per_period(road.frequency_hz, max_step_s)
@@ -154,19 +136,9 @@ def _steady_state(model, road, state, user_functions, max_step_s):
         monitor.system = system
         mbs.SetPreStepUserFunction(monitor)
         mbs.Assemble()
-        settings = exu.SimulationSettings()
-        ti = settings.timeIntegration
         periods = MAX_PERIODS + WINDOW_PERIODS + MAX_PERIOD + 2
-        ti.numberOfSteps = periods * spp
-        ti.endTime = periods * road.period_s
-        ti.verboseMode = 0
-        ti.adaptiveStep = False            # the monitor relies on a fixed step (t - h, phase-0 samples)
-        ti.generalizedAlpha.spectralRadius = DEFAULT_SPECTRAL_RADIUS
-        ti.newton.relativeTolerance = NEWTON_RELATIVE_TOLERANCE
-        ti.newton.absoluteTolerance = 1e-10
-        settings.solution.file.write = False
-        if not mbs.SolveDynamic(settings, solverType=exu.DynamicSolverType.GeneralizedAlpha):
-            raise exu.SolverError(f"Exudyn's solver failed for {road.describe()}")
+        # the monitor relies on a fixed step (t - h, phase-0 samples): no adaptive step
+        solve(mbs, periods * road.period_s, periods * spp, context=case_context(model, road))
     t = np.array([w[0] for w in monitor.window])
     states = np.array([w[1] for w in monitor.window])
     window = TransientResult.from_states(model, road, t, states[:, :n], states[:, n:],
@@ -201,7 +173,7 @@ def _steady_state(model, road, state, user_functions, max_step_s):
 
 
 def frequency_sweep(model, amplitude_m: float, frequencies_hz, user_functions="symbolic", progress=None,
-                    max_step_s: float = MAX_STEP_S, speed_m_s: float | None = None) -> list[dict]:
+                    max_step_s: float = DEFAULT_STEP_S, speed_m_s: float | None = None) -> list[dict]:
     """Sequential continuation over ``frequencies_hz`` in the order given (up or down).
 
     ``speed_m_s`` is the vehicle speed v0, needed by a model with several road contacts (the
@@ -226,7 +198,6 @@ def frequency_sweep(model, amplitude_m: float, frequencies_hz, user_functions="s
 
 def sweep_frequencies(fmin_hz: float, fmax_hz: float, df_hz: float, direction: str) -> np.ndarray:
     """Frequencies of a sweep from fmin to fmax in steps df, ascending ('up') or descending ('down')."""
-    from .parameters import check_positive
 
     for name, value in (("fmin_hz", fmin_hz), ("fmax_hz", fmax_hz), ("df_hz", df_hz)):
         check_positive(name, value)
@@ -278,7 +249,6 @@ def sweep_dataset(points: list[dict], attributes: dict):
 
 def run_sweep_case(spec: dict) -> dict:
     """A study case: one sweep direction at one amplitude (spec["sweep"]), by sequential continuation."""
-    from .cases import spec_model
 
     model = spec_model(spec)
     p = model.parameters
@@ -299,9 +269,8 @@ def run_sweep_case(spec: dict) -> dict:
 
 def poincare_section(model, amplitude_m: float, frequency_hz: float, state, samples: int = 400,
                      user_functions="symbolic", speed_m_s: float | None = None) -> np.ndarray:
-    """Stroboscopic states (samples x 2n) after continuing from ``state`` (e.g. a sweep's final state)."""
-    import exudyn as exu
-
+    """Stroboscopic states (samples x 2n) from ``state`` (e.g. a sweep's final state), after
+    SETTLE_PERIODS periods; SolverFailed if the run fails."""
     road = HarmonicRoad(amplitude_m, frequency_hz, speed_m_s=speed_m_s)
     n = model.dofs
     spp = steps_per_period(frequency_hz)
@@ -317,14 +286,6 @@ def poincare_section(model, amplitude_m: float, frequency_hz: float, state, samp
     with build_exudyn_system(model, state[:n], state[n:], base_motion=road, user_functions=user_functions) as system:
         system.mbs.SetPreStepUserFunction(monitor)
         system.mbs.Assemble()
-        settings = exu.SimulationSettings()
-        ti = settings.timeIntegration
-        ti.numberOfSteps = (samples + SETTLE_PERIODS) * spp
-        ti.endTime = (samples + SETTLE_PERIODS) * road.period_s
-        ti.verboseMode = 0
-        ti.adaptiveStep = False
-        ti.generalizedAlpha.spectralRadius = DEFAULT_SPECTRAL_RADIUS
-        ti.newton.relativeTolerance = NEWTON_RELATIVE_TOLERANCE
-        settings.solution.file.write = False
-        system.mbs.SolveDynamic(settings, solverType=exu.DynamicSolverType.GeneralizedAlpha)
+        periods = samples + SETTLE_PERIODS
+        solve(system.mbs, periods * road.period_s, periods * spp, context=case_context(model, road))
     return np.array(strobe[SETTLE_PERIODS:])

@@ -45,3 +45,11 @@ def check_max_setting(name: str, value) -> int:
     if not ok:
         raise ParameterError(f"{name} = {value!r} is out of range: allowed a whole number >= 1")
     return int(value)
+
+
+def check_forcing_frequency(name: str, frequency_hz: float) -> None:
+    """Raise ParameterError below MIN_SWEEP_FREQUENCY_HZ (a steady state would take hours)."""
+    if not frequency_hz >= MIN_SWEEP_FREQUENCY_HZ:
+        raise ParameterError(f"{name} = {frequency_hz:g} is out of range: allowed >= {MIN_SWEEP_FREQUENCY_HZ:g} Hz "
+                             f"(one forcing period lasts {1 / frequency_hz:.3g} s, and a steady state takes up to "
+                             "several hundred periods)")

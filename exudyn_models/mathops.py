@@ -6,9 +6,14 @@ A force law is a function of (deformation, deformation rate, ..., ops). The same
 - on ``exudyn.symbolic.Real`` expressions, recorded once and compiled by Exudyn into a
   symbolic user function: :data:`SYMBOLIC`.
 Only the operations listed in :class:`MathOps` may be used inside a force law.
+
+``SYMBOLIC`` (and ``USER_FUNCTION_OPS``, which holds it) is built on first use
+(:func:`symbolic_ops`, module ``__getattr__``, PEP 562): it imports Exudyn, which statics,
+linearization, post-processing and the command line's start do not need.
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from typing import Callable
@@ -40,8 +45,14 @@ SCALAR = MathOps(
 )
 
 
-def _symbolic_ops() -> MathOps:
-    import exudyn as exu
+USER_FUNCTIONS = ("symbolic", "python")
+"""Back ends selectable for the Exudyn connectors' user functions (:func:`user_function_ops`)."""
+
+
+@functools.cache
+def symbolic_ops() -> MathOps:
+    """:data:`SYMBOLIC`, built once on first use (the same object every time)."""
+    import exudyn as exu          # here, not at the top: importing the back ends must not load Exudyn
 
     esym = exu.symbolic
 
@@ -60,7 +71,20 @@ def _symbolic_ops() -> MathOps:
     )
 
 
-SYMBOLIC = _symbolic_ops()
+def user_function_ops(name: str) -> MathOps:
+    """The back end of an Exudyn user function: "symbolic" (compiled) or "python" (:data:`SCALAR`)."""
+    if name not in USER_FUNCTIONS:
+        raise ValueError(f"user_functions = {name!r} is unknown: allowed {', '.join(USER_FUNCTIONS)}")
+    return symbolic_ops() if name == "symbolic" else SCALAR
 
-USER_FUNCTION_OPS = {"symbolic": SYMBOLIC, "python": SCALAR}
-"""Back ends selectable for the Exudyn connectors' user functions."""
+
+def __getattr__(name: str):
+    """``SYMBOLIC`` and ``USER_FUNCTION_OPS`` (names to back ends), built on first access."""
+    if name == "SYMBOLIC":
+        value = symbolic_ops()
+    elif name == "USER_FUNCTION_OPS":
+        value = {n: user_function_ops(n) for n in USER_FUNCTIONS}
+    else:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    globals()[name] = value
+    return value

@@ -38,6 +38,9 @@ class ChainModel:
     passengers: tuple = ()
     """(name, element offset) of each seated passenger: its masses are "<name>_seat" ... (plain
     "seat" ... for the name ""), its elements offset + 3 .. offset + 7."""
+    passenger_parts = PASSENGER_PARTS
+    """Body parts of every passenger, seat first (a class attribute, not a field): results carry
+    their model, so post-processing reads the parts from it."""
 
     @property
     def mass_names(self) -> list[str]:

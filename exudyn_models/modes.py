@@ -14,7 +14,8 @@ import numpy as np
 import scipy.linalg as sla
 
 from .linearization import LinearSystem, tangent_matrices
-from .models import ChainModel
+from .models import ChainModel, build_model
+from .parameters import PAPER_DEFAULTS
 
 
 @dataclass(frozen=True)
@@ -84,9 +85,6 @@ def natural_frequencies_versus(parameter: str, values, model_name: str = "couple
     Each value gives a new static equilibrium and a new tangent; ``base`` is the parameter set
     the others come from (paper defaults if None).
     """
-    from .models import build_model
-    from .parameters import PAPER_DEFAULTS
-
     base = PAPER_DEFAULTS if base is None else base
     return np.array([modes(build_model(model_name, base.replace(**{parameter: float(v)})), calibration).frequencies_hz
                      for v in values])

@@ -7,13 +7,26 @@ indexed by sample, so an ensemble gives the same numbers with any number of work
 """
 from __future__ import annotations
 
+import json
 import math
+from pathlib import Path
 
 import numpy as np
+import xarray as xr
+from scipy.signal import welch
 
+from postprocess.comfort import comfort_scalars
+from postprocess.summary import physics_warnings
+
+from .case_spec import case_key, spec_model
+from .frequency_response import response_psd
+from .integration import DEFAULT_STEP_S
 from .limits import MAX_CASES, check_count
 from .parameters import ParameterError, check_positive
 from .random_road import SG_UNITS, density_per_rad, harmonic_amplitudes, ramp_in, road_class_sg_ref, synthesise_profile
+from .road import Stationary, TabulatedRoad
+from .study import make_case
+from .transient import MAX_STEPS, max_step_s, run_transient
 
 WELCH_SEGMENT_S = 8.192
 """Welch segment length [s] (frequency resolution 0.12 Hz)."""
@@ -40,8 +53,6 @@ ROAD_KEYS = {"road_class": str, "sg_ref": float, "sg_unit": SG_UNITS, "speed_kmh
 """Keys of an ensemble's road: ``road_class`` (A..H) or ``sg_ref`` (S_g(Omega_ref) [m^2/(cycle/m)]
 by default; ``sg_unit = "rad"`` reads it, and the class values, per rad/m), the speed v0 [km/h],
 the length L of each sample [m] and the highest road frequency [Hz]."""
-DEFAULT_STEP_S = 1e-3
-"""Time step of a random-road sample [s] (the grid of the tabulated road as well)."""
 
 
 def check_random_road(road: dict, step_s: float | None = None, max_steps: int | None = None) -> None:
@@ -50,8 +61,6 @@ def check_random_road(road: dict, step_s: float | None = None, max_steps: int | 
     long enough for the statistics, a step that resolves f_max, and a sample of at most
     ``max_steps`` steps (default :data:`~exudyn_models.transient.MAX_STEPS`), checked before
     the road is synthesised."""
-    from .transient import MAX_STEPS
-
     unknown = sorted(set(road) - set(ROAD_KEYS))
     if unknown:
         raise ValueError(f"road.{unknown[0]}: unknown key; allowed: {', '.join(ROAD_KEYS)}")
@@ -87,7 +96,7 @@ def check_random_road(road: dict, step_s: float | None = None, max_steps: int | 
 def sample_road(road: dict, seed: int, step_s: float | None = None):
     """The road of one sample: (t [s], x_g [m] with the ramp-in, harmonics table) where the table
     has columns n, omega_rad_s, amplitude_m, phase_rad (eq. (12)), enough to rebuild the sample."""
-    step = step_s or DEFAULT_STEP_S
+    step = DEFAULT_STEP_S if step_s is None else step_s
     sg_ref, v0 = road_sg_ref(road), road["speed_kmh"] / 3.6
     t, x, phases = synthesise_profile(sg_ref, v0, road["length_m"], road["f_max_hz"], step, seed=seed)
     n, s, omega0 = harmonic_amplitudes(sg_ref, road["length_m"], v0, road["f_max_hz"])
@@ -97,10 +106,6 @@ def sample_road(road: dict, seed: int, step_s: float | None = None):
 def run_sample(spec: dict):
     """Run one sample of an ensemble case spec: (model, TransientResult, harmonics table of
     :func:`sample_road`). The histories of a flagged sample are rebuilt this way from its seed."""
-    from .cases import spec_model
-    from .road import TabulatedRoad
-    from .transient import run_transient
-
     model = spec_model(spec)
     road = spec["road"]
     run = spec.get("run", {})
@@ -115,11 +120,6 @@ def run_sample(spec: dict):
 
 def run_random_case(spec: dict) -> dict:
     """One sample: scalars (RMS by mass, contact loss) and a Dataset of acceleration PSDs."""
-    import xarray as xr
-    from scipy.signal import welch
-
-    from postprocess.summary import physics_warnings
-
     model, res, _ = run_sample(spec)
     keep = res.t >= DISCARD_S
     fs = 1.0 / res.settings["step_s"]
@@ -139,49 +139,10 @@ def run_random_case(spec: dict) -> dict:
             "warnings": physics_warnings(res)}
 
 
-def comfort_scalars(model, res, skip_s: float) -> dict:
-    """ISO 2631-1 measures of a run on each seat and the floor below it (and SEAT), after
-    ``skip_s`` [s]: ``iso2631_<passenger>_seat_weighted_rms_m_s2``, ... (no prefix for the
-    quarter-car passenger; the floor alone for a car without passenger)."""
-    from postprocess.comfort import comfort_measures
-
-    fs = 1.0 / float(np.median(np.diff(res.t)))
-    scalars = {}
-    for prefix, seat, floor in _comfort_places(model, res):
-        for place, a in (("seat", None if seat is None else res.of_mass("a", seat)), ("floor", floor)):
-            for key, value in (comfort_measures(a, fs, skip_s=skip_s) if a is not None else {}).items():
-                scalars[f"iso2631_{prefix}{place}_{key}"] = value
-        if seat is not None:
-            scalars[f"iso2631_{prefix}seat_percent"] = (100 * scalars[f"iso2631_{prefix}seat_weighted_rms_m_s2"]
-                                                        / scalars[f"iso2631_{prefix}floor_weighted_rms_m_s2"])
-    return scalars
-
-
-def _comfort_places(model, res):
-    """(key prefix, seat mass, floor acceleration) of each passenger: the floor is the car body
-    under the seat mount (heave plus x times pitch on a half car)."""
-    if not model.passengers and "body" in model.mass_names:      # a car without passenger: the floor only
-        return [("", None, res.of_mass("a", "body"))]
-    places = []
-    for name, offset in model.passengers:
-        seat = f"{name}_seat" if name else "seat"
-        mount = model.element(offset + 3)
-        if mount.lower == "base" or mount.lower not in model.mass_names:
-            continue
-        floor = res.of_mass("a", mount.lower)
-        if f"{mount.lower}_pitch" in model.mass_names:
-            floor = floor + (mount.lower_x_m - model.body(mount.lower).x_m) * res.of_mass("a", f"{mount.lower}_pitch")
-        places.append((f"{name}_" if name else "", seat, floor))
-    return places
-
-
 def _check_sample_step(model, step_s: float | None) -> None:
     """ParameterError unless the sample's step resolves the model's highest mode and the Wk band
     of its ISO 2631-1 scalars (:func:`~exudyn_models.transient.max_step_s`; the road table is
     on the step's own grid)."""
-    from .road import Stationary
-    from .transient import max_step_s
-
     step = DEFAULT_STEP_S if step_s is None else step_s
     limit, reason = max_step_s(model, Stationary(), comfort=True)
     if step > limit:
@@ -193,9 +154,6 @@ def ensemble_cases(model_name: str, road: dict, samples: int, seed: int, paramet
     """Engine cases of an ensemble: identical but for each sample's seed (``vehicle``: the
     half car's ``[vehicle]`` changes). ``max_steps`` bounds a sample's steps, ``max_cases`` the
     number of samples (:mod:`exudyn_models.limits`)."""
-    from .cases import case_key, spec_model
-    from .study import make_case
-
     if not (isinstance(samples, int) and not isinstance(samples, bool) and samples >= 1):
         raise ValueError(f"samples = {samples!r} is out of range: allowed an integer >= 1")
     if not (isinstance(seed, int) and not isinstance(seed, bool) and seed >= 0):
@@ -228,13 +186,6 @@ def ensemble_summary(cases, out, model, road: dict) -> tuple[dict, object]:
     """Ensemble statistics of the finished samples in ``out``: mean PSD and its standard error,
     the linear PSD of eq. (11) on the same frequencies, RMS values (ensemble and linear), and the
     large-amplitude samples (by wheel RMS) with their seeds. Returns (summary, Dataset)."""
-    import json
-    from pathlib import Path
-
-    import xarray as xr
-
-    from .random_road import response_psd
-
     psds, rms, seeds = [], [], []
     for c in cases:
         record = Path(out) / "cases" / f"{c.case_id}.json"

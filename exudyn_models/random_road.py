@@ -97,15 +97,3 @@ def ramp_in(t_s, x_m, ramp_s: float = 2.0) -> np.ndarray:
     t = np.asarray(t_s, dtype=float)
     w = np.where(t < ramp_s, 0.5 * (1 - np.cos(np.pi * np.clip(t / ramp_s, 0, 1))), 1.0)
     return np.asarray(x_m) * w
-
-
-def response_psd(model, frequencies_hz, sg_ref: float, speed_m_s: float, calibration: str = "tangent") -> dict:
-    """Eq. (11) for one road input (reaching a rear axle wheelbase / v0 later): one-sided PSD [(m/s^2)^2/Hz] of the absolute accelerations of the
-    linearized model, S_aa(f) = (2 pi f)^4 |H(f)|^2 S_xg(f) with S_xg(f) = 2 pi S_g(2 pi f / v0) / v0."""
-    from .frequency_response import receptance
-
-    f = np.asarray(frequencies_hz, dtype=float)
-    omega = 2 * np.pi * f
-    s_xg = 2 * np.pi * spectral_density(omega / speed_m_s, sg_ref) / speed_m_s        # per Hz
-    H = receptance(model, f, calibration, speed_m_s)
-    return {name: omega**4 * np.abs(H[:, i]) ** 2 * s_xg for i, name in enumerate(model.mass_names)}

@@ -23,8 +23,11 @@ from pathlib import Path
 
 import numpy as np
 
+from .linearization import linearized
 from .parameters import ParameterError, check_positive
 from .random_road import OMEGA_REF_RAD_M, ROAD_CLASSES, ramp_in, spectral_density
+from .road import TabulatedRoad
+from .transient import run_transient
 
 RAMP_S = 2.0
 """Fade-in of a measured profile [s] (left out of the comfort statistics)."""
@@ -117,8 +120,6 @@ def profile_road(distance_m, elevation_m, speed_m_s: float, detrend: str = "line
                  description: str = "measured profile"):
     """A :class:`~exudyn_models.road.TabulatedRoad` crossing the profile at v0 [m/s]: its points
     at t = (z - z_0) / v0, detrended and faded in over RAMP_S, linear in between."""
-    from .road import TabulatedRoad
-
     check_positive("speed_m_s", speed_m_s)
     z = np.asarray(distance_m, dtype=float)
     t = (z - z[0]) / speed_m_s
@@ -178,7 +179,7 @@ def roughness(distance_m, elevation_m, detrend: str = "linear") -> dict:
 
     Also returned: the free log-log slope (the waviness, 2 for ISO's shape), the band used, and
     the estimated and fitted densities."""
-    from scipy.signal import welch
+    from scipy.signal import welch          # 0.3 s to import: only when a profile is classified
 
     z = np.asarray(distance_m, dtype=float)
     dz = float(np.median(np.diff(z)))
@@ -223,9 +224,6 @@ def linear_comparison(model, result, calibration: str = "tangent") -> dict:
     static equilibrium (contacts bilateral) driven by the same profile through Exudyn, and the
     RMS accelerations of both after the fade-in. For one road sample this is what eq. (11)
     gives on average, without estimating the road's spectral density."""
-    from .linearization import linearized
-    from .transient import run_transient
-
     linear = run_transient(linearized(model, calibration), result.road, float(result.t[-1]),
                            float(result.settings["step_s"]))
     keep = result.t >= RAMP_S

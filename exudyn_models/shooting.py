@@ -13,43 +13,29 @@ from __future__ import annotations
 
 import numpy as np
 
-from .exudyn_system import build_exudyn_system
 from postprocess.dynamics import MAX_PERIOD
 
-from .harmonic import MAX_STEP_S, check_forcing_frequency, steps_per_period
-from .limits import BRANCH_DS_RANGE
+from .exudyn_system import build_exudyn_system
+from .integration import DEFAULT_STEP_S, QUIET_MAP_NEWTON, case_context, solve, steps_per_period
+from .limits import BRANCH_DS_RANGE, check_forcing_frequency
 from .parameters import ParameterError
 from .road import HarmonicRoad
-from .transient import DEFAULT_SPECTRAL_RADIUS, NEWTON_RELATIVE_TOLERANCE
 
 FD_RELATIVE_STEP = 1e-6
 """Finite-difference step of the monodromy matrix, relative to each coordinate's scale."""
 
 
 def stroboscopic_map(model, amplitude_m: float, frequency_hz: float, state: np.ndarray, periods: int = 1,
-                     max_step_s: float = MAX_STEP_S, speed_m_s: float | None = None) -> np.ndarray:
+                     max_step_s: float = DEFAULT_STEP_S, speed_m_s: float | None = None) -> np.ndarray:
     """P_n(s): the state (x, x') after ``periods`` forcing periods from ``state`` at phase 0.
 
     ``speed_m_s`` (v0) delays the road at a rear contact by its distance / v0 (a half car)."""
-    import exudyn as exu
-
     n = model.dofs
     road = HarmonicRoad(amplitude_m, frequency_hz, speed_m_s=speed_m_s)
     spp = steps_per_period(frequency_hz, max_step_s)
     with build_exudyn_system(model, state[:n], state[n:], base_motion=road) as system:
-        mbs = system.mbs
-        settings = exu.SimulationSettings()
-        ti = settings.timeIntegration
-        ti.numberOfSteps = periods * spp
-        ti.endTime = periods * road.period_s
-        ti.verboseMode = 0
-        ti.adaptiveStep = False
-        ti.generalizedAlpha.spectralRadius = DEFAULT_SPECTRAL_RADIUS
-        ti.newton.relativeTolerance = NEWTON_RELATIVE_TOLERANCE * 1e-3   # FD derivatives need a quiet map
-        ti.newton.absoluteTolerance = 1e-12
-        settings.solution.file.write = False
-        if not mbs.SolveDynamic(settings, solverType=exu.DynamicSolverType.GeneralizedAlpha):
-            raise RuntimeError(f"Exudyn's solver failed in the stroboscopic map at {frequency_hz} Hz")
+        solve(system.mbs, periods * road.period_s, periods * spp, newton=QUIET_MAP_NEWTON,
+              context=case_context(model, road))
         return np.concatenate(system.model_state())
 
 

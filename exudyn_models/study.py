@@ -38,6 +38,8 @@ from pathlib import Path
 from typing import Callable
 
 import numpy as np
+from scipy.io import netcdf_file
+from tqdm import tqdm
 
 from . import json_output
 
@@ -123,7 +125,7 @@ def _guarded_chunk(runner: Callable, specs: list, announce: bool = False) -> lis
     With ``announce`` the task first tells the client (a dask event) that it starts: the
     scheduler knows a task is assigned to a worker, not when it begins to run there."""
     if announce:
-        from distributed import get_worker
+        from distributed import get_worker     # dask is imported where it runs: the command line imports this module
 
         worker = get_worker()
         worker.log_event(START_TOPIC, {"key": worker.get_current_task(), "worker": worker.address,
@@ -161,8 +163,6 @@ def _canonical(spec) -> str:
 def _netcdf_problem(path: Path) -> str | None:
     """Why a NetCDF file cannot be read (None if it can): its header and the extent of every
     variable are checked, the data are not read (a memory map, so cheap for long histories)."""
-    from scipy.io import netcdf_file
-
     try:
         with netcdf_file(path, "r", mmap=True):
             pass                         # the variables are mapped on opening: a truncated file has raised
@@ -317,8 +317,6 @@ class _Store:
 
 
 def _progress(total: int, initial: int, enabled: bool, name: str):
-    from tqdm import tqdm
-
     return tqdm(total=total, initial=initial, unit="case", desc=name, disable=not enabled,
                 file=sys.stderr, dynamic_ncols=True, smoothing=0.1)
 
@@ -413,7 +411,7 @@ _fresh_names = itertools.count(1)
 
 def start_local_cluster(workers: int):
     """A LocalCluster of single-threaded worker processes, configured for short CPU-bound tasks."""
-    import dask
+    import dask                              # here, not at the top: importing the engine must start (and load) no dask
     from distributed import LocalCluster
 
     class Cluster(LocalCluster):
@@ -508,7 +506,7 @@ def _end_worker(client, cluster, address: str, pid: int) -> None:
 
 
 def _run_dask(todo, runner, store, bar, workers, scheduler, case_timeout_s):
-    from distributed import Client, as_completed
+    from distributed import Client, as_completed     # as in start_local_cluster: dask only when a study runs on it
 
     own_client = not isinstance(scheduler, Client)
     if isinstance(scheduler, Client):
@@ -659,7 +657,7 @@ def gather_results(cases: list[Case], store: _Store, attributes: dict, grid_axes
     ``status`` variable says which ("done", "failed", "missing"). Grid coordinates keep the
     order of the study. Without a full grid the dimension is ``case``.
     """
-    import xarray as xr
+    import xarray as xr          # here: the command line imports this module at start, and starts without xarray
 
     records = [store.load(c) for c in cases]
     if not any(records):

@@ -32,12 +32,16 @@ import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
-from .cases import (DEFAULT_SPEC, RUN_LIMITS, SCALARS, SCHEMA, build_case_model, build_road, case_duration_s,
+from .cases import (DEFAULT_SPEC, RUN_LIMITS, SCALARS, SCHEMA, build_case_model, build_road, case_duration_s, case_key,
                     case_parameters, scalar_names, spec_model, transient_case)
+from .harmonic import sweep_frequencies
 from .limits import MAX_CASES, check_count, check_max_setting
 from .models import MODELS, build_model
 from .parameters import (SEAT_POSITION_SUFFIX, HalfCarParameters, ModelParameters, ParameterError, is_finite_number,
                          check_non_negative, check_parameter, check_positive, vehicle_parameters)
+from .random_ensemble import ROAD_KEYS, check_random_road, ensemble_cases
+from .road_profile import profile_warnings, read_profile
+from .study import make_case
 from .transient import MAX_STEPS, check_run_grid, default_step_s
 
 _PARAMETER_TYPES = {f.name: (str if f.name == "damper" else float) for f in dataclasses.fields(ModelParameters)}
@@ -297,8 +301,6 @@ def load_study(path: Path, max_cases: int | None = None) -> Study:
     attributes = {"study_name": study.get("name", path.stem), "description": study.get("description", ""),
                   "study_file": text, "base_case": _without_profile_data(base)}
     if base["road"].get("type") == "profile":
-        from .road_profile import profile_warnings
-
         road = base["road"]
         speed = road.get("speed_kmh")
         attributes["warnings"] = profile_warnings(road["distance_m"], road["elevation_m"],
@@ -353,8 +355,6 @@ def _without_profile_data(spec: dict) -> dict:
 def _read_profile_into(base: dict, path: Path, doc: dict, errors: list) -> None:
     """A profile road: read ``road.file`` (relative to the study file) into the spec, so that
     each case carries its road to any worker; without ``run.duration_s`` a run crosses it whole."""
-    from .road_profile import read_profile
-
     road = base["road"]
     if "file" not in road:
         errors.append("road.file: missing (a profile road reads distance and elevation [m] from a two-column file)")
@@ -444,10 +444,6 @@ def _load_harmonic_study(path: Path, text: str, doc: dict) -> Study:
     optional ``[model] name``, ``[road] speed_kmh`` (v0: the half car needs it for the rear axle's
     delay), ``[parameters]`` and ``[sweep.parameters]`` / ``[sweep.road] amplitude_m, speed_kmh``
     lists. Each case is one sweep direction at one amplitude (:func:`exudyn_models.harmonic.run_sweep_case`)."""
-    from .cases import case_key
-    from .harmonic import sweep_frequencies
-    from .study import make_case
-
     errors = _check_form(doc, {"frequencies"}, _HARMONIC)
     _check_tables_and_values(doc, ("run",), errors, _HARMONIC["run"])
     road = doc.get("road", {}) if isinstance(doc.get("road"), dict) else {}
@@ -517,8 +513,6 @@ def _load_random_study(path: Path, text: str, doc: dict) -> Study:
     ``[ensemble] samples, seed``, optional ``[model] name``, ``[parameters]``, ``[run] step_s`` and
     ``[sweep.parameters]`` / ``[sweep.road]`` lists. Each combination of the swept values is one
     ensemble of ``samples`` cases (:func:`exudyn_models.random_ensemble.ensemble_cases`)."""
-    from .random_ensemble import ROAD_KEYS, check_random_road, ensemble_cases
-
     errors = _check_form(doc, {"ensemble"}, {**_RANDOM, "road": ROAD_KEYS})
     ensemble = doc.get("ensemble", {}) if isinstance(doc.get("ensemble"), dict) else {}
     for key, low in (("samples", 1), ("seed", 0)):

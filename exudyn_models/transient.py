@@ -9,38 +9,26 @@ from __future__ import annotations
 
 import functools
 import math
-import time
 from dataclasses import dataclass, field
 
 import numpy as np
+import scipy.linalg as sla
 
 from postprocess.contact import zero_force_intervals
 
 from .exudyn_system import build_exudyn_system
+from .integration import (DEFAULT_SPECTRAL_RADIUS, DEFAULT_STEP_S, NEWTON_ABSOLUTE_TOLERANCE, NEWTON_RELATIVE_TOLERANCE,
+                          NewtonTolerance, case_context, road_name, solve)
+from .linearization import tangent_matrices
 from .models import ChainModel
 from .parameters import ParameterError, check_positive
 from .statics import static_equilibrium
-
-DEFAULT_STEP_S = 1e-3
-"""Default fixed time step [s], from scripts/step_convergence.py: over the 20 bump cases of
-Figs. 3-5 (both dampers) against scipy LSODA at rtol 1e-10, 1 ms gives at worst 0.38 % error
-on the peak pelvis acceleration, 0.52 ms on the lift-off times and 0.29 ms on the separation
-times (targets: 1 % and 1 ms); 0.5 ms gives 0.11 %, 0.11 ms and 0.08 ms. Shorter
-irregularities get at least STEPS_PER_CROSSING steps per crossing (:func:`default_step_s`)."""
 
 STEPS_PER_CROSSING = 25
 """Steps per crossing time tau of the default step (the 20 Hz case of the study has 25)."""
 
 MIN_STEPS_PER_CROSSING = 20
 """A step given explicitly must leave at least this many steps per crossing time tau."""
-
-NEWTON_RELATIVE_TOLERANCE = 1e-6
-"""Newton's residual reduction per step. 1e-6 needs 1.5 iterations per step against 2.7 for
-1e-10 on the 10 cm / 10 Hz bump and leaves every error of scripts/step_convergence.py
-unchanged to three digits (the step's own error dominates)."""
-
-DEFAULT_SPECTRAL_RADIUS = 0.9
-"""Generalized-alpha spectral radius at infinite frequency (slight damping of the 88 Hz mode)."""
 
 STEPS_PER_MODE_PERIOD = 8
 """A step must leave at least this many steps per period of the model's highest natural
@@ -141,10 +129,6 @@ def highest_frequency_hz(model: ChainModel) -> float:
     immutable). The stoppers and contacts are taken as at equilibrium: an engaged stopper of
     the paper's car adds a wheel mode near sqrt((k1 + k2c) / m1) / 2 pi = 19.5 Hz, far below
     the 88.7 Hz pelvis mode."""
-    import scipy.linalg as sla
-
-    from .linearization import tangent_matrices
-
     system = tangent_matrices(model)
     w2 = sla.eigh(system.K, system.M, eigvals_only=True)
     return float(np.sqrt(max(float(np.max(w2)), 0.0)) / (2 * np.pi))
@@ -193,6 +177,7 @@ def max_step_s(model: ChainModel | None, road, comfort: bool = False) -> tuple[f
     if model is not None:
         limits.append(mode_step_limit(model))
     if comfort:
+        # scipy.signal (the Wk filter) takes 0.3 s to import: only where comfort values are reported
         from postprocess.comfort import WK_BAND_EDGE_HZ, WK_MAX_ERROR, WK_MAX_STEP_S
 
         limits.append((WK_MAX_STEP_S, f"the ISO 2631-1 Wk filter is within {WK_MAX_ERROR:.0%} of the analog Wk up to "
@@ -295,16 +280,9 @@ def check_finite_states(model: ChainModel, road, t: np.ndarray, x: np.ndarray, v
     if bad.any():
         i = int(np.argmax(bad))
         raise RuntimeError(f"Exudyn's solver diverged at t = {t[i]:.6g} s for {model.name} ({model.variant}) with "
-                           f"{_road_name(road)} at step_s = {step_s}: the states became non-finite or larger than "
+                           f"{road_name(road)} at step_s = {step_s}: the states became non-finite or larger than "
                            f"{MAX_DISPLACEMENT_M:g} m; likely the step is too long for the stiffest element (highest "
                            f"natural frequency {highest_frequency_hz(model):.4g} Hz) or a parameter is extreme")
-
-
-def _road_name(road) -> str:
-    try:
-        return str(road.describe())
-    except Exception:              # a description must never hide the real error
-        return type(road).__name__
 
 
 def run_transient(model: ChainModel, road, duration_s: float = 3.0, step_s: float | None = None,
@@ -346,34 +324,12 @@ def run_transient(model: ChainModel, road, duration_s: float = 3.0, step_s: floa
                        for n in system.nodes] for q, kind in kinds.items()}
         columns = [(system.nodes.index(n), 1 + i) for n, i in system.coordinates]   # column 0 is the time
         mbs.Assemble()
-        settings = exu.SimulationSettings()
-        ti = settings.timeIntegration
-        ti.numberOfSteps = steps
-        ti.endTime = steps * step_s
-        ti.verboseMode = 0
-        ti.generalizedAlpha.spectralRadius = spectral_radius
-        ti.newton.relativeTolerance = NEWTON_RELATIVE_TOLERANCE
-        ti.newton.absoluteTolerance = 1e-10
-        settings.solution.file.write = False
-        # every step is stored and the grid picked explicitly (grid_indices): a write period
-        # of output_every steps drifted against the summed step times and, past about 300 s,
-        # let a duplicate sample through
-        settings.solution.sensors.writePeriod = 0.0
-        start = time.perf_counter()
-        # Exudyn prints "DYNAMIC SOLVER FAILED" and raises SolverError (or returns False)
-        solver_error = getattr(exu, "SolverError", None) or getattr(exu.exudynCPP, "SolverError", RuntimeError)
-        try:
-            ok, cause = mbs.SolveDynamic(settings, solverType=exu.DynamicSolverType.GeneralizedAlpha), None
-        except solver_error as err:
-            ok, cause = False, err
-        wall = time.perf_counter() - start
-        if not ok:
-            reached = _solver_time(mbs)
-            raise RuntimeError(f"Exudyn's generalized-alpha solver failed (DYNAMIC SOLVER FAILED) at t = {reached} of "
-                               f"{duration_s} s for {model.name} ({model.variant}) with {_road_name(road)} at "
-                               f"step_s = {step_s}: Newton did not converge even with reduced steps; likely the step "
-                               f"is too long for the stiffest element (highest natural frequency "
-                               f"{highest_frequency_hz(model):.4g} Hz) or a parameter is extreme") from cause
+        # the tolerance is read here, not bound at import, so that a study can tighten
+        # transient.NEWTON_RELATIVE_TOLERANCE (tests/test_half_car.py compares two systems to round-off)
+        wall = solve(mbs, steps * step_s, steps, spectral_radius=spectral_radius, adaptive_step=True,
+                     newton=NewtonTolerance(NEWTON_RELATIVE_TOLERANCE, NEWTON_ABSOLUTE_TOLERANCE),
+                     context=f"{case_context(model, road)} (highest natural frequency "
+                             f"{highest_frequency_hz(model):.4g} Hz)")
         t_stored = mbs.GetSensorStoredData(sensors["x"][0])[:, 0]
         data = {}
         for q, sl in sensors.items():
@@ -389,10 +345,3 @@ def run_transient(model: ChainModel, road, duration_s: float = 3.0, step_s: floa
          "spectral_radius": spectral_radius, "wall_time_s": wall, "steps": steps,
          "solver_reduced_steps": off_grid})
 
-
-def _solver_time(mbs) -> str:
-    """The time [s] the dynamic solver reached, as text ('unknown' if Exudyn does not say)."""
-    try:
-        return f"{float(mbs.sys['dynamicSolver'].it.currentTime):.6g} s"
-    except Exception:              # the failure message must not fail itself
-        return "an unknown time"

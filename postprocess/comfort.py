@@ -6,6 +6,9 @@ Q = 1/sqrt(2)), acceleration-velocity transition (f3 = f4 = 12.5 Hz, Q4 = 0.63) 
 (f5 = 2.37 Hz, Q5 = 0.91, f6 = 3.35 Hz, Q6 = 0.91). Its magnitude reproduces the standard's
 tabulated Wk values (tests/test_comfort.py). Signals are filtered by its bilinear (Tustin)
 discretisation, pre-warped at 6.3 Hz, the middle of Wk's plateau.
+
+:func:`comfort_scalars` reduces a transient run to these measures at every seat and the floor
+below it.
 """
 from __future__ import annotations
 
@@ -104,3 +107,41 @@ def seat(seat_acceleration, floor_acceleration, fs_hz: float, skip_s: float = 0.
     """SEAT [%]: Wk-weighted RMS on the seat over that on the floor, x 100 (ISO 2631-1 / ISO 10326-1)."""
     return 100.0 * comfort_measures(seat_acceleration, fs_hz, skip_s)["weighted_rms_m_s2"] / \
         comfort_measures(floor_acceleration, fs_hz, skip_s)["weighted_rms_m_s2"]
+
+
+def comfort_scalars(model, res, skip_s: float) -> dict:
+    """ISO 2631-1 measures of a run on each seat and the floor below it (and SEAT), after
+    ``skip_s`` [s]: ``iso2631_<passenger>_seat_weighted_rms_m_s2``, ... (no prefix for the
+    quarter-car passenger; the floor alone for a car without passenger).
+
+    ``res`` is a transient result (``t``, ``of_mass``) and ``model`` its model
+    (``res.model``): its passengers, coordinates and seat mounts say where the seats and the
+    floors are (:attr:`~exudyn_models.models.ChainModel.passengers`)."""
+    fs = 1.0 / float(np.median(np.diff(res.t)))
+    scalars = {}
+    for prefix, seat, floor in _comfort_places(model, res):
+        for place, a in (("seat", None if seat is None else res.of_mass("a", seat)), ("floor", floor)):
+            for key, value in (comfort_measures(a, fs, skip_s=skip_s) if a is not None else {}).items():
+                scalars[f"iso2631_{prefix}{place}_{key}"] = value
+        if seat is not None:
+            scalars[f"iso2631_{prefix}seat_percent"] = (100 * scalars[f"iso2631_{prefix}seat_weighted_rms_m_s2"]
+                                                        / scalars[f"iso2631_{prefix}floor_weighted_rms_m_s2"])
+    return scalars
+
+
+def _comfort_places(model, res):
+    """(key prefix, seat mass, floor acceleration) of each passenger: the floor is the car body
+    under the seat mount (heave plus x times pitch on a half car)."""
+    if not model.passengers and "body" in model.mass_names:      # a car without passenger: the floor only
+        return [("", None, res.of_mass("a", "body"))]
+    places = []
+    for name, offset in model.passengers:
+        seat = f"{name}_seat" if name else "seat"
+        mount = model.element(offset + 3)
+        if mount.lower == "base" or mount.lower not in model.mass_names:
+            continue
+        floor = res.of_mass("a", mount.lower)
+        if f"{mount.lower}_pitch" in model.mass_names:
+            floor = floor + (mount.lower_x_m - model.body(mount.lower).x_m) * res.of_mass("a", f"{mount.lower}_pitch")
+        places.append((f"{name}_" if name else "", seat, floor))
+    return places

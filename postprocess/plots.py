@@ -9,6 +9,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+# the one import from the model package (tests/test_layers.py allows exactly this): the paper's
+# road-class levels and eq. (10), drawn as reference lines; random_road needs only numpy
+from exudyn_models.random_road import ROAD_CLASSES, spectral_density  # noqa: E402
+
 STYLE = {"figure.dpi": 110, "savefig.dpi": 200, "font.size": 9, "axes.grid": True, "grid.alpha": 0.3,
          "legend.fontsize": 8, "axes.titlesize": 9}
 
@@ -362,8 +366,6 @@ def plot_profile_run(result, rough: dict, path: Path, title: str) -> Path:
     """A run over a measured profile: (a) the road under the front contact, (b) wheel and
     (c) pelvis accelerations, (d) the profile's spectral density against eq. (10) fitted to it
     and the paper's class levels."""
-    from exudyn_models.random_road import ROAD_CLASSES, spectral_density
-
     names = result.mass_names
     with plt.rc_context(STYLE):
         fig, axes = plt.subplots(2, 2, figsize=(8.4, 6.0))

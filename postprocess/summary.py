@@ -3,8 +3,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from exudyn_models.models import PASSENGER_PARTS
-
 from .contact import total_duration_s
 from .injury import head_injury_criterion
 
@@ -90,7 +88,7 @@ def passenger_measures(result, name: str, offset: int) -> dict:
     hic, window = head_injury_criterion(result.t, result.of_mass("a", f"{name}_head"))
     d3 = result.of_element("d", offset + 3)
     separation = result.contact_loss.get(offset + 4, [])       # none on a linearized (bilateral) seat
-    return {"peak_abs_acceleration_m_s2": {m: peaks[f"{name}_{m}"] for m in PASSENGER_PARTS},
+    return {"peak_abs_acceleration_m_s2": {m: peaks[f"{name}_{m}"] for m in result.model.passenger_parts},
             "peak_load_N": {m: float(masses[f"{name}_{m}"] * peaks[f"{name}_{m}"]) for m in LOAD_MASSES},
             "hic15": hic, "hic15_window_s": list(window), "seat_travel_m": float(d3.max() - d3.min()),
             "seat_separation_s": total_duration_s(separation),
@@ -139,19 +137,16 @@ def _airborne_warning(result, number: int, lost: float, duration: float) -> str:
 
 def _stopper_warnings(result, number: int) -> list[str]:
     """A suspension stopper (eq. (3)) driven beyond its clearance by more than
-    STOPPER_OVERTRAVEL_FACTOR x (static load / stopper stiffness)."""
-    from exudyn_models.statics import static_equilibrium
-
+    STOPPER_OVERTRAVEL_FACTOR x (static load / stopper stiffness). The static load and
+    deflection are the run's first sample: a run starts at rest at static equilibrium
+    (:func:`~exudyn_models.transient.run_transient`; a run given another initial state is
+    scaled by that state's load), and the suspension joins two masses, so the road's first
+    sample does not enter."""
     law = result.model.element(number)
     if not hasattr(law, "k2c"):                 # a linearized suspension has no stoppers to overrun
         return []
-    index = [e.number for e in result.model.elements].index(number)
-    try:
-        statics = static_equilibrium(result.model)
-    except ValueError:                          # no static equilibrium: nothing to scale with
-        return []
-    load, d_static = abs(float(statics.F[index])), float(statics.d[index])
     d = result.of_element("d", number)
+    load, d_static = abs(float(result.of_element("F", number)[0])), float(d[0])
     axle = {1: "front ", 2: "rear "}.get(number // 100, "")
     out = []
     if not law.d2e <= d_static <= law.d2c:      # the car rests on a stopper: overloaded (masses, g)

@@ -11,10 +11,10 @@ import warnings
 from pathlib import Path
 
 from exudyn_models import json_output
-
-from exudyn_models.exudyn_system import USER_FUNCTIONS
+from exudyn_models.case_spec import spec_model
 from exudyn_models.limits import MAX_CASES
 from exudyn_models.linearization import CALIBRATIONS
+from exudyn_models.mathops import USER_FUNCTIONS
 from exudyn_models.models import MODELS
 from exudyn_models.parameters import DAMPER_LAWS, ParameterError
 from exudyn_models.study import CasesFailed
@@ -35,8 +35,6 @@ def _vehicle(args) -> dict:
 
 def _model(args):
     """The model of ``--model``, ``--damper`` and ``--vehicle`` (checked: a vehicle only on the half car)."""
-    from exudyn_models.cases import spec_model
-
     return spec_model({"model": {"name": args.model}, "parameters": {"damper": args.damper}, "vehicle": _vehicle(args)})
 
 
@@ -247,8 +245,6 @@ def _cmd_run(args) -> dict:
 def _study_ensembles(study, out: Path, quiet: bool) -> list:
     """Reduce each ensemble of a random-road study (mean PSDs against eq. (11), large-amplitude
     samples, ISO 2631-1) into ``out/<label>.*``; an ensemble without finished samples is skipped."""
-    from exudyn_models.cases import spec_model
-
     from .section33 import write_ensemble
 
     reports = []
@@ -459,10 +455,10 @@ def _rerun_sample(args, road: dict) -> dict:
 def _cmd_profile(args) -> dict:
     """A run over a measured road profile: peaks, HIC15, contact loss, ISO 2631-1 per seat, and
     the profile's roughness class."""
-    from exudyn_models.random_ensemble import comfort_scalars
     from exudyn_models.road_profile import (RAMP_S, linear_comparison, profile_road, profile_warnings, read_profile,
                                             roughness)
     from exudyn_models.transient import run_transient
+    from postprocess.comfort import comfort_scalars
     from postprocess.summary import transient_summary
 
     distance, elevation = read_profile(args.file)

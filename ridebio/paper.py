@@ -14,6 +14,17 @@ from pathlib import Path
 import numpy as np
 
 from exudyn_models import json_output
+from exudyn_models.models import build_model, coupled_model
+from exudyn_models.modes import modes, natural_frequencies_versus
+from exudyn_models.parameters import PAPER_DEFAULTS, ModelParameters
+from exudyn_models.road import IsolatedIrregularity
+from exudyn_models.transient import run_transient
+from postprocess.histories import write_histories
+from postprocess.summary import transient_summary
+
+from .section31 import figures_5_6, figures_7_8_9, seat_map, statements_5_9
+from .section32 import AMPLITUDES_M, figures_10_13, statements_section32
+from .section33 import ENSEMBLES, LENGTH_M, SAMPLES, figures_14_16, statements_section33
 
 PAPER_FREQUENCIES_HZ = {
     "quarter-car": [0.97, 9.53],
@@ -34,9 +45,6 @@ def _log(progress: bool, text: str) -> None:
 
 
 def natural_frequency_table() -> tuple[str, dict]:
-    from exudyn_models.models import build_model
-    from exudyn_models.modes import modes
-
     rows = ["| model | mode | paper [Hz] | ours, tangent [Hz] | ours, paper calibration [Hz] |",
             "|---|---|---|---|---|"]
     data = {}
@@ -51,9 +59,7 @@ def natural_frequency_table() -> tuple[str, dict]:
 
 
 def figure_2(out: Path, progress: bool) -> list[Path]:
-    from exudyn_models.modes import natural_frequencies_versus
-    from exudyn_models.parameters import PAPER_DEFAULTS
-    from postprocess.plots import plot_frequencies_versus
+    from postprocess.plots import plot_frequencies_versus  # matplotlib: only when figures are drawn
 
     files = [out / "data" / "fig02_parameters.json"]
     # the paper calibration fixes the seat-pelvis stiffness, so it would not respond to kc at all:
@@ -81,14 +87,7 @@ def figure_2(out: Path, progress: bool) -> list[Path]:
 
 
 def figures_3_4(out: Path, progress: bool) -> tuple[list[Path], dict]:
-    from exudyn_models.models import coupled_model
-    from exudyn_models.parameters import ModelParameters
-    from exudyn_models.road import IsolatedIrregularity
-    from exudyn_models.transient import run_transient
-    from postprocess.histories import write_histories
-    from postprocess.plots import plot_transient_histories
-    from postprocess.summary import transient_summary
-
+    from postprocess.plots import plot_transient_histories  # matplotlib: only when figures are drawn
     files, summaries = [], {}
     total = len(BUMP_AMPLITUDES_M) * len(DAMPERS) * len(BUMP_FREQUENCIES_HZ)
     done = 0
@@ -202,8 +201,6 @@ def reproduce(out: Path, progress: bool = True, workers: int | None = None, harm
 
     The seat sweeps run through the study engine in ``out/data``, so an interrupted
     reproduction resumes where it stopped."""
-    from .section31 import figures_5_6, figures_7_8_9, seat_map, statements_5_9
-
     out = Path(out)
     (out / "data").mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
@@ -223,8 +220,6 @@ def reproduce(out: Path, progress: bool = True, workers: int | None = None, harm
     files += fig56_files + fig79_files + [Path(f) for f in design["files"]]
     harmonic_text = "Not run (`--no-harmonic`)."
     if harmonic:
-        from .section32 import AMPLITUDES_M, figures_10_13, statements_section32
-
         _log(progress, "Figs. 10-13: harmonic sweeps (0.5-15 Hz, 0.05 Hz, both directions), shooting, Poincare sections")
         harmonic_files, h = figures_10_13(out, workers=workers, progress=progress)
         files += harmonic_files
@@ -244,8 +239,6 @@ bifurcations). Poincare sections: `fig13a_*` (from the down sweep, upper branch)
 {statements_section32(h)}"""
     random_text = "Not run (`--no-random`)."
     if random:
-        from .section33 import ENSEMBLES, LENGTH_M, SAMPLES, figures_14_16, statements_section33
-
         _log(progress, "Figs. 14-16: random-road ensembles (300 samples each)")
         random_files, r = figures_14_16(out, workers=workers, progress=progress)
         files += random_files

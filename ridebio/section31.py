@@ -11,14 +11,22 @@ from __future__ import annotations
 
 import copy
 import math
+import time
 from pathlib import Path
 
 import numpy as np
+import xarray as xr
 
 from exudyn_models import json_output
 from exudyn_models.cases import DEFAULT_SPEC, run_case, transient_case
 from exudyn_models.limits import MAX_CASES, check_count
+from exudyn_models.linearization import linearized
+from exudyn_models.models import coupled_model
+from exudyn_models.parameters import ModelParameters
+from exudyn_models.road import IsolatedIrregularity
 from exudyn_models.study import CasesFailed, run_study
+from exudyn_models.transient import run_transient
+from postprocess.histories import write_histories
 
 KAPPA3 = tuple(np.round(np.arange(0.10, 2.0001, 0.05), 4))
 """kappa3 of Figs. 7-8: 0.10 to 2.00 in steps of 0.05."""
@@ -47,8 +55,6 @@ def seat_cases(amplitude_m, frequency_hz, kappa3_values, zeta3_values, damper="c
 def run_seat_grid(out: Path, amplitude_m, frequency_hz, kappa3_values, zeta3_values, damper, workers, progress,
                   name):
     """Run (or resume) a seat grid in ``out``; return its results Dataset (dims kappa3 x zeta3)."""
-    import xarray as xr
-
     cases = seat_cases(amplitude_m, frequency_hz, kappa3_values, zeta3_values, damper)
     summary = run_study(cases, out, run_case, workers=workers, progress=progress, name=name,
                         attributes={"study_name": name, "amplitude_m": amplitude_m, "frequency_hz": frequency_hz,
@@ -75,9 +81,7 @@ def critical_kappa3(kappa3: np.ndarray, spread: np.ndarray, threshold: float = F
 
 def figures_7_8_9(out: Path, workers=None, progress=True, dampers=("constant", "bilinear")):
     """Figs. 7-9 for each damper: plots, grids (NetCDF) and the numbers for the report."""
-    import time
-
-    from postprocess.plots import plot_seat_sweep
+    from postprocess.plots import plot_seat_sweep  # matplotlib: only when figures are drawn
 
     files, numbers = [], {}
     for damper in dampers:
@@ -131,13 +135,7 @@ def figures_7_8_9(out: Path, workers=None, progress=True, dampers=("constant", "
 
 def figures_5_6(out: Path, dampers=("constant", "bilinear")):
     """Figs. 5-6: histories of the 0.14 m / 10 Hz case, nonlinear against linearized models."""
-    from exudyn_models.linearization import linearized
-    from exudyn_models.models import coupled_model
-    from exudyn_models.parameters import ModelParameters
-    from exudyn_models.road import IsolatedIrregularity
-    from exudyn_models.transient import run_transient
-    from postprocess.histories import write_histories
-    from postprocess.plots import plot_history_comparison
+    from postprocess.plots import plot_history_comparison  # matplotlib: only when figures are drawn
 
     def deviation(a, b):
         pa, pb = (float(np.max(np.abs(r.of_mass("a", "pelvis")))) for r in (a, b))
@@ -206,7 +204,7 @@ def seat_map(out: Path, amplitude_m=0.10, frequency_hz=10.0, kappa3=(0.1, 2.0, 2
     travel max d3 - min d3 [m]. The best point is the feasible grid point with the smallest
     pelvis peak load (ties: smaller HIC).
     """
-    from postprocess.plots import plot_seat_map
+    from postprocess.plots import plot_seat_map  # matplotlib: only when figures are drawn
 
     k_values, z_values = seat_grid(kappa3, zeta3, max_cases)
     ds, summary = run_seat_grid(out / "cases_grid", amplitude_m, frequency_hz, k_values, z_values, damper, workers,

@@ -7,15 +7,19 @@ project's constant c2 by default, as Section 3.2 chose it; every output names th
 from __future__ import annotations
 
 import json
+import time
 from pathlib import Path
 
 import numpy as np
+import xarray as xr
 
 from exudyn_models import json_output
 from exudyn_models.cases import case_key, case_parameters, run_case, spec_model
 from exudyn_models.frequency_response import linear_harmonic_response
-from exudyn_models.harmonic import sweep_frequencies
+from exudyn_models.harmonic import frequency_sweep, poincare_section, steady_state, sweep_frequencies
 from exudyn_models.models import build_model
+from exudyn_models.road import HarmonicRoad
+from exudyn_models.shooting import branch_dataset, continue_branch
 from exudyn_models.study import CasesFailed, make_case, run_study
 
 DIRECTIONS = ("up", "down")
@@ -46,8 +50,6 @@ def sweep_cases(amplitudes, fmin_hz, fmax_hz, df_hz, directions=DIRECTIONS, mode
 def run_sweeps(out: Path, amplitudes, fmin_hz, fmax_hz, df_hz, directions=DIRECTIONS, model="coupled",
                damper="constant", workers=None, progress=True, speed_kmh=None, vehicle=None):
     """Run (or resume) the sweeps; return ({(amplitude, direction): Dataset}, engine summary)."""
-    import xarray as xr
-
     cases = sweep_cases(amplitudes, fmin_hz, fmax_hz, df_hz, directions, model, damper, speed_kmh, vehicle)
     summary = run_study(cases, out, run_case, workers=workers, progress=progress, name=f"sweeps {model}")
     if summary.failed:
@@ -95,7 +97,7 @@ def _panels(model) -> tuple[list, list]:
 def sweep_figures(out: Path, sweeps: dict, linear: dict, label: str, stem: str, model) -> list[Path]:
     """Transmissibility, RMS and bifurcation figures of a set of sweeps {(amplitude, direction):
     Dataset} of ``model``, against ``linear`` {calibration: :func:`linear_curves`}; returns the files."""
-    from postprocess.plots import plot_bifurcation, plot_sweep_response
+    from postprocess.plots import plot_bifurcation, plot_sweep_response  # matplotlib: only when figures are drawn
 
     trans, rms = _panels(model)
     colors = {a: f"C{i}" for i, a in enumerate(sorted({a for a, _ in sweeps}))}
@@ -121,8 +123,6 @@ def study_sweep_figures(study, out: Path) -> list[Path]:
     """Figures of a harmonic-sweep study (``ridebio run``): one set per grid point of the swept
     values other than the amplitude and the direction, with every amplitude's up and down
     sweeps against the tangent linearization of that point's model."""
-    import xarray as xr
-
     groups = {}
     for case in study.cases:
         point = tuple((k, v) for k, v in case.coordinates.items() if k not in ("amplitude_m", "direction"))
@@ -194,12 +194,7 @@ def branch_command(out, amplitude, f_start, f_stop, period, ds_step, model_name,
                    speed_kmh=None, vehicle=None):
     """``ridebio branch``: shooting + continuation of one branch from the steady state at f_start
     (``speed_kmh``: v0, needed by the half car)."""
-    import time
-
-    from exudyn_models.harmonic import steady_state
-    from exudyn_models.road import HarmonicRoad
-    from exudyn_models.shooting import branch_dataset, continue_branch
-    from postprocess.plots import BRANCH_PANELS, plot_branch
+    from postprocess.plots import BRANCH_PANELS, plot_branch  # matplotlib: only when figures are drawn
 
     model = spec_model({"model": {"name": model_name}, "parameters": {"damper": damper}, "vehicle": vehicle})
     start = time.perf_counter()
@@ -246,10 +241,7 @@ def _nearest(ds, f):
 
 def figures_10_13(out: Path, workers=None, progress=True, damper="constant"):
     """Figs. 10-13, a shooting branch through the 7 Hz region, and the numbers for the report."""
-    import time
-
-    from exudyn_models.harmonic import poincare_section
-    from postprocess.plots import plot_branch, plot_poincare
+    from postprocess.plots import plot_branch, plot_poincare  # matplotlib: only when figures are drawn
 
     out = Path(out)
     fmin, fmax, df = SWEEP_RANGE
@@ -289,8 +281,6 @@ def figures_10_13(out: Path, workers=None, progress=True, damper="constant"):
                          "bifurcations": [{"frequency_hz": b["frequency_hz"], "kind": b["kind"],
                                            "multiplier": [b["crossing_multiplier"].real, b["crossing_multiplier"].imag]}
                                           for b in bifurcations]}
-    from exudyn_models.harmonic import frequency_sweep, sweep_frequencies
-
     start = time.perf_counter()       # the brute-force sweep over the branch's range, timed the same way
     brute = frequency_sweep(model, 0.02, sweep_frequencies(6.5, 8.0, df, "up"))
     numbers["brute_force_6.5_8"] = {"wall_time_s": time.perf_counter() - start, "frequencies": len(brute),

@@ -7,6 +7,7 @@ Ensembles of 300 samples (roads of 1000 m) for class A at 120 km/h, the class B-
 from __future__ import annotations
 
 import json
+import time
 from pathlib import Path
 
 import numpy as np
@@ -14,7 +15,7 @@ import numpy as np
 from exudyn_models import json_output
 from exudyn_models.cases import case_parameters, run_case
 from exudyn_models.models import build_model
-from exudyn_models.random_ensemble import ensemble_cases, ensemble_summary
+from exudyn_models.random_ensemble import ensemble_cases, ensemble_summary, sample_road
 from exudyn_models.study import CasesFailed, run_study
 
 LENGTH_M = 1000.0
@@ -40,8 +41,7 @@ def write_ensemble(out: Path, cases, model, road: dict, label: str, title: str) 
     ``<label>.nc`` (mean PSDs, standard errors, eq. (11)), ``<label>.json`` (summary),
     ``<label>_psd.png`` and, per large-amplitude sample, the harmonics (n, omega, amplitude,
     phase) of its road in ``<label>_large_amplitude/sample_<index>_harmonics.csv``."""
-    from exudyn_models.random_ensemble import sample_road
-    from postprocess.plots import plot_ensemble_psd
+    from postprocess.plots import plot_ensemble_psd  # matplotlib: only when figures are drawn
 
     out = Path(out)
     summary, ds = ensemble_summary(cases, out, model, road)
@@ -71,9 +71,7 @@ def _band_ratio(ds, mass):
 def figures_14_16(out: Path, workers=None, progress=True, damper="constant", sg_unit="cycle"):
     """Figs. 14-16 and the numbers for the report. ``sg_unit = "rad"`` reads the paper's road
     values per rad/m instead of per cycle/m (see :mod:`exudyn_models.random_road`)."""
-    import time
-
-    from postprocess.plots import plot_cumulative_rms, plot_psd_family
+    from postprocess.plots import plot_cumulative_rms, plot_psd_family  # matplotlib: only when figures are drawn
 
     out = Path(out)
     numbers, files, results = {"damper": damper, "sg_unit": sg_unit}, [], {}

@@ -125,6 +125,7 @@ def test_exudyn_connector_forces_equal_the_element_laws():
     import exudyn.itemInterface as ei
 
     from exudyn_models.exudyn_system import build_exudyn_system
+    from exudyn_models.integration import case_context, solve
     from exudyn_models.statics import static_equilibrium
 
     model = coupled_model()
@@ -140,12 +141,7 @@ def test_exudyn_connector_forces_equal_the_element_laws():
                                                                                   exu.OutputVariableType.Coordinates_t)
                      for n in system.nodes]
             mbs.Assemble()
-            settings = exu.SimulationSettings()
-            settings.timeIntegration.numberOfSteps = 400
-            settings.timeIntegration.endTime = 0.4
-            settings.timeIntegration.verboseMode = 0
-            settings.solution.file.write = False
-            mbs.SolveDynamic(settings)
+            solve(mbs, 0.4, 400, context=case_context(variant, BUMP))
             t = mbs.GetSensorStoredData(sensors[0])[:, 0]
             exudyn_F = np.stack([mbs.GetSensorStoredData(s)[:, 1] for s in sensors], axis=1)
             n = len(system.nodes)

@@ -192,7 +192,7 @@ def test_comfort_floor_under_each_seat_is_the_seat_mount_motion():
     """ISO 2631-1 weights the floor under each seat: heave + x pitch of the body. Checked
     against the second difference of the seat-mount position read from the seat suspension's
     deformation (d3 = floor - seat), which Exudyn's run gives independently."""
-    from exudyn_models.random_ensemble import _comfort_places
+    from postprocess.comfort import _comfort_places
 
     m = half_car_model()
     r = run_transient(m, IsolatedIrregularity.from_speed(0.03, 20 / 3.6, 1.0), 2.0, step_s=1e-3)

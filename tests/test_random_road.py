@@ -3,9 +3,9 @@ import numpy as np
 import pytest
 from scipy.signal import welch
 
+from exudyn_models.frequency_response import response_psd
 from exudyn_models.models import quarter_car_model
-from exudyn_models.random_road import (harmonic_amplitudes, ramp_in, road_class_sg_ref, response_psd,
-                                       spectral_density, synthesise_profile)
+from exudyn_models.random_road import harmonic_amplitudes, ramp_in, road_class_sg_ref, spectral_density, synthesise_profile
 
 
 def test_road_classes_and_eq10():

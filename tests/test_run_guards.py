@@ -7,6 +7,7 @@ import time
 import numpy as np
 import pytest
 
+from exudyn_models.integration import SolverFailed
 from exudyn_models.models import build_model, coupled_model, quarter_car_model
 from exudyn_models.parameters import PAPER_DEFAULTS, ParameterError
 from exudyn_models.road import IsolatedIrregularity, Stationary, TabulatedRoad
@@ -74,7 +75,6 @@ def test_comfort_adds_the_wk_band():
 def test_absurd_parameters_are_refused_at_once_instead_of_hanging(parameter, value):
     model = coupled_model(PAPER_DEFAULTS.replace(**{parameter: value}))
     assert highest_frequency_hz(model) > 1e5              # sqrt(k / m) / 2 pi: enormous
-    start = time.perf_counter()
     with pytest.raises(ParameterError, match=r"step_s = 0.001 is out of range: allowed <= .* highest natural"):
         run_transient(model, IsolatedIrregularity(0.1, 10.0), 3.0, 1e-3)
     with pytest.raises(ParameterError, match=r"would take .* steps .*allowed max_steps = 1000000; raise max_steps"):
@@ -171,9 +171,9 @@ def test_a_10_km_profile_at_60_kmh_runs_and_reports(tmp_path):
     the path of ``ridebio profile`` (profile_road, run_transient, transient_summary,
     comfort_scalars). Checks the grid, HIC and comfort values against the run's own histories
     (the Wk RMS of the seat lies between 0.3 and 1.1 of its unweighted RMS: |Wk| <= 1.05)."""
-    from exudyn_models.random_ensemble import comfort_scalars
     from exudyn_models.random_road import density_per_rad, synthesise_profile
     from exudyn_models.road_profile import RAMP_S, profile_road, read_profile
+    from postprocess.comfort import comfort_scalars
 
     v0 = 60 / 3.6
     z, e, _ = synthesise_profile(density_per_rad(16e-6), 1.0, 10e3, 5.0, 0.05, seed=7)
@@ -204,5 +204,7 @@ def test_a_failed_solver_names_the_time_and_the_step(monkeypatch):
         raise exu.exudynCPP.SolverError("SolveDynamic terminated")
 
     monkeypatch.setattr(exu.MainSystem, "SolveDynamic", fail)
-    with pytest.raises(RuntimeError, match=r"solver failed \(DYNAMIC SOLVER FAILED\) at t = .* step_s = 0.001"):
+    with pytest.raises(SolverFailed, match=r"solver failed \(DYNAMIC SOLVER FAILED\) at t = .* for quarter-car "
+                                           r"\(nonlinear\) with .* \(highest natural frequency 9.531 Hz\) at "
+                                           r"step_s = 0.001: Newton did not converge even with reduced steps"):
         run_transient(quarter_car_model(), IsolatedIrregularity(0.05, 2.0), 1.0, 1e-3)

@@ -1,0 +1,166 @@
+"""A case spec: the plain, JSON-serialisable dict of a study case, and what it resolves to.
+
+A case spec is a dict::
+
+    {"analysis": "transient",
+     "model": {"name": "coupled", "variant": "nonlinear", "calibration": "tangent"},
+     "parameters": {"k3": 2e5, "damper": "bilinear"},       # changes to the paper's defaults
+     "road": {"type": "bump", "amplitude_m": 0.1, "frequency_hz": 10.0},
+     "run": {"duration_s": 3.0, "step_s": None, "user_functions": "symbolic"},
+     "output": {"histories": False}}
+
+This module resolves it (parameters, vehicle, model, road, duration, the key that identifies
+its result) and runs nothing: the analyses that take a spec (harmonic sweeps, random-road
+samples) use it, and :mod:`exudyn_models.cases`, which runs a case of any analysis, builds on
+both.
+"""
+from __future__ import annotations
+
+import math
+
+from .linearization import CALIBRATIONS, linearized
+from .models import MODELS, build_model
+from .parameters import (HALF_CAR_DEFAULTS, PAPER_DEFAULTS, HalfCarParameters, ParameterError, check_positive,
+                         seat_stiffness_from_kappa3, vehicle_parameters)
+from .road import IsolatedIrregularity
+from .road_profile import RAMP_S, profile_road
+from .transient import default_step_s
+
+VARIANTS = {"nonlinear": None, "linearized": "all", "biodynamic-linearized": {4, 5, 6, 7}}
+"""Model variants: as written, linearized at static equilibrium (eq. (1), bilateral), or only
+the biodynamic part (elements 4-7) linearized, its seat contact still separating (Fig. 6)."""
+
+ROAD_TYPES = ("bump", "pothole", "irregularity", "profile")
+"""Eq. (8) roads, and a measured profile (``file``, read by the study file into the spec)."""
+
+SCHEMA = {
+    "analysis": ("transient", "harmonic-sweep", "random-road"),
+    "model": {"name": tuple(MODELS), "variant": tuple(VARIANTS), "calibration": CALIBRATIONS},
+    "road": {"type": ROAD_TYPES, "amplitude_m": float, "frequency_hz": float, "phase_rad": float,
+             "speed_kmh": float, "length_m": float, "file": str, "detrend": ("linear", "none")},
+    "run": {"duration_s": float, "step_s": float, "user_functions": ("symbolic", "python"), "check_accuracy": bool,
+            "max_steps": float, "max_cases": float, "case_timeout_s": float},
+    "output": {"histories": bool, "quantities": list},
+}
+"""Allowed keys of a case spec: a tuple lists the allowed values, a type the allowed type.
+``parameters`` takes any field of :class:`~exudyn_models.parameters.ModelParameters`, and
+``kappa3`` (normalised seat stiffness, Section 3.1) instead of k3."""
+
+DEFAULT_SPEC = {
+    "analysis": "transient",
+    "model": {"name": "coupled", "variant": "nonlinear", "calibration": "tangent"},
+    "parameters": {},
+    "vehicle": {},
+    "road": {"type": "bump", "amplitude_m": 0.1, "frequency_hz": 10.0},
+    "run": {"duration_s": 3.0, "step_s": None, "user_functions": "symbolic"},
+    "output": {"histories": False},
+}
+
+
+def build_road(road: dict):
+    """The road of a spec's ``road`` table: eq. (8) from a frequency, or a speed [km/h] and a
+    length [m]; or a measured profile (``distance_m``, ``elevation_m`` as read from ``file``,
+    ``speed_kmh``, ``detrend``: :func:`exudyn_models.road_profile.profile_road`)."""
+    kind = road.get("type", "bump")
+    if kind == "profile":
+        if "distance_m" not in road or "speed_kmh" not in road:
+            raise ParameterError("road: a profile needs file (or distance_m and elevation_m) and speed_kmh")
+        unused = sorted(set(road) & {"amplitude_m", "frequency_hz", "phase_rad", "length_m"})
+        if unused:
+            raise ParameterError(f"road.{unused[0]} is not used by a profile road")
+        check_positive("road.speed_kmh", road["speed_kmh"])
+        return profile_road(road["distance_m"], road["elevation_m"], road["speed_kmh"] / 3.6, road.get("detrend", "linear"),
+                            f"profile {road.get('file', '')}".strip())
+    phase = {"bump": 0.0, "pothole": math.pi}.get(kind, road.get("phase_rad", 0.0))
+    if kind != "irregularity" and "phase_rad" in road:
+        raise ParameterError(f"road.phase_rad is only allowed with road.type = 'irregularity', not {kind!r}")
+    unused = sorted(set(road) & {"file", "detrend", "distance_m", "elevation_m"})
+    if unused:
+        raise ParameterError(f"road.{unused[0]} is only used by road.type = 'profile', not {kind!r}")
+    if "amplitude_m" not in road:
+        raise ParameterError(f"road.amplitude_m: missing (the height x_g of the {kind} [m], eq. (8))")
+    if "frequency_hz" in road and ("speed_kmh" in road or "length_m" in road):
+        raise ParameterError("road: give frequency_hz, or speed_kmh with length_m, not both")
+    if "frequency_hz" in road:
+        return IsolatedIrregularity(road["amplitude_m"], road["frequency_hz"], phase)
+    if "speed_kmh" in road and "length_m" in road:
+        check_positive("road.speed_kmh", road["speed_kmh"])
+        return IsolatedIrregularity.from_speed(road["amplitude_m"], road["speed_kmh"] / 3.6, road["length_m"], phase)
+    raise ParameterError("road: needs frequency_hz, or speed_kmh and length_m")
+
+
+def case_parameters(parameters: dict):
+    """ModelParameters from a spec's ``parameters`` table; ``kappa3`` sets k3 = kappa3^2 k_s."""
+    changes = dict(parameters)
+    if "kappa3" in changes:
+        if "k3" in changes:
+            raise ParameterError("parameters: give k3 or kappa3, not both")
+        changes["k3"] = seat_stiffness_from_kappa3(changes.pop("kappa3"))
+    return PAPER_DEFAULTS.replace(**changes)
+
+
+def case_vehicle(spec: dict) -> HalfCarParameters | None:
+    """The vehicle of a spec's ``vehicle`` table (None without one: the model's defaults)."""
+    vehicle = spec.get("vehicle") or {}
+    return vehicle_parameters(vehicle) if vehicle else None
+
+
+def spec_model(spec: dict):
+    """The model a spec names, with its parameters and vehicle (not linearized)."""
+    return build_model(spec["model"]["name"], case_parameters(spec.get("parameters", {})), case_vehicle(spec))
+
+
+def build_case_model(spec: dict):
+    """The (possibly linearized) model of a spec, validated."""
+    m = spec["model"]
+    model = spec_model(spec)
+    elements = VARIANTS[m["variant"]]
+    if elements is None:
+        return model
+    if elements != "all" and not {e.number % 100 for e in model.elements} & elements:
+        raise ParameterError(f"model.variant = {m['variant']!r} does not apply to model.name = {m['name']!r}: "
+                             "it has no biodynamic elements (allowed: nonlinear, linearized)")
+    if elements == "all":
+        return linearized(model, m["calibration"])
+    return linearized(model, m["calibration"], elements, keep_contacts=True)
+
+
+RUN_LIMITS = ("max_steps", "max_cases", "case_timeout_s")
+"""``[run]`` keys that bound the cost of a study (:mod:`exudyn_models.limits`, the study engine's
+per-case timeout); not part of a case's id."""
+
+CASE_FORMAT_VERSIONS = {"transient": 6, "harmonic-sweep": 5, "random-road": 5}
+"""Part of every case id, per analysis: raise it when a change of the code changes a case's
+results or the set of scalars, so resumed studies recompute instead of mixing old and new cases.
+Transient 6: per-axle and per-passenger scalars of the half car."""
+
+
+def case_duration_s(run: dict, road) -> float:
+    """The run's duration [s]: as given, or (None, a profile road) the time to cross the profile."""
+    if run.get("duration_s") is None:
+        if not hasattr(road, "t_s"):
+            raise ParameterError("run.duration_s: missing")
+        return float(road.t_s[-1])
+    if hasattr(road, "t_s") and not 2 * RAMP_S <= run["duration_s"] <= road.t_s[-1] + 1e-9:
+        raise ParameterError(f"run.duration_s = {run['duration_s']} is out of range: allowed {2 * RAMP_S:g} .. "
+                             f"{road.t_s[-1]:.4g} s (the first {RAMP_S:g} s fade the profile in; the profile ends then)")
+    return float(run["duration_s"])
+
+
+def case_key(spec: dict) -> dict:
+    """Everything that determines a case's result: the spec with every parameter resolved, the
+    format version of its analysis and, for a transient case, the road and the time step resolved."""
+    version = CASE_FORMAT_VERSIONS[spec["analysis"]]
+    parameters = case_parameters(spec.get("parameters", {})).as_dict()
+    vehicle = {}
+    if spec["model"]["name"] == "half-car":       # its vehicle, resolved (the defaults too)
+        vehicle = {"vehicle": (case_vehicle(spec) or HALF_CAR_DEFAULTS).as_dict()}
+    if spec["analysis"] != "transient":
+        run = {k: v for k, v in spec.get("run", {}).items() if k not in RUN_LIMITS}
+        return {**spec, "parameters": parameters, **vehicle, "version": version, **({"run": run} if "run" in spec else {})}
+    road = build_road(spec["road"])
+    run = {k: v for k, v in spec["run"].items() if k not in RUN_LIMITS}     # limits never change a result
+    run["step_s"] = run.get("step_s") or default_step_s(road)
+    described = spec["road"] if spec["road"].get("type") == "profile" else road.describe()   # a profile by its data
+    return {"version": version, "analysis": spec["analysis"], "model": spec["model"],
+            "parameters": parameters, **vehicle, "road": described, "run": run, "output": spec.get("output", {})}
