@@ -8,7 +8,7 @@ import a study needs.
 """
 from __future__ import annotations
 
-from postprocess.comfort import COMFORT_KEYS, comfort_scalars
+from postprocess.comfort import COMFORT_KEYS
 from postprocess.histories import to_dataset
 from postprocess.summary import transient_summary
 
@@ -16,8 +16,8 @@ from .accuracy import step_halving_estimate
 from .case_spec import (CASE_FORMAT_VERSIONS, DEFAULT_SPEC, ROAD_TYPES, RUN_LIMITS, SCHEMA, VARIANTS, build_case_model,
                         build_road, case_duration_s, case_key, case_parameters, case_vehicle, spec_model)
 from .harmonic import run_sweep_case
+from .profile_run import profile_comfort
 from .random_ensemble import run_random_case
-from .road_profile import RAMP_S
 from .study import make_case
 from .transient import MAX_STEPS, run_transient
 
@@ -122,7 +122,7 @@ def run_case(spec: dict) -> dict:
     summary = transient_summary(result)
     scalars = transient_scalars(summary)
     if spec["road"].get("type") == "profile":              # ride comfort over a measured road
-        scalars.update(comfort_scalars(model, result, RAMP_S))
+        scalars.update(profile_comfort(model, result))
     wanted = spec.get("output", {}).get("quantities")
     if wanted:
         scalars = {k: v for k, v in scalars.items() if k in wanted}

@@ -33,7 +33,9 @@ _EXPORTS = {
     "steady_state": "exudyn_models.harmonic", "frequency_sweep": "exudyn_models.harmonic",
     "sweep_frequencies": "exudyn_models.harmonic", "poincare_section": "exudyn_models.harmonic",
     "shoot": "exudyn_models.shooting", "continue_branch": "exudyn_models.shooting",
-    "ensemble_cases": "exudyn_models.random_ensemble",
+    "ensemble_cases": "exudyn_models.random_ensemble", "harmonic_sweep": "exudyn_models.sweeps",
+    "follow_branch": "exudyn_models.branches", "seat_map": "exudyn_models.seat_map",
+    "plan_profile_run": "exudyn_models.profile_run", "run_profile": "exudyn_models.profile_run",
     # studies
     "load_study": "exudyn_models.study_file", "run_study": "exudyn_models.study",
     "run_case": "exudyn_models.cases",

@@ -233,7 +233,7 @@ def _cmd_run(args) -> dict:
     if study.ensembles:
         result["ensembles"] = _study_ensembles(study, args.out, quiet=args.json)
     if study.cases and study.cases[0].spec["analysis"] == "harmonic-sweep":
-        from .section32 import study_sweep_figures
+        from exudyn_models.sweeps import study_sweep_figures
 
         result["figures"] = [str(f) for f in study_sweep_figures(study, args.out)]
         if not args.json:
@@ -270,7 +270,7 @@ def _study_ensembles(study, out: Path, quiet: bool) -> list:
 
 
 def _cmd_seat_map(args) -> dict:
-    from .section31 import seat_grid, seat_map
+    from exudyn_models.seat_map import seat_grid, seat_map
 
     grid = seat_grid(tuple(args.kappa3), tuple(args.zeta3), args.max_cases or MAX_CASES)
     if args.dry_run:
@@ -302,13 +302,12 @@ def _cmd_seat_map(args) -> dict:
 def _cmd_sweep(args):
     import tempfile
 
-    from .section32 import sweep_command
+    from exudyn_models.sweeps import harmonic_sweep
 
     directions = ("up", "down") if args.direction == "both" else (args.direction,)
     if args.dry_run:
         from exudyn_models.harmonic import sweep_frequencies
-
-        from .section32 import sweep_cases
+        from exudyn_models.sweeps import sweep_cases
 
         cases = sweep_cases([args.amplitude], args.fmin, args.fmax, args.df, directions, args.model, args.damper,
                             args.speed_kmh, _vehicle(args))
@@ -316,10 +315,10 @@ def _cmd_sweep(args):
             sweep_frequencies(args.fmin, args.fmax, args.df, "up")), directions=list(directions))
     with tempfile.TemporaryDirectory() as tmp:
         out = args.out or Path(tmp)
-        points, files, summary = sweep_command(out, args.amplitude, args.fmin, args.fmax, args.df, directions,
-                                               args.model, args.calibration, args.damper, args.workers,
-                                               progress=not args.json, speed_kmh=args.speed_kmh,
-                                               vehicle=_vehicle(args))
+        run = harmonic_sweep(out, args.amplitude, args.fmin, args.fmax, args.df, directions, args.model,
+                             args.calibration, args.damper, args.workers, progress=not args.json,
+                             speed_kmh=args.speed_kmh, vehicle=_vehicle(args))
+    points = run.points
     if not args.json:
         for p in points:
             kind = p["classification"] + (f" (n = {p['period']})" if p["period"] else f" (K = {p['zero_one_K']:.2f})")
@@ -329,39 +328,31 @@ def _cmd_sweep(args):
             lost = [c.replace("_", " ") for c, lost in p["contact_loss"].items() if lost]
             print(f"{p['direction']:>4} {p['frequency_hz']:7.3f} Hz  {kind:<26} {pelvis}  {wheels}  "
                   f"contact loss: {', '.join(lost) or 'none'}")
-        print(f"{len(points)} points, {summary.wall_time_s:.1f} s ({summary.workers}); damper {args.damper}")
+        print(f"{len(points)} points, {run.summary.wall_time_s:.1f} s ({run.summary.workers}); damper {args.damper}")
         if args.out:
-            for f in files:
+            for f in run.files:
                 print(f"wrote {f}")
     return points
 
 
 def _cmd_branch(args) -> dict:
+    from exudyn_models.branches import follow_branch
     from exudyn_models.shooting import check_branch
-
-    from .section32 import branch_command
 
     check_branch(args.fstart, args.fstop, args.period, args.ds)
     if args.dry_run:
         _model(args).base_delays_s(None if args.speed_kmh is None else args.speed_kmh / 3.6)
         return _plan("branch", fstart_hz=args.fstart, fstop_hz=args.fstop, period=args.period, ds=args.ds)
-    ds, bifurcations, files, wall = branch_command(args.out, args.amplitude, args.fstart, args.fstop, args.period,
-                                                   args.ds, args.model, args.damper, progress=not args.json,
-                                                   speed_kmh=args.speed_kmh, vehicle=_vehicle(args))
-    out = {"amplitude_m": args.amplitude, "period": args.period, "damper": args.damper, "wall_time_s": wall,
-           "points": [{"frequency_hz": float(f), "stable": bool(s), "max_multiplier_modulus": float(m)}
-                      for f, s, m in zip(ds.frequency.values, ds.stable.values, ds.max_multiplier_modulus.values)],
-           "bifurcations": [{"frequency_hz": b["frequency_hz"], "kind": b["kind"],
-                             "crossing_multiplier": [b["crossing_multiplier"].real, b["crossing_multiplier"].imag],
-                             "multipliers": [[z.real, z.imag] for z in b["multipliers"]]} for b in bifurcations],
-           "files": [str(f) for f in files]}
+    branch = follow_branch(args.out, args.amplitude, args.fstart, args.fstop, args.period, args.ds, args.model,
+                           args.damper, progress=not args.json, speed_kmh=args.speed_kmh, vehicle=_vehicle(args))
+    out = branch.as_dict()
     if not args.json:
-        print(f"{len(out['points'])} orbits in {wall:.1f} s; bifurcations:")
-        for b in bifurcations:
+        print(f"{len(out['points'])} orbits in {branch.wall_time_s:.1f} s; bifurcations:")
+        for b in branch.bifurcations:
             mu = b["crossing_multiplier"]
             print(f"  {b['kind']:<16} at {b['frequency_hz']:.4f} Hz (multiplier {mu.real:+.4f}{mu.imag:+.4f}j, "
                   f"|mu| = {abs(mu):.4f})")
-        for f in files:
+        for f in branch.files:
             print(f"wrote {f}")
     return out
 
@@ -455,36 +446,16 @@ def _rerun_sample(args, road: dict) -> dict:
 def _cmd_profile(args) -> dict:
     """A run over a measured road profile: peaks, HIC15, contact loss, ISO 2631-1 per seat, and
     the profile's roughness class."""
-    from exudyn_models.road_profile import (RAMP_S, linear_comparison, profile_road, profile_warnings, read_profile,
-                                            roughness)
-    from exudyn_models.transient import run_transient
-    from postprocess.comfort import comfort_scalars
-    from postprocess.summary import transient_summary
+    from exudyn_models.profile_run import plan_profile_run, run_profile
 
-    distance, elevation = read_profile(args.file)
     model = _model(args)
-    road = profile_road(distance, elevation, args.speed_kmh / 3.6, args.detrend, f"profile {args.file.name}")
-    step = default_step_s(road, model) if args.step is None else args.step
-    delays = model.base_delays_s(road.speed_m_s)
-    check_run_grid(road, float(road.t_s[-1]), step, float(max(delays)), model=model, comfort=True,
-                   max_steps=args.max_steps)
+    plan = plan_profile_run(args.file, args.speed_kmh, model, args.detrend, args.step, args.max_steps)
     if args.dry_run:
-        return _plan("profile", model=model.name, file=str(args.file), points=len(distance),
-                     duration_s=float(road.t_s[-1]), step_s=step, steps=round(float(road.t_s[-1]) / step))
-    try:
-        rough = roughness(distance, elevation, args.detrend)
-    except ValueError as err:                 # too short or too coarse to classify: the run goes on
-        rough = {"error": str(err)}
-    result = run_transient(model, road, float(road.t_s[-1]), step, max_steps=args.max_steps, comfort=True)
-    summary = transient_summary(result)
-    warnings = profile_warnings(distance, elevation, road.speed_m_s, args.detrend) + summary.get("warnings", [])
-    _print_warnings(warnings)
-    summary["road"] = {"file": str(args.file), "points": len(distance), "length_m": float(distance[-1] - distance[0]),
-                       "speed_kmh": args.speed_kmh, "detrend": args.detrend, "ramp_s": RAMP_S}
-    summary["roughness"] = {k: v for k, v in rough.items() if not isinstance(v, type(distance))}
-    summary["warnings"] = warnings
-    summary["iso2631"] = {k.removeprefix("iso2631_"): v for k, v in comfort_scalars(model, result, RAMP_S).items()}
-    summary["linear"] = linear_comparison(model, result)
+        return _plan("profile", model=model.name, file=str(args.file), points=len(plan.distance_m),
+                     duration_s=plan.duration_s, step_s=plan.step_s, steps=plan.steps)
+    run = run_profile(plan)
+    summary, result, rough = run.summary, run.result, run.roughness
+    _print_warnings(summary["warnings"])
     if args.out:
         from postprocess.histories import write_histories
         from postprocess.plots import plot_profile_run
@@ -498,7 +469,7 @@ def _cmd_profile(args) -> dict:
         (args.out / "summary.json").write_text(json_output.dumps(summary, indent=2))
     if not args.json:
         r = summary["roughness"]
-        print(f"{args.file.name}: {summary['road']['length_m']:.1f} m, {len(distance)} points at "
+        print(f"{args.file.name}: {summary['road']['length_m']:.1f} m, {summary['road']['points']} points at "
               f"{args.speed_kmh:g} km/h ({result.t[-1]:.1f} s); " + (
                   f"eq. (10) fit S_g(Omega_ref) = {r['sg_ref_m2_per_cycle_m']:.3g} m^2/(cycle/m): class "
                   f"{r['paper_class']} (paper), G_d(n0) = {r['gd_n0_m3']:.3g} m^3: ISO 8608 class {r['iso_8608_class']}"
@@ -520,7 +491,7 @@ def _cmd_profile(args) -> dict:
 
 
 def _cmd_reproduce(args) -> dict:
-    from .paper import reproduce
+    from .report import reproduce
 
     if args.dry_run:
         return _plan("reproduce", harmonic=not args.no_harmonic, random=not args.no_random)

@@ -1,14 +1,17 @@
-"""The paper's stated numbers and the reproduction report (``ridebio reproduce``).
+"""The paper's stated numbers and the runner of ``ridebio reproduce``.
 
-Implemented so far: the natural-frequency table and Fig. 2 (Section 3), Figs. 3-9 and the seat
-map (Section 3.1, figures in :mod:`ridebio.section31`).
-Each figure's data are written next to it; report.md lists every statement the paper makes
-about these figures next to what our model gives.
+Here: the natural-frequency table and Fig. 2 (Section 3), Figs. 3-4 and their statements
+(Section 3.1); the other figures come from :mod:`ridebio.section31` (Figs. 5-9),
+:mod:`ridebio.section32` (Figs. 10-13) and :mod:`ridebio.section33` (Figs. 14-16).
+:func:`run_reproduction` computes them all, each figure's data written next to it;
+:mod:`ridebio.report` fills report.md from the result, every statement of the paper next to
+what our model gives.
 """
 from __future__ import annotations
 
 import sys
 import time
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -18,13 +21,14 @@ from exudyn_models.models import build_model, coupled_model
 from exudyn_models.modes import modes, natural_frequencies_versus
 from exudyn_models.parameters import PAPER_DEFAULTS, ModelParameters
 from exudyn_models.road import IsolatedIrregularity
+from exudyn_models.seat_map import seat_map
 from exudyn_models.transient import run_transient
 from postprocess.histories import write_histories
 from postprocess.summary import transient_summary
 
-from .section31 import figures_5_6, figures_7_8_9, seat_map, statements_5_9
-from .section32 import AMPLITUDES_M, figures_10_13, statements_section32
-from .section33 import ENSEMBLES, LENGTH_M, SAMPLES, figures_14_16, statements_section33
+from .section31 import figures_5_6, figures_7_8_9
+from .section32 import figures_10_13
+from .section33 import figures_14_16
 
 PAPER_FREQUENCIES_HZ = {
     "quarter-car": [0.97, 9.53],
@@ -39,7 +43,7 @@ DAMPERS = ("constant", "bilinear")
 HUMAN = ("pelvis", "torso", "viscera", "head")
 
 
-def _log(progress: bool, text: str) -> None:
+def log_progress(progress: bool, text: str) -> None:
     if progress:
         print(text, file=sys.stderr, flush=True)
 
@@ -68,7 +72,7 @@ def figure_2(out: Path, progress: bool) -> list[Path]:
               "kc": (np.logspace(3, 6, 61), "seat cushion stiffness $k_c$ [N/m]", "b", ("tangent",))}
     for name, (values, label, panel, calibrations) in sweeps.items():
         for calibration in calibrations:
-            _log(progress, f"Fig. 2{panel}: natural frequencies versus {name} ({calibration} calibration)")
+            log_progress(progress, f"Fig. 2{panel}: natural frequencies versus {name} ({calibration} calibration)")
             f = natural_frequencies_versus(name, values, "coupled", calibration)
             stem = f"fig02{panel}_{name}_{calibration}"
             header = f"{name}_N_per_m," + ",".join(f"mode{i + 1}_Hz" for i in range(f.shape[1]))
@@ -98,7 +102,7 @@ def figures_3_4(out: Path, progress: bool) -> tuple[list[Path], dict]:
             for f in BUMP_FREQUENCIES_HZ:
                 done += 1
                 road = IsolatedIrregularity.bump(amplitude, f)
-                _log(progress, f"[{done}/{total}] {figure}: bump x_g = {amplitude} m, {f:g} Hz, {damper} damper")
+                log_progress(progress, f"[{done}/{total}] {figure}: bump x_g = {amplitude} m, {f:g} Hz, {damper} damper")
                 res = run_transient(model, road, duration_s=max(3.0, 10 * road.tau_s))
                 results.append(res)
                 key = f"{figure}_xg{amplitude:g}_{f:g}Hz_{damper}"
@@ -195,9 +199,28 @@ def section_31_statements(summaries: dict) -> str:
     return "\n".join(rows)
 
 
-def reproduce(out: Path, progress: bool = True, workers: int | None = None, harmonic: bool = True,
-              random: bool = True) -> dict:
-    """Write Fig. 2, Figs. 3-9, the seat map, their data and report.md into ``out``; return the file list.
+@dataclass
+class Reproduction:
+    """What ``ridebio reproduce`` computed: each section's numbers, the files, the timings [s].
+
+    ``harmonic`` and ``random`` are None where those sections were not run."""
+
+    frequency_table: str
+    bump_summaries: dict
+    fig56: dict
+    fig79: dict
+    seat_sweep_wall_s: float
+    seat_map: dict
+    harmonic: dict | None
+    random: dict | None
+    files: list = field(default_factory=list)
+    elapsed_s: float = 0.0
+
+
+def run_reproduction(out: Path, progress: bool = True, workers: int | None = None, harmonic: bool = True,
+                     random: bool = True) -> Reproduction:
+    """Compute Fig. 2, Figs. 3-9, the seat map and (unless switched off) Figs. 10-16 into ``out``
+    with their data; the report is written by :func:`reproduce`.
 
     The seat sweeps run through the study engine in ``out/data``, so an interrupted
     reproduction resumes where it stopped."""
@@ -209,110 +232,24 @@ def reproduce(out: Path, progress: bool = True, workers: int | None = None, harm
     files = figure_2(out, progress)
     bump_files, summaries = figures_3_4(out, progress)
     files += bump_files
-    _log(progress, "Figs. 5-6: x_g = 0.14 m at 10 Hz, nonlinear against linearized models")
+    log_progress(progress, "Figs. 5-6: x_g = 0.14 m at 10 Hz, nonlinear against linearized models")
     fig56_files, fig56 = figures_5_6(out)
     sweep_start = time.perf_counter()
     fig79_files, fig79 = figures_7_8_9(out, workers=workers, progress=progress)
     sweep_wall = time.perf_counter() - sweep_start
-    _log(progress, "seat map: HIC15 and pelvis peak load over (kappa3, zeta3)")
+    log_progress(progress, "seat map: HIC15 and pelvis peak load over (kappa3, zeta3)")
     design = seat_map(out / "seat_map", hic_limit=0.10, pelvis_load_limit_N=550.0, seat_travel_limit_m=0.10,
                       workers=workers, progress=progress)
     files += fig56_files + fig79_files + [Path(f) for f in design["files"]]
-    harmonic_text = "Not run (`--no-harmonic`)."
+    h = r = None
     if harmonic:
-        _log(progress, "Figs. 10-13: harmonic sweeps (0.5-15 Hz, 0.05 Hz, both directions), shooting, Poincare sections")
+        log_progress(progress, "Figs. 10-13: harmonic sweeps (0.5-15 Hz, 0.05 Hz, both directions), shooting, Poincare sections")
         harmonic_files, h = figures_10_13(out, workers=workers, progress=progress)
         files += harmonic_files
-        harmonic_text = f"""Sequential continuation (the paper's method) from 0.5 to 15 Hz in 0.05 Hz steps, up and down, for
-x_g = {", ".join(f"{a:g}" for a in AMPLITUDES_M)} m, coupled (`fig10_*`, `fig12_*`) and biodynamic (`fig11_*`)
-models, constant suspension damper (Section 3.2). Each frequency settles until the stroboscopic
-samples repeat (period n <= 30) or 400 periods pass; non-periodic motion is split into
-quasi-periodic and chaotic by the 0-1 test (K > 0.5 chaotic); a motion still creeping towards a
-stable orbit after 400 periods is settled by shooting. Sweeps (worker time, summed over the six
-cases of each model): coupled {h['coupled_sweep_worker_time_s']:.0f} s ({h['coupled_periods_integrated']} forcing periods),
-biodynamic {h['biodynamic_sweep_worker_time_s']:.0f} s ({h['biodynamic_periods_integrated']} periods). Shooting with
-pseudo-arclength continuation of the period-1 branch at 0.02 m over 6.5-8 Hz: {h['branch']['orbits']} orbits in
-{h['branch']['wall_time_s']:.0f} s; the sequential sweep over the same range: {h['brute_force_6.5_8']['frequencies']}
-frequencies in {h['brute_force_6.5_8']['wall_time_s']:.0f} s (`fig12_branch_*.png`: stable and unstable parts,
-bifurcations). Poincare sections: `fig13a_*` (from the down sweep, upper branch), `fig13b_*` (up sweep).
-
-{statements_section32(h)}"""
-    random_text = "Not run (`--no-random`)."
     if random:
-        _log(progress, "Figs. 14-16: random-road ensembles (300 samples each)")
+        log_progress(progress, "Figs. 14-16: random-road ensembles (300 samples each)")
         random_files, r = figures_14_16(out, workers=workers, progress=progress)
         files += random_files
-        cost = ", ".join(f"{k}: {r[k]['worker_time_s']:.0f} s" for k in ENSEMBLES)
-        random_text = f"""Ensembles of {SAMPLES} samples (roads of {LENGTH_M:g} m, harmonics up to 25 Hz, seeds from the
-ensemble seed 0) through the study engine, each sample reduced to Welch PSDs (8.192-s segments
-after a 5-s run-in), RMS values and ISO 2631-1 measures; constant damper. `fig14_*` (class A,
-120 km/h, m = 10/100/300), `fig15_*` (cumulative RMS), `fig16_*` (S_g = 32e-6 at 60 and 120 km/h).
-Worker time per ensemble: {cost}. Large-amplitude samples: wheel RMS above median + 5 x 1.4826 MAD.
+    return Reproduction(table, summaries, fig56, fig79, sweep_wall, design, h, r, files,
+                        time.perf_counter() - start)
 
-{statements_section33(r)}"""
-    elapsed = time.perf_counter() - start
-    best = design["best"]
-    report = f"""# ridebio reproduction report
-
-Generated by `ridebio reproduce` in {elapsed:.1f} s. Figures are PNG files beside this report;
-their data are in `data/` (CSV, NetCDF histories with units and parameters, JSON summaries).
-
-## Natural frequencies (Section 3)
-
-`tangent`: every element at its tangent at static equilibrium (our default). `paper`: the
-seat-pelvis stiffness set to 58.3 kN/m, the one value that reproduces the paper's table (no
-reading of eqs. (5)-(7) gives it; the static tangent is 28.6 kN/m).
-
-{table}
-
-Fig. 2: `fig02a_k3_tangent.png`, `fig02a_k3_paper.png`, `fig02b_kc_tangent.png` (the paper
-calibration fixes the seat-pelvis stiffness, so it cannot respond to k_c).
-
-## Figs. 3 and 4: bump x_g = 0.02 m and 0.10 m at 1, 5, 10, 20 Hz
-
-The paper does not say which suspension damper Section 3.1 used; both are shown
-(`fig03_*_constant.png`, `fig03_*_bilinear.png`, and the same for Fig. 4).
-
-{section_31_statements(summaries)}
-
-## Figs. 5-9: large bumps, linearized models, seat stiffness and damping
-
-- Fig. 5 (`fig05_*.png`): x_g = 0.14 m at 10 Hz, bump and pothole, nonlinear against the
-  linearized model of eq. (1).
-- Fig. 6 (`fig06_*.png`): the same bump against the model whose biodynamic part alone is
-  linearized. Its seat contact still separates, because the paper linearizes eqs. (5)-(6)
-  and their damping, not the loss of contact.
-- Figs. 7-8 (`fig07_*.png`, `fig08_*.png`): x_g = 0.10 m at 10 Hz and at 1 Hz, over kappa3 =
-  0.10 .. 2.00 (step 0.05), for zeta3 = 0.1, 0.3, 0.5 and 1.0.
-- Fig. 9 (`fig09_*.png`): 10 Hz, over zeta3 = 0.02 .. 2 (31 values, logarithmic), for kappa3 =
-  0.25, 0.5 and 1.
-- The paper does not give its kappa3 and zeta3 values; these are ours.
-- The seat sweeps ({sum(v["cases"] for v in fig79.values())} runs, both dampers) took {sweep_wall:.1f} s
-  through the study engine.
-
-{statements_5_9(fig56, fig79)}
-
-## Figs. 10-13: harmonic roads (Section 3.2)
-
-{harmonic_text}
-
-## Figs. 14-16: random roads (Section 3.3)
-
-{random_text}
-
-## Seat map (beyond the paper)
-
-`seat_map/seat_map.png`: HIC15 and the pelvis peak load over (kappa3, zeta3) for the 10 cm bump
-at 10 Hz (constant damper). The example limits are HIC15 <= 0.10, pelvis peak load <= 550 N and
-seat suspension travel <= 100 mm. {design["feasible_points"]} of {design["total_points"]} grid
-points meet all three.
-Best point (the smallest pelvis load within the limits): {"none" if best is None else
-f"kappa3 = {best['kappa3']:.3g} (k3 = {best['k3_N_m']:.4g} N/m), zeta3 = {best['zeta3']:.3g}: pelvis {best['peak_load_pelvis_N']:.0f} N, HIC15 {best['hic15']:.3g}, seat travel {1e3 * best['seat_travel_m']:.0f} mm"}.
-{"The best point lies on the edge of the grid, so the optimum may lie beyond it." if best and best["on_grid_edge"] else ""}
-Try other limits with `ridebio seat-map --hic-limit H --pelvis-load-limit N --seat-travel-limit M --out DIR`.
-
-"""
-    (out / "report.md").write_text(report)
-    files.append(out / "report.md")
-    _log(progress, f"wrote {len(files)} files to {out} in {elapsed:.1f} s")
-    return {"files": [str(f) for f in files], "elapsed_s": elapsed}

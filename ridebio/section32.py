@@ -1,8 +1,8 @@
-"""Section 3.2: harmonic roads. Frequency sweeps through the study engine, Figs. 10-13.
+"""Section 3.2: harmonic roads, Figs. 10-13 and their statements.
 
-Each (model, amplitude, direction) is one engine case: a sequential-continuation sweep
-(:mod:`exudyn_models.harmonic`), stored as ``cases/<id>.nc``. The suspension damper is the
-project's constant c2 by default, as Section 3.2 chose it; every output names the damper.
+The sweeps run through the study engine (:mod:`exudyn_models.sweeps`), the shooting branch by
+:func:`exudyn_models.branches.follow_branch`. The suspension damper is the project's constant
+c2 by default, as Section 3.2 chose it; every output names the damper.
 """
 from __future__ import annotations
 
@@ -11,222 +11,14 @@ import time
 from pathlib import Path
 
 import numpy as np
-import xarray as xr
 
 from exudyn_models import json_output
-from exudyn_models.cases import case_key, case_parameters, run_case, spec_model
+from exudyn_models.branches import follow_branch
+from exudyn_models.cases import case_parameters
 from exudyn_models.frequency_response import linear_harmonic_response
-from exudyn_models.harmonic import frequency_sweep, poincare_section, steady_state, sweep_frequencies
+from exudyn_models.harmonic import frequency_sweep, poincare_section, sweep_frequencies
 from exudyn_models.models import build_model
-from exudyn_models.road import HarmonicRoad
-from exudyn_models.shooting import branch_dataset, continue_branch
-from exudyn_models.study import CasesFailed, make_case, run_study
-
-DIRECTIONS = ("up", "down")
-
-
-def sweep_cases(amplitudes, fmin_hz, fmax_hz, df_hz, directions=DIRECTIONS, model="coupled", damper="constant",
-                speed_kmh=None, vehicle=None):
-    """Engine cases, one per (amplitude, direction); ``speed_kmh`` (v0) is needed by the half car,
-    ``vehicle`` changes its ``[vehicle]`` values."""
-    spec_model({"model": {"name": model}, "parameters": {}, "vehicle": vehicle}).base_delays_s(
-        None if speed_kmh is None else speed_kmh / 3.6)                                  # a missing speed fails here
-    sweep_frequencies(fmin_hz, fmax_hz, df_hz, "up")                                  # ranges and size, before any run
-    cases = []
-    for amplitude in amplitudes:
-        for direction in directions:
-            spec = {"analysis": "harmonic-sweep", "model": {"name": model}, "parameters": {"damper": damper},
-                    "sweep": {"amplitude_m": float(amplitude), "fmin_hz": float(fmin_hz), "fmax_hz": float(fmax_hz),
-                              "df_hz": float(df_hz), "direction": direction},
-                    "run": {"user_functions": "symbolic"}}
-            if speed_kmh is not None:
-                spec["sweep"]["speed_kmh"] = float(speed_kmh)
-            if vehicle:
-                spec["vehicle"] = dict(vehicle)
-            cases.append(make_case(spec, {"amplitude_m": float(amplitude), "direction": direction}, key=case_key(spec)))
-    return cases
-
-
-def run_sweeps(out: Path, amplitudes, fmin_hz, fmax_hz, df_hz, directions=DIRECTIONS, model="coupled",
-               damper="constant", workers=None, progress=True, speed_kmh=None, vehicle=None):
-    """Run (or resume) the sweeps; return ({(amplitude, direction): Dataset}, engine summary)."""
-    cases = sweep_cases(amplitudes, fmin_hz, fmax_hz, df_hz, directions, model, damper, speed_kmh, vehicle)
-    summary = run_study(cases, out, run_case, workers=workers, progress=progress, name=f"sweeps {model}")
-    if summary.failed:
-        raise CasesFailed(f"{len(summary.failed)} sweeps failed, first: {summary.failed[0]['error']} "
-                          f"(records in {Path(out) / 'failures'})")
-    sweeps = {}
-    for case in cases:
-        with xr.open_dataset(Path(out) / "cases" / f"{case.case_id}.nc") as ds:
-            sweeps[case.coordinates["amplitude_m"], case.coordinates["direction"]] = ds.load()
-    return sweeps, summary
-
-
-def linear_curves(model, amplitudes, fmin_hz, fmax_hz, calibration="tangent", speed_kmh=None):
-    """{amplitude: (frequencies, {variable: values})} of the model's linearization (eq. (1)),
-    the variables named as in the sweep Datasets."""
-    f = np.linspace(fmin_hz, fmax_hz, 600)
-    curves = {}
-    for a in amplitudes:
-        r = linear_harmonic_response(model, a, f, calibration, None if speed_kmh is None else speed_kmh / 3.6)
-        curves[a] = (f, {**{f"rms_acceleration_{m}": v for m, v in r["rms_acceleration_m_s2"].items()},
-                         **{f"transmissibility_{m}": v for m, v in r["transmissibility"].items()}})
-    return curves
-
-
-TRANSMISSIBILITY = (("transmissibility_pelvis", "(a) pelvis"), ("transmissibility_torso", "(b) upper torso"),
-                    ("transmissibility_viscera", "(c) viscera"), ("transmissibility_head", "(d) head"))
-"""Panels of Fig. 10 (one passenger)."""
-
-
-def _panels(model) -> tuple[list, list]:
-    """(transmissibility panels, RMS panels) as (variable, title) pairs: Fig. 10's four for one
-    passenger; pelvis and head of every passenger, and wheels and pelvises, with several."""
-    named = [n for n, _ in model.passengers if n]
-    if not named:
-        rms = [("rms_acceleration_wheel", "(a) wheel"), ("rms_acceleration_pelvis", "(b) pelvis")]
-        return list(TRANSMISSIBILITY), rms if "wheel" in model.mass_names else []
-    letters = iter("abcdefghijklmnop")
-    trans = [(f"transmissibility_{n}_{part}", f"({next(letters)}) {n} {part}") for n in named for part in ("pelvis", "head")]
-    letters = iter("abcdefghijklmnop")
-    wheels = [m for m in model.mass_names if m.endswith("wheel")]
-    rms = [(f"rms_acceleration_{m}", f"({next(letters)}) {m.replace('_', ' ')}") for m in wheels + [f"{n}_pelvis" for n in named]]
-    return trans, rms
-
-
-def sweep_figures(out: Path, sweeps: dict, linear: dict, label: str, stem: str, model) -> list[Path]:
-    """Transmissibility, RMS and bifurcation figures of a set of sweeps {(amplitude, direction):
-    Dataset} of ``model``, against ``linear`` {calibration: :func:`linear_curves`}; returns the files."""
-    from postprocess.plots import plot_bifurcation, plot_sweep_response  # matplotlib: only when figures are drawn
-
-    trans, rms = _panels(model)
-    colors = {a: f"C{i}" for i, a in enumerate(sorted({a for a, _ in sweeps}))}
-    curves = [(ds, f"{1e3 * a:g} mm, {d}", colors[a], "-" if d == "up" else "--") for (a, d), ds in sorted(sweeps.items())]
-    lin = [(f, v, f"linear, {1e3 * a:g} mm, {cal}", colors[a]) for cal, per_amp in linear.items()
-           for a, (f, v) in per_amp.items()]
-    # a linear transmissibility does not depend on the amplitude: one curve per calibration
-    lin_t = [(f, v, f"linear, {cal}", "k" if cal == "tangent" else "0.55")
-             for cal, per_amp in linear.items() for f, v in [next(iter(per_amp.values()))]]
-    files = [plot_sweep_response(curves, lin_t, [k for k, _ in trans], [t for _, t in trans],
-                                 ["transmissibility [-]"] * len(trans), out / f"{stem}_transmissibility.png",
-                                 f"{label}: seat transmissibility")]
-    if rms:
-        files.append(plot_sweep_response(curves, lin, [k for k, _ in rms], [t for _, t in rms],
-                                         ["RMS acceleration [m/s$^2$]"] * len(rms),
-                                         out / f"{stem}_rms_acceleration.png", f"{label}: RMS acceleration", log=True))
-    strobe = next(iter(sweeps.values())).attrs.get("strobe_coordinate", "pelvis").replace("_", " ")
-    files.append(plot_bifurcation(curves, out / f"{stem}_bifurcation.png", f"{label}: stroboscopic {strobe} displacement"))
-    return files
-
-
-def study_sweep_figures(study, out: Path) -> list[Path]:
-    """Figures of a harmonic-sweep study (``ridebio run``): one set per grid point of the swept
-    values other than the amplitude and the direction, with every amplitude's up and down
-    sweeps against the tangent linearization of that point's model."""
-    groups = {}
-    for case in study.cases:
-        point = tuple((k, v) for k, v in case.coordinates.items() if k not in ("amplitude_m", "direction"))
-        groups.setdefault(point, []).append(case)
-    files = []
-    for point, cases in groups.items():
-        sweeps = {}
-        for case in cases:
-            path = Path(out) / "cases" / f"{case.case_id}.nc"
-            if path.exists():                     # a failed case has no sweep
-                with xr.open_dataset(path) as ds:
-                    sweeps[case.spec["sweep"]["amplitude_m"], case.spec["sweep"]["direction"]] = ds.load()
-        if not sweeps:
-            continue
-        model, sw = spec_model(cases[0].spec), cases[0].spec["sweep"]
-        linear = {"tangent": linear_curves(model, sorted({a for a, _ in sweeps}), sw["fmin_hz"], sw["fmax_hz"],
-                                           "tangent", sw.get("speed_kmh"))}
-        label = f"{study.name}: " + (", ".join(f"{k} = {v:g}" if isinstance(v, float) else f"{k} = {v}"
-                                              for k, v in point) or model.name)
-        files += sweep_figures(Path(out), sweeps, linear, label, "sweeps" + "".join(f"_{k}_{v}" for k, v in point),
-                               model)
-    return files
-
-
-def sweep_points_json(sweeps: dict) -> list[dict]:
-    """One object per (amplitude, direction, frequency), as ``ridebio sweep --json`` prints them."""
-    points = []
-    for (amplitude, direction), ds in sorted(sweeps.items()):
-        masses = [v.removeprefix("rms_acceleration_") for v in ds.data_vars if v.startswith("rms_acceleration_")]
-        parts = [v.removeprefix("transmissibility_") for v in ds.data_vars if v.startswith("transmissibility_")]
-        contacts = [v for v in ds.data_vars if v.endswith(("tyre_liftoff", "seat_separation"))]
-        for i, f in enumerate(ds.frequency.values):
-            period = ds.period.values[i]
-            points.append({
-                "frequency_hz": float(f), "amplitude_m": amplitude, "direction": direction,
-                "damper": ds.attrs.get("damper"), "classification": str(ds.classification.values[i]),
-                "period": None if np.isnan(period) else int(period),
-                "zero_one_K": None if np.isnan(ds.zero_one_K.values[i]) else float(ds.zero_one_K.values[i]),
-                "convergence_mismatch": float(ds.convergence_mismatch.values[i]),
-                "periods_integrated": int(ds.periods_integrated.values[i]),
-                "rms_acceleration_m_s2": {m: float(ds[f"rms_acceleration_{m}"].values[i]) for m in masses},
-                "transmissibility": {m: float(ds[f"transmissibility_{m}"].values[i]) for m in parts},
-                "contact_loss": {c: bool(ds[c].values[i]) for c in contacts},
-            })
-    return points
-
-
-def sweep_command(out: Path, amplitude, fmin, fmax, df, directions, model, calibration, damper, workers, progress,
-                  speed_kmh=None, vehicle=None):
-    """``ridebio sweep``: the sweeps, their data files, figures, and the per-frequency list."""
-    sweeps, summary = run_sweeps(out, [amplitude], fmin, fmax, df, directions, model, damper, workers, progress,
-                                 speed_kmh, vehicle)
-    files = []
-    for (a, d), ds in sweeps.items():
-        path = Path(out) / f"sweep_{d}.nc"
-        ds.to_netcdf(path, engine="scipy")
-        files.append(path)
-    built = spec_model({"model": {"name": model}, "parameters": {"damper": damper}, "vehicle": vehicle})
-    linear = {calibration: linear_curves(built, [amplitude], fmin, fmax, calibration, speed_kmh)}
-    at = "" if speed_kmh is None else f", {speed_kmh:g} km/h"
-    files += sweep_figures(Path(out), sweeps, linear, f"{model} model{at}, {damper} damper", "sweep", built)
-    points = sweep_points_json(sweeps)
-    (Path(out) / "sweep_points.json").write_text(json_output.dumps(points, indent=1))
-    files.append(Path(out) / "sweep_points.json")
-    return points, files, summary
-
-
-def branch_command(out, amplitude, f_start, f_stop, period, ds_step, model_name, damper, progress=True,
-                   speed_kmh=None, vehicle=None):
-    """``ridebio branch``: shooting + continuation of one branch from the steady state at f_start
-    (``speed_kmh``: v0, needed by the half car)."""
-    from postprocess.plots import BRANCH_PANELS, plot_branch  # matplotlib: only when figures are drawn
-
-    model = spec_model({"model": {"name": model_name}, "parameters": {"damper": damper}, "vehicle": vehicle})
-    start = time.perf_counter()
-    speed = None if speed_kmh is None else speed_kmh / 3.6
-    point, state = steady_state(model, HarmonicRoad(amplitude, f_start, speed_m_s=speed))
-    guess = np.concatenate(state)
-
-    def report(p):
-        if progress:
-            print(f"  {p['frequency_hz']:.4f} Hz  max |mu| = {np.max(np.abs(p['multipliers'])):.4f}"
-                  + (f"  {p['bifurcation']}" if p.get("bifurcation") else ""), flush=True)
-
-    points = continue_branch(model, amplitude, f_start, f_stop, guess, period, ds_step, progress=report, speed_m_s=speed)
-    ds = branch_dataset(model, amplitude, points, period, {"model": model_name, "damper": damper,
-                                                           "speed_kmh": "none" if speed_kmh is None else speed_kmh},
-                        speed_m_s=speed)
-    wall = time.perf_counter() - start
-    ds.attrs["wall_time_s"] = wall
-    files = []
-    if out is not None:
-        out = Path(out)
-        ds.to_netcdf(out / "branch.nc", engine="scipy")
-        at = "" if speed_kmh is None else f", {speed_kmh:g} km/h"
-        files = [out / "branch.nc", plot_branch(ds, out / "branch.png",
-                                                f"{model_name} model{at}, {1e3 * amplitude:g} mm, period {period} T_E, "
-                                                f"{damper} damper", panels=_panels(model)[1] or BRANCH_PANELS)]
-    bifurcations = [{"frequency_hz": float(f), "kind": str(k),
-                     "crossing_multiplier": complex(ds.crossing_multiplier_real.values[j], ds.crossing_multiplier_imag.values[j]),
-                     "multipliers": [complex(r, i) for r, i in zip(ds.multiplier_real.values[j], ds.multiplier_imag.values[j])]}
-                    for j, (f, k) in enumerate(zip(ds.frequency.values, ds.bifurcation.values)) if k]
-    return ds, bifurcations, files, wall
-
+from exudyn_models.sweeps import DIRECTIONS, linear_curves, run_sweeps, sweep_figures
 
 AMPLITUDES_M = (0.005, 0.01, 0.02)
 """The paper's amplitudes of Figs. 10-12 (at least these three)."""
@@ -271,8 +63,8 @@ def figures_10_13(out: Path, workers=None, progress=True, damper="constant"):
         sections.append((f"{f:g} Hz", strobe[:, 3], strobe[:, 7 + 3]))
     files.append(plot_poincare(sections[:5], out / f"fig13a_{damper}.png", "Fig. 13a: Poincare sections, 0.02 m"))
     files.append(plot_poincare(sections[5:], out / f"fig13b_{damper}.png", "Fig. 13b: Poincare sections, 0.02 m"))
-    start = time.perf_counter()
-    ds_branch, bifurcations, _, wall = branch_command(None, 0.02, 6.5, 8.0, 1, 0.05, "coupled", damper, progress=False)
+    branch = follow_branch(None, 0.02, 6.5, 8.0, 1, 0.05, "coupled", damper, progress=False)
+    ds_branch, bifurcations, wall = branch.dataset, branch.bifurcations, branch.wall_time_s
     ds_branch.to_netcdf(out / "data" / f"branch_0.02_{damper}.nc", engine="scipy")
     files.append(plot_branch(ds_branch, out / f"fig12_branch_{damper}.png",
                              f"Period-1 branch by shooting, 0.02 m, {damper} damper",

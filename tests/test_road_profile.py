@@ -1,5 +1,6 @@
 """Measured road profiles: reading the file, the roughness class, and a run over a profile
 against the same road given analytically."""
+import copy
 import json
 import subprocess
 import sys
@@ -229,3 +230,27 @@ def test_only_regular_files_of_limited_size_are_read(tmp_path, monkeypatch):
     monkeypatch.setattr(rp, "MAX_PROFILE_BYTES", 8)
     with pytest.raises(ValueError, match=r"12 bytes is out of range: allowed <= 8 bytes \(MAX_PROFILE_BYTES\)"):
         read_profile(path)
+
+
+def test_a_profile_run_from_arrays_or_a_file_is_the_same_run(tmp_path):
+    """:func:`run_profile` takes a file or its arrays; its ISO 2631-1 values are those a study
+    case over the same profile gives (one reduction, :func:`profile_comfort`)."""
+    from exudyn_models.cases import DEFAULT_SPEC, run_case
+    from exudyn_models.profile_run import plan_profile_run, run_profile
+
+    z, e, _ = synthesise_profile(density_per_rad(16e-6), 1.0, 150.0, 4.0, 0.1, seed=7)
+    path = tmp_path / "road.csv"
+    np.savetxt(path, np.column_stack([z, e]), delimiter=",")
+    model = coupled_model()
+    from_file = plan_profile_run(path, 60.0, model)
+    from_arrays = plan_profile_run(read_profile(path), 60.0, model)
+    assert from_arrays.file is None and from_file.file == path
+    assert from_arrays.road.x_m == from_file.road.x_m and from_arrays.steps == from_file.steps
+    run = run_profile(from_file)
+    assert run.summary["road"]["points"] == len(z) and run.summary["roughness"]["paper_class"] in "ABC"
+    spec = copy.deepcopy(DEFAULT_SPEC)
+    spec["road"] = {"type": "profile", "distance_m": list(z), "elevation_m": list(e), "speed_kmh": 60.0}
+    spec["run"]["duration_s"] = None
+    case = run_case(spec)
+    assert case["scalars"]["iso2631_seat_weighted_rms_m_s2"] == pytest.approx(
+        run.summary["iso2631"]["seat_weighted_rms_m_s2"], rel=1e-9)

@@ -1,4 +1,4 @@
-"""Section 3.1 tools: the unilateral tangent contact, seat sweeps, the seat map."""
+"""Section 3.1 tools: the unilateral tangent contact, seat sweeps, the seat map (exudyn_models.seat_map)."""
 import json
 import subprocess
 import sys
@@ -13,8 +13,9 @@ from exudyn_models.mathops import NUMPY
 from exudyn_models.models import coupled_model
 from exudyn_models.parameters import ParameterError
 from exudyn_models.road import IsolatedIrregularity
+from exudyn_models.seat_map import seat_map
 from exudyn_models.transient import run_transient
-from ridebio.section31 import critical_kappa3, seat_map, spread_over
+from ridebio.section31 import critical_kappa3, spread_over
 
 
 def test_tangent_contact_is_the_tangent_while_loaded_and_never_pulls():

@@ -1,0 +1,104 @@
+"""A run over a measured road profile (distance, elevation) crossed at constant speed v0: peaks,
+HIC15 (eq. (9)), contact loss, ISO 2631-1 ride comfort at every seat after the fade-in, the
+profile's roughness class (eq. (10), ISO 8608) and the same road through the linearized model
+(eq. (1)).
+
+:func:`plan_profile_run` reads and checks (nothing is run), :func:`run_profile` runs the plan;
+:func:`profile_comfort` is the one reduction to ISO 2631-1 scalars that a study case over a
+profile (:func:`exudyn_models.cases.run_case`) uses too.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from postprocess.comfort import comfort_scalars
+from postprocess.summary import transient_summary
+
+from .road_profile import RAMP_S, linear_comparison, profile_road, profile_warnings, read_profile, roughness
+from .transient import MAX_STEPS, TransientResult, check_run_grid, default_step_s, run_transient
+
+
+@dataclass(frozen=True)
+class ProfilePlan:
+    """A checked run over a profile: the profile's points [m], the road the model crosses at
+    ``speed_kmh`` [km/h], the time step [s] and the step limit. ``file`` is None for arrays."""
+    model: object
+    distance_m: np.ndarray
+    elevation_m: np.ndarray
+    file: Path | None
+    speed_kmh: float
+    detrend: str
+    road: object
+    step_s: float
+    max_steps: int
+
+    @property
+    def duration_s(self) -> float:
+        """The time to cross the profile [s]."""
+        return float(self.road.t_s[-1])
+
+    @property
+    def steps(self) -> int:
+        return round(self.duration_s / self.step_s)
+
+
+def plan_profile_run(profile, speed_kmh: float, model, detrend: str = "linear", step_s: float | None = None,
+                     max_steps: int = MAX_STEPS) -> ProfilePlan:
+    """Read ``profile`` (a file of distance [m], elevation [m], or a (distance, elevation) pair of
+    arrays), build the road at v0 = ``speed_kmh`` [km/h] and check the time grid (``step_s`` [s],
+    None: :func:`exudyn_models.transient.default_step_s`) for the road, the model's highest mode
+    and the ISO 2631-1 Wk band, at most ``max_steps`` steps."""
+    if isinstance(profile, (str, Path)):
+        file = Path(profile)
+        distance, elevation = read_profile(file)
+        description = f"profile {file.name}"
+    else:
+        file, description = None, "measured profile"
+        distance, elevation = (np.asarray(a, dtype=float) for a in profile)
+    road = profile_road(distance, elevation, speed_kmh / 3.6, detrend, description)
+    step = default_step_s(road, model) if step_s is None else step_s
+    delays = model.base_delays_s(road.speed_m_s)
+    check_run_grid(road, float(road.t_s[-1]), step, float(max(delays)), model=model, comfort=True, max_steps=max_steps)
+    return ProfilePlan(model, distance, elevation, file, speed_kmh, detrend, road, step, max_steps)
+
+
+def profile_comfort(model, result: TransientResult) -> dict:
+    """The ISO 2631-1 scalars (``iso2631_<place>_<measure>``) of a run over a profile, the first
+    RAMP_S [s] (the fade-in) left out: :func:`postprocess.comfort.comfort_scalars`."""
+    return comfort_scalars(model, result, RAMP_S)
+
+
+@dataclass(frozen=True)
+class ProfileRun:
+    """What :func:`run_profile` gives: the plan, the transient result, the roughness fit (with
+    its spectra, for the figure; ``{"error": ...}`` for a profile too short or coarse to
+    classify) and the summary (``ridebio profile --json``)."""
+    plan: ProfilePlan
+    result: TransientResult
+    roughness: dict
+    summary: dict
+
+
+def run_profile(plan: ProfilePlan) -> ProfileRun:
+    """Run ``plan`` (:func:`plan_profile_run`); the summary is the transient summary with the
+    road, the roughness class, the warnings (profile and run), ISO 2631-1 per seat and the
+    RMS accelerations against the linearized model on the same road."""
+    p = plan
+    try:
+        rough = roughness(p.distance_m, p.elevation_m, p.detrend)
+    except ValueError as err:                 # too short or too coarse to classify: the run goes on
+        rough = {"error": str(err)}
+    result = run_transient(p.model, p.road, p.duration_s, p.step_s, max_steps=p.max_steps, comfort=True)
+    summary = transient_summary(result)
+    summary["road"] = {"file": None if p.file is None else str(p.file), "points": len(p.distance_m),
+                       "length_m": float(p.distance_m[-1] - p.distance_m[0]), "speed_kmh": p.speed_kmh,
+                       "detrend": p.detrend, "ramp_s": RAMP_S}
+    summary["roughness"] = {k: v for k, v in rough.items() if not isinstance(v, np.ndarray)}
+    summary["warnings"] = profile_warnings(p.distance_m, p.elevation_m, p.road.speed_m_s, p.detrend) + \
+        summary.get("warnings", [])
+    summary["iso2631"] = {k.removeprefix("iso2631_"): v for k, v in profile_comfort(p.model, result).items()}
+    summary["linear"] = linear_comparison(p.model, result)
+    return ProfileRun(plan, result, rough, summary)
