@@ -117,7 +117,7 @@ def build_case_model(spec: dict):
     elements = VARIANTS[m["variant"]]
     if elements is None:
         return model
-    if elements != "all" and not {e.number % 100 for e in model.elements} & elements:
+    if elements != "all" and not {e.paper_number for e in model.elements} & elements:
         raise ParameterError(f"model.variant = {m['variant']!r} does not apply to model.name = {m['name']!r}: "
                              "it has no biodynamic elements (allowed: nonlinear, linearized)")
     if elements == "all":

@@ -44,9 +44,9 @@ PASSENGER_SCALARS = ("hic15", "peak_load_pelvis_N", "peak_load_torso_N", "peak_l
 def comfort_names(model) -> tuple[str, ...]:
     """The ISO 2631-1 scalars of a run over a measured profile
     (:func:`postprocess.comfort.comfort_scalars`)."""
-    if not model.passengers:                               # a car without passenger: its floor only
+    if not model.passenger_names():                               # a car without passenger: its floor only
         return tuple(f"iso2631_floor_{k}" for k in COMFORT_KEYS) if "body" in model.mass_names else ()
-    prefixes = [f"{n}_" if n else "" for n, _ in model.passengers]
+    prefixes = [f"{n}_" if n else "" for n in model.passenger_names()]
     return tuple(f"iso2631_{p}{place}_{k}" for p in prefixes for place in ("seat", "floor") for k in COMFORT_KEYS) + \
         tuple(f"iso2631_{p}seat_percent" for p in prefixes)
 
@@ -54,9 +54,9 @@ def comfort_names(model) -> tuple[str, ...]:
 def scalar_names(model, road_type: str | None = None) -> tuple[str, ...]:
     """The scalars a transient case of ``model`` gives (the names ``output.quantities`` takes);
     over a measured profile (``road_type = "profile"``) also the ISO 2631-1 ones."""
-    named = [n for n, _ in model.passengers if n]
+    named = [n for n in model.passenger_names() if n]
     comfort = comfort_names(model) if road_type == "profile" else ()
-    axles = [m.removesuffix("_wheel") for m in model.mass_names if m.endswith("_wheel")]
+    axles = [a for a in model.axles() if a]
     if not named and not axles:
         return SCALARS + comfort
     return (tuple(f"peak_abs_acceleration_{m}_m_s2" for m in model.mass_names)

@@ -110,9 +110,19 @@ class PitchBody:
     exudyn_coordinates = (1, 2)
 
 
+PAPER_NUMBERS = {"tyre": 1, "suspension": 2, "seat suspension": 3, "seat-pelvis": 4, "pelvis-torso": 5,
+                 "torso-viscera": 6, "torso-head": 7}
+"""The paper's element number n (d_n, F_n of Fig. 1) of each element role."""
+
+
 @dataclass(frozen=True)
 class CompliantElement:
-    """Base of all elements: number n (d_n, F_n of the paper), name and flanges."""
+    """Base of all elements: number (its label in results: d_n, F_n), name and flanges.
+
+    An element is identified by its ``role`` (a key of :data:`PAPER_NUMBERS`: "tyre",
+    "seat-pelvis", ...) and its ``group`` (the axle "front" or "rear", the passenger's name, or
+    "" on the quarter-car models), never by arithmetic on its number or by parsing its names.
+    """
 
     number: int
     name: str
@@ -122,9 +132,23 @@ class CompliantElement:
     """Longitudinal position [m] of the lower attachment (on a pitch body, or the road contact)."""
     upper_x_m: float = field(default=0.0, kw_only=True)
     """Longitudinal position [m] of the upper attachment (on a pitch body)."""
+    role: str = field(default="", kw_only=True)
+    """What the element is: a key of :data:`PAPER_NUMBERS` ("" for an element of no paper role)."""
+    group: str = field(default="", kw_only=True)
+    """The axle ("front", "rear") or passenger it belongs to; "" on the quarter-car models."""
 
     unilateral = False
     """True for contacts, which carry no tension and can separate."""
+    has_stoppers = False
+    """True for a suspension with bump stops (eq. (3)); its ``clearances_m`` are where they engage."""
+    clearances_m = None
+    """(d2c, d2e) [m]: the stopper clearances of a suspension, or of the suspension a tangent
+    element linearizes; None for other elements."""
+
+    @property
+    def paper_number(self) -> int | None:
+        """The paper's number n (1..7) of the element's role (None without one)."""
+        return PAPER_NUMBERS.get(self.role)
 
     @property
     def deformation_label(self) -> str:
@@ -253,6 +277,7 @@ class Tyre(CompliantElement):
 
     stiffness_N_m: float = 0.0
     damping_N_s_m: float = 0.0
+    role: str = field(default="tyre", kw_only=True)
     unilateral = True
 
     def force(self, d, d_dot, ops: MathOps):
@@ -272,6 +297,12 @@ class CarSuspension(CompliantElement):
     c2: float = 0.0
     c2c: float = 0.0
     c2e: float = 0.0
+    role: str = field(default="suspension", kw_only=True)
+    has_stoppers = True
+
+    @property
+    def clearances_m(self) -> tuple[float, float]:
+        return (self.d2c, self.d2e)
 
     def force(self, d, d_dot, ops: MathOps):
         spring = law.suspension_spring_force(d, self.k2, self.k2c, self.k2e, self.d2c, self.d2e, ops)
@@ -288,6 +319,7 @@ class SeatPelvis(CompliantElement):
     a4p: float = 0.0
     m4: float = 0.0
     zeta4: float = 0.0
+    role: str = field(default="seat-pelvis", kw_only=True)
     unilateral = True
 
     def force(self, d, d_dot, ops: MathOps):
@@ -303,6 +335,7 @@ class SpineLink(CompliantElement):
     k5_2: float = 0.0
     m5: float = 0.0
     zeta5: float = 0.0
+    role: str = field(default="pelvis-torso", kw_only=True)
 
     def force(self, d, d_dot, ops: MathOps):
         return law.pelvis_torso_force(d, d_dot, self.k5_0, self.k5_1, self.k5_2, self.m5, self.zeta5, ops)

@@ -85,7 +85,7 @@ class _Monitor:
 def strobe_coordinate(model) -> str:
     """The coordinate whose stroboscopic samples classify the motion and draw the bifurcation
     diagrams: the pelvis (x4) of the first passenger."""
-    return model.passenger_coordinate(model.passengers[0][0], "pelvis")
+    return model.passenger_coordinate(model.passenger_names()[0], "pelvis")
 
 
 def _settle_by_shooting(model, road, state, period_range):

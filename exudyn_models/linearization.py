@@ -47,10 +47,11 @@ def linearized(model: ChainModel, calibration: str = "tangent", elements=None,
     """The model with the chosen elements (all by default) replaced by their static tangents.
 
     ``elements`` is a collection of element numbers, e.g. {4, 5, 6, 7} for the biodynamic part
-    alone (Fig. 6); a paper number (below 100) also chooses that law in every axle and passenger
-    of a half car (4 chooses 304 and 404). By default contacts become bilateral: the linear
-    model of eq. (1) cannot separate. ``keep_contacts=True`` linearizes only their force law and keeps the loss of
-    contact (:class:`~exudyn_models.components.TangentContact`), as Fig. 6 linearizes
+    alone (Fig. 6); a paper number (1..7, an element's ``paper_number``) also chooses that role
+    in every axle and passenger of a half car (4 chooses the seat-pelvis elements 304 and 404).
+    By default contacts become bilateral: the linear model of eq. (1) cannot separate.
+    ``keep_contacts=True`` linearizes only their force law and keeps the loss of contact
+    (:class:`~exudyn_models.components.TangentContact`), as Fig. 6 linearizes
     "the stiffness forces ... (5) and (6), together with the corresponding damping terms".
     """
     if calibration not in CALIBRATIONS:
@@ -60,16 +61,17 @@ def linearized(model: ChainModel, calibration: str = "tangent", elements=None,
     p = model.parameters
     new = []
     for i, e in enumerate(model.elements):
-        if e.number not in chosen and e.number % 100 not in chosen:
+        if e.number not in chosen and e.paper_number not in chosen:
             new.append(e)
             continue
         k_t, c_t = element_tangent(e, state.d[i])
-        if calibration == "paper" and e.number % 100 == 4:        # every passenger's seat-pelvis element
+        if calibration == "paper" and e.role == "seat-pelvis":        # in every passenger
             k_t = PAPER_SEAT_PELVIS_STIFFNESS_N_M
             c_t = p.zeta4 * math.sqrt(p.m4 * k_t)
         kind = TangentContact if keep_contacts and e.unilateral else TangentSpringDamper
-        new.append(kind(e.number, e.name, e.lower, e.upper, k_t, c_t, state.d[i], state.F[i],
-                        (e.d2c, e.d2e) if hasattr(e, "d2c") else None, lower_x_m=e.lower_x_m, upper_x_m=e.upper_x_m))
+        new.append(kind(e.number, e.name, e.lower, e.upper, stiffness_N_m=k_t, damping_N_s_m=c_t,
+                        deformation0_m=state.d[i], force0_N=state.F[i], clearances_m=e.clearances_m,
+                        lower_x_m=e.lower_x_m, upper_x_m=e.upper_x_m, role=e.role, group=e.group))
     which = "all elements" if elements is None else "elements " + ", ".join(str(n) for n in sorted(chosen))
     if keep_contacts:
         which += ", contacts kept unilateral"

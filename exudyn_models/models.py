@@ -11,8 +11,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .components import (BASE, CarSuspension, CompliantElement, Mass, PitchBody, SeatPelvis, SpineLink,
-                         SpringDamper, Tyre)
+from .components import (BASE, PAPER_NUMBERS, CarSuspension, CompliantElement, Mass, PitchBody, SeatPelvis,
+                         SpineLink, SpringDamper, Tyre)
 from .mathops import NUMPY, MathOps
 from .parameters import HALF_CAR_DEFAULTS, PAPER_DEFAULTS, HalfCarParameters, ModelParameters, ParameterError
 
@@ -35,9 +35,6 @@ class ChainModel:
     parameters: ModelParameters
     variant: str = "nonlinear"
     notes: tuple[str, ...] = field(default=())
-    passengers: tuple = ()
-    """(name, element offset) of each seated passenger: its masses are "<name>_seat" ... (plain
-    "seat" ... for the name ""), its elements offset + 3 .. offset + 7."""
     passenger_parts = PASSENGER_PARTS
     """Body parts of every passenger, seat first (a class attribute, not a field): results carry
     their model, so post-processing reads the parts from it."""
@@ -77,6 +74,31 @@ class ChainModel:
                 return e
         raise KeyError(f"model {self.name} has no element {number}")
 
+    def elements_with(self, role: str | None = None, group: str | None = None) -> tuple[CompliantElement, ...]:
+        """The elements of a role ("tyre", "seat-pelvis", ...) and/or group (an axle, a
+        passenger, "" on the quarter-car models), in model order; None matches any."""
+        return tuple(e for e in self.elements
+                     if (role is None or e.role == role) and (group is None or e.group == group))
+
+    def element_of(self, role: str, group: str = "") -> CompliantElement:
+        """The one element of a role in a group (the front tyre, the driver's seat suspension)."""
+        for e in self.elements_with(role, group):
+            return e
+        raise KeyError(f"model {self.name} has no {role} element" + (f" in group {group!r}" if group else ""))
+
+    def has_element(self, role: str, group: str = "") -> bool:
+        return bool(self.elements_with(role, group))
+
+    def axles(self) -> tuple[str, ...]:
+        """Groups of the tyres, front first: ("front", "rear") on a half car, ("",) on a quarter car."""
+        return tuple(dict.fromkeys(e.group for e in self.elements_with("tyre")))
+
+    def passenger_names(self) -> tuple[str, ...]:
+        """Names of the seated passengers (groups of the seat suspensions), in model order: ("",)
+        for the unnamed passenger of the coupled and biodynamic models, () without passenger.
+        A passenger's masses are "<name>_seat" ... (plain "seat" ... for the name "")."""
+        return tuple(dict.fromkeys(e.group for e in self.elements_with("seat suspension")))
+
     def passenger_coordinate(self, passenger: str, part: str) -> str:
         """Coordinate name of a passenger's body part ("seat", "pelvis", ...): "<name>_<part>",
         or the plain part for the unnamed passenger of the quarter-car models."""
@@ -87,7 +109,7 @@ class ChainModel:
         its amplitude (RMS or |X|, one value or an array per coordinate name in ``amplitudes``)
         over that of its own seat, keyed by coordinate name ("pelvis", "driver_pelvis", ...)."""
         out = {}
-        for name, _ in self.passengers:
+        for name in self.passenger_names():
             seat = amplitudes[self.passenger_coordinate(name, "seat")]
             for part in PASSENGER_PARTS[1:]:
                 key = self.passenger_coordinate(name, part)
@@ -97,14 +119,10 @@ class ChainModel:
     def contact_elements(self) -> dict[str, int]:
         """Unilateral contacts by result key: "tyre_liftoff" for a tyre (paper element 1),
         "seat_separation" for a seat cushion (element 4), prefixed by the axle or passenger
-        ("front_tyre_liftoff", "driver_seat_separation") when the body names carry one."""
-        keys = {1: "tyre_liftoff", 4: "seat_separation"}
-        out = {}
-        for e in self.elements:
-            if e.unilateral and e.number % 100 in keys:
-                prefix = e.upper.rsplit("_", 1)[0] + "_" if "_" in e.upper else ""
-                out[prefix + keys[e.number % 100]] = e.number
-        return out
+        ("front_tyre_liftoff", "driver_seat_separation") by the element's group when it has one."""
+        keys = {"tyre": "tyre_liftoff", "seat-pelvis": "seat_separation"}
+        return {(f"{e.group}_" if e.group else "") + keys[e.role]: e.number
+                for e in self.elements if e.unilateral and e.role in keys}
 
     def _attach(self, row: np.ndarray, flange: str, x_m: float, sign: float) -> None:
         body = self.body(flange)
@@ -172,21 +190,35 @@ class ChainModel:
 
     def with_elements(self, elements, variant: str, note: str) -> "ChainModel":
         return ChainModel(self.name, self.masses, tuple(elements), self.parameters, variant,
-                          self.notes + (note,), self.passengers)
+                          self.notes + (note,))
 
 
-def _passenger_elements(p: ModelParameters, seat_base: str, prefix: str = "", offset: int = 0,
+def _label(block: int, role: str) -> int:
+    """An element's number, its label in results: the paper's number of its role, plus the
+    group's block (0 on the quarter-car models, 100, 200, ... on the half car)."""
+    return block + PAPER_NUMBERS[role]
+
+
+def _passenger_elements(p: ModelParameters, seat_base: str, prefix: str = "", block: int = 0,
                         x_m: float = 0.0) -> list[CompliantElement]:
-    """Seat suspension, seat-pelvis, pelvis-torso, torso-viscera, torso-head (elements 3..7,
-    numbered offset + 3 .. offset + 7), the seat mounted at x_m on its base body."""
+    """Seat suspension, seat-pelvis, pelvis-torso, torso-viscera, torso-head (elements 3..7 of
+    the group ``prefix``, labelled block + 3 .. block + 7), the seat mounted at x_m on its base body."""
     n = _names(prefix)
     label = f"{prefix} " if prefix else ""
+
+    def element(cls, role: str, name: str, lower: str, upper: str, **law):
+        return cls(_label(block, role), f"{label}{name}", lower, upper, role=role, group=prefix, **law)
+
     return [
-        SpringDamper(offset + 3, f"{label}seat suspension", seat_base, n("seat"), p.k3, p.c3, lower_x_m=x_m),
-        SeatPelvis(offset + 4, f"{label}seat cushion + pelvis", n("seat"), n("pelvis"), p.kc, p.a4p, p.m4, p.zeta4),
-        SpineLink(offset + 5, f"{label}pelvis-torso", n("pelvis"), n("torso"), p.k5_0, p.k5_1, p.k5_2, p.m5, p.zeta5),
-        SpringDamper(offset + 6, f"{label}torso-viscera", n("torso"), n("viscera"), p.k6, p.c6),
-        SpringDamper(offset + 7, f"{label}torso-head", n("torso"), n("head"), p.k7, p.c7),
+        element(SpringDamper, "seat suspension", "seat suspension", seat_base, n("seat"),
+                stiffness_N_m=p.k3, damping_N_s_m=p.c3, lower_x_m=x_m),
+        element(SeatPelvis, "seat-pelvis", "seat cushion + pelvis", n("seat"), n("pelvis"),
+                kc=p.kc, a4p=p.a4p, m4=p.m4, zeta4=p.zeta4),
+        element(SpineLink, "pelvis-torso", "pelvis-torso", n("pelvis"), n("torso"),
+                k5_0=p.k5_0, k5_1=p.k5_1, k5_2=p.k5_2, m5=p.m5, zeta5=p.zeta5),
+        element(SpringDamper, "torso-viscera", "torso-viscera", n("torso"), n("viscera"),
+                stiffness_N_m=p.k6, damping_N_s_m=p.c6),
+        element(SpringDamper, "torso-head", "torso-head", n("torso"), n("head"), stiffness_N_m=p.k7, damping_N_s_m=p.c7),
     ]
 
 
@@ -201,23 +233,21 @@ def _passenger_masses(p: ModelParameters, prefix: str = "", x_m: float = 0.0) ->
 
 def _car_elements(p: ModelParameters) -> list[CompliantElement]:
     return [
-        Tyre(1, "tyre", BASE, "wheel", p.k1, p.c1),
-        CarSuspension(2, "car suspension", "wheel", "body", p.k2, p.k2c, p.k2e, p.d2c, p.d2e,
-                      p.damper, p.c2, p.c2c, p.c2e),
+        Tyre(_label(0, "tyre"), "tyre", BASE, "wheel", stiffness_N_m=p.k1, damping_N_s_m=p.c1),
+        CarSuspension(_label(0, "suspension"), "car suspension", "wheel", "body", k2=p.k2, k2c=p.k2c, k2e=p.k2e,
+                      d2c=p.d2c, d2e=p.d2e, damper=p.damper, c2=p.c2, c2c=p.c2c, c2e=p.c2e),
     ]
 
 
 def coupled_model(p: ModelParameters = PAPER_DEFAULTS) -> ChainModel:
     """The 7-DOF passenger-seat-quarter-car model of Fig. 1, x1..x7."""
     masses = [Mass("wheel", p.m1), Mass("body", p.m2)] + _passenger_masses(p)
-    return ChainModel("coupled", tuple(masses), tuple(_car_elements(p) + _passenger_elements(p, "body")), p,
-                      passengers=(("", 0),))
+    return ChainModel("coupled", tuple(masses), tuple(_car_elements(p) + _passenger_elements(p, "body")), p)
 
 
 def biodynamic_model(p: ModelParameters = PAPER_DEFAULTS) -> ChainModel:
     """The 5-DOF seat + biodynamic model, its seat suspension on a prescribed base (x3..x7)."""
-    return ChainModel("biodynamic", tuple(_passenger_masses(p)), tuple(_passenger_elements(p, BASE)), p,
-                      passengers=(("", 0),))
+    return ChainModel("biodynamic", tuple(_passenger_masses(p)), tuple(_passenger_elements(p, BASE)), p)
 
 
 def quarter_car_model(p: ModelParameters = PAPER_DEFAULTS) -> ChainModel:
@@ -235,9 +265,10 @@ def half_car_model(p: ModelParameters = PAPER_DEFAULTS, car: HalfCarParameters =
     """Pitch-plane half car carrying seated passengers: the body is a :class:`PitchBody`, each
     axle a wheel with the quarter car's tyre (lift-off) and suspension (stoppers, damper law of
     ``p.damper``) components, each passenger the seat + biodynamic chain of Fig. 1 mounted at
-    its seat position. Elements are numbered 100 + n (front axle), 200 + n (rear axle) and
-    100 (k + 3) + n for passenger k, n being the paper's element number, so ``number % 100``
-    names the law. The rear wheel meets the road wheelbase / v0 after the front one.
+    its seat position. Elements are labelled 100 + n (front axle), 200 + n (rear axle) and
+    100 (k + 3) + n for passenger k, n being the paper's element number; they are found by their
+    role and group (the axle, the passenger's name), not by these labels. The rear wheel meets
+    the road wheelbase / v0 after the front one.
 
     Raises ParameterError if ``p`` changes a quarter-car value the vehicle replaces
     (:data:`REPLACED_BY_VEHICLE`), which would otherwise have no effect."""
@@ -253,22 +284,23 @@ def half_car_model(p: ModelParameters = PAPER_DEFAULTS, car: HalfCarParameters =
     front_load = p.g * sum(m * (x - b) for m, x in sprung) / (a - b)      # lever rule about the rear axle
     rear_load = p.g * sum(m for m, _ in sprung) - front_load
     elements = []
-    for offset, wheel, x, k_tyre, k_spring, c, load in (
-            (100, "front_wheel", a, car.front_tyre_N_m, car.front_spring_N_m, car.front_damping_N_s_m, front_load),
-            (200, "rear_wheel", b, car.rear_tyre_N_m, car.rear_spring_N_m, car.rear_damping_N_s_m, rear_load)):
-        axle = wheel.split("_")[0]
+    for block, axle, x, k_tyre, k_spring, c, load in (
+            (100, "front", a, car.front_tyre_N_m, car.front_spring_N_m, car.front_damping_N_s_m, front_load),
+            (200, "rear", b, car.rear_tyre_N_m, car.rear_spring_N_m, car.rear_damping_N_s_m, rear_load)):
+        wheel = f"{axle}_wheel"
         static = load / k_spring
-        elements += [Tyre(offset + 1, f"{axle} tyre", BASE, wheel, k_tyre, p.c1, lower_x_m=x),
-                     CarSuspension(offset + 2, f"{axle} suspension", wheel, "body", k_spring, p.k2c, p.k2e,
-                                   static + car.compression_travel_m, static - car.extension_travel_m,
-                                   p.damper, c, c, c * p.c2e / p.c2c, upper_x_m=x)]
+        elements += [Tyre(_label(block, "tyre"), f"{axle} tyre", BASE, wheel, stiffness_N_m=k_tyre, damping_N_s_m=p.c1,
+                          lower_x_m=x, group=axle),
+                     CarSuspension(_label(block, "suspension"), f"{axle} suspension", wheel, "body",
+                                   k2=k_spring, k2c=p.k2c, k2e=p.k2e, d2c=static + car.compression_travel_m,
+                                   d2e=static - car.extension_travel_m, damper=p.damper, c2=c, c2c=c,
+                                   c2e=c * p.c2e / p.c2c, upper_x_m=x, group=axle)]
     for k, (name, x) in enumerate(car.passengers):
         masses += _passenger_masses(p, name, x)
         elements += _passenger_elements(p, "body", name, 100 * (k + 3), x)
     return ChainModel("half-car", tuple(masses), tuple(elements), p,
                       notes=(f"half car: {', '.join(f'{n} at x = {x:+.2f} m' for n, x in car.passengers)}, "
-                             f"wheelbase {car.wheelbase_m:.2f} m",),
-                      passengers=tuple((name, 100 * (k + 3)) for k, (name, _) in enumerate(car.passengers)))
+                             f"wheelbase {car.wheelbase_m:.2f} m",))
 
 
 MODELS = {"coupled": coupled_model, "biodynamic": biodynamic_model, "quarter-car": quarter_car_model,

@@ -48,12 +48,12 @@ def carried_forces(model: ChainModel) -> np.ndarray:
 
 ELEMENT_PARAMETERS = {1: "k1", 2: "k2, k2c, k2e, d2c, d2e", 3: "k3", 4: "kc, a4p", 5: "k5_0, k5_1, k5_2",
                       6: "k6", 7: "k7"}
-"""The paper's stiffness parameters of each element (by its paper number, the last two digits
-on a half car), named when the statics cannot be solved."""
+"""The paper's stiffness parameters of each element (by its ``paper_number``), named when the
+statics cannot be solved."""
 
 
 def _cannot_carry(element, force_N: float, why: str) -> ParameterError:
-    symbols = ELEMENT_PARAMETERS.get(element.number % 100)
+    symbols = ELEMENT_PARAMETERS.get(element.paper_number)
     return ParameterError(f"static equilibrium: element {element.name!r} cannot carry {force_N:.4g} N, the weight above "
                           f"it ({why}): check its parameters{f' ({symbols})' if symbols else ''}, the masses "
                           "(m1, m2, m3, m4, m5, m6, m7, or the vehicle's) and g")

@@ -103,7 +103,7 @@ TRANSMISSIBILITY = (("transmissibility_pelvis", "(a) pelvis"), ("transmissibilit
 def response_panels(model) -> tuple[list, list]:
     """(transmissibility panels, RMS panels) as (variable, title) pairs: Fig. 10's four for one
     passenger; pelvis and head of every passenger, and wheels and pelvises, with several."""
-    named = [n for n, _ in model.passengers if n]
+    named = [n for n in model.passenger_names() if n]
     if not named:
         rms = [("rms_acceleration_wheel", "(a) wheel"), ("rms_acceleration_pelvis", "(b) pelvis")]
         return list(TRANSMISSIBILITY), rms if "wheel" in model.mass_names else []

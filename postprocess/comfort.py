@@ -116,7 +116,7 @@ def comfort_scalars(model, res, skip_s: float) -> dict:
 
     ``res`` is a transient result (``t``, ``of_mass``) and ``model`` its model
     (``res.model``): its passengers, coordinates and seat mounts say where the seats and the
-    floors are (:attr:`~exudyn_models.models.ChainModel.passengers`)."""
+    floors are (:meth:`~exudyn_models.models.ChainModel.passenger_names`)."""
     fs = 1.0 / float(np.median(np.diff(res.t)))
     scalars = {}
     for prefix, seat, floor in _comfort_places(model, res):
@@ -132,12 +132,12 @@ def comfort_scalars(model, res, skip_s: float) -> dict:
 def _comfort_places(model, res):
     """(key prefix, seat mass, floor acceleration) of each passenger: the floor is the car body
     under the seat mount (heave plus x times pitch on a half car)."""
-    if not model.passengers and "body" in model.mass_names:      # a car without passenger: the floor only
+    if not model.passenger_names() and "body" in model.mass_names:      # a car without passenger: the floor only
         return [("", None, res.of_mass("a", "body"))]
     places = []
-    for name, offset in model.passengers:
-        seat = f"{name}_seat" if name else "seat"
-        mount = model.element(offset + 3)
+    for name in model.passenger_names():
+        seat = model.passenger_coordinate(name, "seat")
+        mount = model.element_of("seat suspension", name)
         if mount.lower == "base" or mount.lower not in model.mass_names:
             continue
         floor = res.of_mass("a", mount.lower)

@@ -341,7 +341,7 @@ def plot_passenger_histories(runs, path: Path, title: str) -> Path:
             for wheel, ls in (("front_wheel", "-"), ("rear_wheel", "--")):
                 axes[0, 0].plot(res.t, res.of_mass("a", wheel), ls, label=f"{tag}{wheel.replace('_', ' ')}", **style)
             axes[0, 1].plot(res.t, res.of_mass("a", "body_pitch"), label=label or None, **style)
-            for k, (name, _) in enumerate(res.model.passengers):
+            for k, name in enumerate(res.model.passenger_names()):
                 ls = ("-", "--", ":", "-.")[k % 4]
                 axes[1, 0].plot(res.t, res.of_mass("a", f"{name}_pelvis"), ls, label=f"{tag}{name}", **style)
                 axes[1, 1].plot(res.t, res.of_mass("a", f"{name}_head"), ls, label=f"{tag}{name}", **style)

@@ -50,44 +50,49 @@ def transient_summary(result) -> dict:
         hic, window = head_injury_criterion(result.t, result.of_mass("a", "head"))
         summary.update(hic15=hic, hic15_window_s=list(window))
     summary["warnings"] = physics_warnings(result)
-    numbers = [e.number for e in result.model.elements]
-    if 2 in numbers:
-        summary.update(_suspension_measures(result, 2))
-    if 3 in numbers:
-        d3 = result.of_element("d", 3)
+    model = result.model
+    if model.has_element("suspension"):          # the quarter-car models (no group)
+        summary.update(_suspension_measures(result, model.element_of("suspension")))
+    if model.has_element("seat suspension"):
+        d3 = result.of_element("d", model.element_of("seat suspension").number)
         summary["seat_travel_m"] = float(d3.max() - d3.min())
     loss = result.contact_loss
-    for number, key in ((1, "tyre_liftoff"), (4, "seat_separation")):
+    for role, key in (("tyre", "tyre_liftoff"), ("seat-pelvis", "seat_separation")):
+        number = model.element_of(role).number if model.has_element(role) else None
         if number in loss:
             summary[f"{key}_s"] = total_duration_s(loss[number])
             summary[f"{key}_intervals"] = [list(iv) for iv in loss[number]]
-    axles = [(axle, offset) for axle, offset in (("front", 100), ("rear", 200)) if offset + 1 in numbers]
+    axles = [axle for axle in model.axles() if axle]
     if axles:                                # a half car (with or without passengers): per axle
-        summary["axles"] = {axle: {**_suspension_measures(result, offset + 2),         # a linearized tyre never lifts off
-                                   "tyre_liftoff_s": total_duration_s(loss.get(offset + 1, [])),
-                                   "tyre_liftoff_intervals": [list(iv) for iv in loss.get(offset + 1, [])]}
-                            for axle, offset in axles}
-        summary["passengers"] = {n: passenger_measures(result, n, offset)
-                                 for n, offset in result.model.passengers if n}
+        summary["axles"] = {axle: _axle_measures(result, axle) for axle in axles}
+        summary["passengers"] = {n: passenger_measures(result, n) for n in model.passenger_names() if n}
     return summary
 
 
-def _suspension_measures(result, number: int) -> dict:
-    d2 = result.of_element("d", number)
-    law = result.model.element(number)          # the element's own clearances (a linearized one keeps them)
-    d2c, d2e = (law.d2c, law.d2e) if hasattr(law, "d2c") else law.clearances_m
+def _axle_measures(result, axle: str) -> dict:
+    tyre = result.model.element_of("tyre", axle).number
+    liftoff = result.contact_loss.get(tyre, [])          # a linearized tyre never lifts off
+    return {**_suspension_measures(result, result.model.element_of("suspension", axle)),
+            "tyre_liftoff_s": total_duration_s(liftoff), "tyre_liftoff_intervals": [list(iv) for iv in liftoff]}
+
+
+def _suspension_measures(result, suspension) -> dict:
+    d2 = result.of_element("d", suspension.number)
+    d2c, d2e = suspension.clearances_m          # the element's own clearances (a linearized one keeps them)
     return {"d2_max_m": float(d2.max()), "d2_min_m": float(d2.min()),
             "compression_stop_engaged": bool(d2.max() > d2c), "extension_stop_engaged": bool(d2.min() < d2e)}
 
 
-def passenger_measures(result, name: str, offset: int) -> dict:
+def passenger_measures(result, name: str) -> dict:
     """Peak accelerations and loads, HIC15, seat travel and separation of the passenger whose
-    masses are "<name>_seat" ... "<name>_head" and elements offset + 3 .. offset + 7."""
+    masses are "<name>_seat" ... "<name>_head" and whose elements are in the group ``name``."""
     peaks = peak_abs_accelerations(result)
     masses = dict(zip(result.mass_names, result.model.mass_vector_kg))
     hic, window = head_injury_criterion(result.t, result.of_mass("a", f"{name}_head"))
-    d3 = result.of_element("d", offset + 3)
-    separation = result.contact_loss.get(offset + 4, [])       # none on a linearized (bilateral) seat
+    model = result.model
+    d3 = result.of_element("d", model.element_of("seat suspension", name).number)
+    seat = model.element_of("seat-pelvis", name).number
+    separation = result.contact_loss.get(seat, [])       # none on a linearized (bilateral) seat
     return {"peak_abs_acceleration_m_s2": {m: peaks[f"{name}_{m}"] for m in result.model.passenger_parts},
             "peak_load_N": {m: float(masses[f"{name}_{m}"] * peaks[f"{name}_{m}"]) for m in LOAD_MASSES},
             "hic15": hic, "hic15_window_s": list(window), "seat_travel_m": float(d3.max() - d3.min()),
@@ -101,10 +106,8 @@ def physics_warnings(result) -> list[str]:
     passenger off the seat for most of the run, a body thrown upwards by metres, a solver that
     had to shorten its step. Each says what, how much and what it means."""
     out = []
-    numbers = [e.number for e in result.model.elements]
-    for number in numbers:
-        if number % 100 == 2:
-            out += _stopper_warnings(result, number)
+    for suspension in result.model.elements_with("suspension"):
+        out += _stopper_warnings(result, suspension)
     duration = float(result.t[-1] - result.t[0])
     for number, intervals in sorted(result.contact_loss.items()):
         lost = total_duration_s(intervals)
@@ -124,30 +127,32 @@ def physics_warnings(result) -> list[str]:
 
 
 def _airborne_warning(result, number: int, lost: float, duration: float) -> str:
-    what = {1: "the tyre is off the road", 4: "the passenger is off the seat (pelvis-seat separation)"}
-    where = {1: "front ", 2: "rear "}.get(number // 100, "")
-    name = dict((offset, n) for n, offset in result.model.passengers).get(number - number % 100, "")
-    subject = (f"the {where}tyre is off the road" if number % 100 == 1 else
-               f"passenger {name!r} is off the seat (pelvis-seat separation)" if name else what.get(number % 100, ""))
-    subject = subject or f"contact element {number} is open"
+    element = next((e for e in result.model.elements if e.number == number), None)
+    role, group = (element.role, element.group) if element is not None else ("", "")
+    if role == "tyre":
+        subject = f"the {group + ' ' if group else ''}tyre is off the road"
+    elif role == "seat-pelvis":
+        subject = (f"passenger {group!r} is off the seat" if group else "the passenger is off the seat") + \
+            " (pelvis-seat separation)"
+    else:
+        subject = f"contact element {number} is open"
     return (f"{subject} {lost:.3g} s of the {duration:.3g} s run ({100 * lost / duration:.0f} %, more than "
             f"{100 * AIRBORNE_FRACTION:.0f} %): the model describes contact about static equilibrium, not flight; "
             "its peaks and comfort values mean little here")
 
 
-def _stopper_warnings(result, number: int) -> list[str]:
+def _stopper_warnings(result, law) -> list[str]:
     """A suspension stopper (eq. (3)) driven beyond its clearance by more than
     STOPPER_OVERTRAVEL_FACTOR x (static load / stopper stiffness). The static load and
     deflection are the run's first sample: a run starts at rest at static equilibrium
     (:func:`~exudyn_models.transient.run_transient`; a run given another initial state is
     scaled by that state's load), and the suspension joins two masses, so the road's first
     sample does not enter."""
-    law = result.model.element(number)
-    if not hasattr(law, "k2c"):                 # a linearized suspension has no stoppers to overrun
+    if not law.has_stoppers:                    # a linearized suspension has no stoppers to overrun
         return []
-    d = result.of_element("d", number)
-    load, d_static = abs(float(result.of_element("F", number)[0])), float(d[0])
-    axle = {1: "front ", 2: "rear "}.get(number // 100, "")
+    d = result.of_element("d", law.number)
+    load, d_static = abs(float(result.of_element("F", law.number)[0])), float(d[0])
+    axle = f"{law.group} " if law.group else ""
     out = []
     if not law.d2e <= d_static <= law.d2c:      # the car rests on a stopper: overloaded (masses, g)
         out.append(f"at static equilibrium the {axle}suspension deflects {d_static:.3g} m, outside its clearances "

@@ -155,7 +155,7 @@ def _cmd_bump(args) -> dict:
 
         files = write_histories(result, args.out)
         label = f"{args.frequency:g} Hz, phi = {args.phase:.3g} rad"
-        if model.passengers and model.passengers[0][0]:
+        if any(model.passenger_names()):
             from postprocess.plots import plot_passenger_histories
 
             files.append(plot_passenger_histories([(result, "", {})], args.out / "histories.png",

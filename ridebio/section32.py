@@ -95,7 +95,7 @@ def figures_10_13(out: Path, workers=None, progress=True, damper="constant"):
 
 
 def _intervals(frequencies, mask):
-    out, start = [], None
+    out, start, prev = [], None, None
     for f, m in zip(frequencies, mask):
         if m and start is None:
             start = f

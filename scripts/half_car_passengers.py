@@ -57,7 +57,7 @@ if __name__ == "__main__":
     run_study(cases, folder, run_case, workers=args.workers, name="class B road, half car")
     ensemble, _ = ensemble_summary(cases, folder, model, ROAD)
     comfort = {name: {k.removeprefix(f"{name}_"): v for k, v in ensemble["iso2631"].items() if k.startswith(f"{name}_")}
-               for name, _ in model.passengers}
+               for name in model.passenger_names()}
     for name, c in comfort.items():
         pelvis = model.passenger_coordinate(name, "pelvis")
         c["pelvis_rms_m_s2"] = ensemble["rms_acceleration_m_s2"][pelvis]
