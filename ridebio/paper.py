@@ -29,6 +29,7 @@ from postprocess.summary import transient_summary
 from .section31 import figures_5_6, figures_7_8_9
 from .section32 import figures_10_13
 from .section33 import figures_14_16
+from .statements import Statement, render
 
 PAPER_FREQUENCIES_HZ = {
     "quarter-car": [0.97, 9.53],
@@ -116,87 +117,91 @@ def figures_3_4(out: Path, progress: bool) -> tuple[list[Path], dict]:
     return files, summaries
 
 
-def _yes(flag: bool) -> str:
-    return "yes" if flag else "**no**"
+def _ms(x):
+    return f"{1e3 * x:.1f} ms"
+
+
+def _peaks(v, amplitude, f):
+    return v[amplitude, f]["peak_abs_acceleration_m_s2"]
+
+
+def _human_spread(v):
+    return [max(_peaks(v, 0.02, f)[h] for h in HUMAN) / min(_peaks(v, 0.02, f)[h] for h in HUMAN)
+            for f in BUMP_FREQUENCIES_HZ]
+
+
+def _pelvis_peaks(v, amplitude=0.02):
+    return [_peaks(v, amplitude, f)["pelvis"] for f in BUMP_FREQUENCIES_HZ]
+
+
+def _isolation(v):
+    return [_peaks(v, 0.02, f)["wheel"] / max(_peaks(v, 0.02, f)[h] for h in HUMAN) for f in BUMP_FREQUENCIES_HZ]
+
+
+def _per_frequency(v, amplitude, key):
+    return {f: v[amplitude, f][key] for f in BUMP_FREQUENCIES_HZ}
+
+
+def _no_stopper(v):
+    return all(not v[0.02, f]["compression_stop_engaged"] and not v[0.02, f]["extension_stop_engaged"]
+               for f in BUMP_FREQUENCIES_HZ)
+
+
+def _small_bump_losses_ok(v):
+    lift, sep = _per_frequency(v, 0.02, "tyre_liftoff_s"), _per_frequency(v, 0.02, "seat_separation_s")
+    return (all(x == 0 for x in sep.values()) and all(x == 0 for f, x in lift.items() if f != 10.0)
+            and 0 < lift[10.0] < 0.02)
+
+
+def _durations(values: dict) -> str:
+    return ", ".join(f"{f:g} Hz {_ms(x)}" for f, x in values.items())
+
+
+def _amplification(v):
+    return [a / b for a, b in zip(_pelvis_peaks(v, 0.10), _pelvis_peaks(v))]
+
+
+def _contact_loss(text, key, expected):
+    return Statement(text, lambda v: _durations(_per_frequency(v, 0.10, key)),
+                     lambda v: all((x > 0) == (f in expected) for f, x in _per_frequency(v, 0.10, key).items()))
+
+
+FIGS_3_4_STATEMENTS = (
+    Statement("Fig. 3 (x_g = 0.02 m): peak accelerations comparable in all four human components",
+              lambda v: "max/min of the four human peaks: " + ", ".join(f"{r:.2f}" for r in _human_spread(v)),
+              lambda v: max(_human_spread(v)) < 2.0),
+    Statement("Fig. 3: as the forcing frequency increases, the peak increases first, then decreases",
+              lambda v: "pelvis peak [m/s^2] at 1/5/10/20 Hz: " + ", ".join(f"{p:.2f}" for p in _pelvis_peaks(v)),
+              lambda v: 0 < int(np.argmax(_pelvis_peaks(v))) < len(BUMP_FREQUENCIES_HZ) - 1),
+    Statement("Fig. 3: car and seat suspension strongly reduce the accelerations reaching the passenger",
+              lambda v: "wheel / largest human peak: " + ", ".join(f"{r:.1f}" for r in _isolation(v)),
+              lambda v: min(_isolation(v)) > 1.0),
+    Statement("Fig. 3f: the suspension spring stays linear (no stopper) at all four frequencies",
+              lambda v: "d2 range [m]: " + ", ".join(f"{v[0.02, f]['d2_min_m']:.3f}..{v[0.02, f]['d2_max_m']:.3f}"
+                                                     for f in BUMP_FREQUENCIES_HZ),
+              _no_stopper),
+    Statement("Fig. 3g-h: no lift-off (except a tiny interval at 10 Hz) and no pelvis-seat separation",
+              lambda v: ("lift-off: " + _durations(_per_frequency(v, 0.02, "tyre_liftoff_s")) + "; separation: "
+                         + _durations(_per_frequency(v, 0.02, "seat_separation_s"))),
+              _small_bump_losses_ok),
+    Statement("Fig. 4 (x_g = 0.10 m): non-proportional increase of the accelerations",
+              lambda v: ("pelvis peak ratio 0.10 m / 0.02 m (5 if proportional): "
+                         + ", ".join(f"{x:.2f}" for x in _amplification(v))),
+              lambda v: max(abs(x - 5.0) for x in _amplification(v)) > 0.5),
+    _contact_loss("Fig. 4g: tyre lift-off (F1 = 0) at 5, 10 and 20 Hz only", "tyre_liftoff_s", {5.0, 10.0, 20.0}),
+    _contact_loss("Fig. 4h: pelvis-seat separation (F4 = 0) at 5 and 10 Hz only", "seat_separation_s", {5.0, 10.0}),
+    Statement("Fig. 4f: compression stopper (d2 > 0.36 m) engaged at all four frequencies",
+              lambda v: "max d2 [m]: " + ", ".join(f"{f:g} Hz {x:.3f}" for f, x in _per_frequency(v, 0.10, "d2_max_m").items()),
+              lambda v: all(v[0.10, f]["compression_stop_engaged"] for f in BUMP_FREQUENCIES_HZ)),
+)
+"""Section 3.1's statements about Figs. 3-4, over one damper's summaries keyed by (x_g, frequency)."""
 
 
 def section_31_statements(summaries: dict) -> str:
     """Section 3.1's statements about Figs. 3-4 next to our numbers, for both dampers."""
-    def s(amplitude, f, damper):
-        return summaries[f"fig0{3 if amplitude == 0.02 else 4}_xg{amplitude:g}_{f:g}Hz_{damper}"]
-
-    rows = ["| statement (paper, Section 3.1) | ours, constant damper | ours, bilinear damper | agrees (constant / bilinear) |",
-            "|---|---|---|---|"]
-
-    def add(text, fn):
-        cells, flags = [], []
-        for damper in DAMPERS:
-            cell, ok = fn(damper)
-            cells.append(cell)
-            flags.append(_yes(ok))
-        rows.append(f"| {text} | {cells[0]} | {cells[1]} | {' / '.join(flags)} |")
-
-    def ms(x):
-        return f"{1e3 * x:.1f} ms"
-
-    def comparable(damper):
-        ratios = [max(s(0.02, f, damper)["peak_abs_acceleration_m_s2"][h] for h in HUMAN) /
-                  min(s(0.02, f, damper)["peak_abs_acceleration_m_s2"][h] for h in HUMAN) for f in BUMP_FREQUENCIES_HZ]
-        return "max/min of the four human peaks: " + ", ".join(f"{r:.2f}" for r in ratios), max(ratios) < 2.0
-
-    def rise_fall(damper):
-        peaks = [s(0.02, f, damper)["peak_abs_acceleration_m_s2"]["pelvis"] for f in BUMP_FREQUENCIES_HZ]
-        k = int(np.argmax(peaks))
-        return ("pelvis peak [m/s^2] at 1/5/10/20 Hz: " + ", ".join(f"{p:.2f}" for p in peaks),
-                0 < k < len(peaks) - 1)
-
-    def isolation(damper):
-        ratios = [s(0.02, f, damper)["peak_abs_acceleration_m_s2"]["wheel"] /
-                  max(s(0.02, f, damper)["peak_abs_acceleration_m_s2"][h] for h in HUMAN) for f in BUMP_FREQUENCIES_HZ]
-        return "wheel / largest human peak: " + ", ".join(f"{r:.1f}" for r in ratios), min(ratios) > 1.0
-
-    def linear_spring(damper):
-        d = [(s(0.02, f, damper)["d2_min_m"], s(0.02, f, damper)["d2_max_m"]) for f in BUMP_FREQUENCIES_HZ]
-        text = "d2 range [m]: " + ", ".join(f"{a:.3f}..{b:.3f}" for a, b in d)
-        return text, all(not s(0.02, f, damper)["compression_stop_engaged"] and not s(0.02, f, damper)["extension_stop_engaged"]
-                          for f in BUMP_FREQUENCIES_HZ)
-
-    def no_loss_small(damper):
-        lift = {f: s(0.02, f, damper)["tyre_liftoff_s"] for f in BUMP_FREQUENCIES_HZ}
-        sep = {f: s(0.02, f, damper)["seat_separation_s"] for f in BUMP_FREQUENCIES_HZ}
-        text = ("lift-off: " + ", ".join(f"{f:g} Hz {ms(v)}" for f, v in lift.items()) +
-                "; separation: " + ", ".join(f"{f:g} Hz {ms(v)}" for f, v in sep.items()))
-        ok = all(v == 0 for v in sep.values()) and all(v == 0 for f, v in lift.items() if f != 10.0) and 0 < lift[10.0] < 0.02
-        return text, ok
-
-    def nonproportional(damper):
-        r = [s(0.10, f, damper)["peak_abs_acceleration_m_s2"]["pelvis"] /
-             s(0.02, f, damper)["peak_abs_acceleration_m_s2"]["pelvis"] for f in BUMP_FREQUENCIES_HZ]
-        return ("pelvis peak ratio 0.10 m / 0.02 m (5 if proportional): " + ", ".join(f"{x:.2f}" for x in r),
-                max(abs(x - 5.0) for x in r) > 0.5)
-
-    def loss(key, expected):
-        def fn(damper):
-            vals = {f: s(0.10, f, damper)[key] for f in BUMP_FREQUENCIES_HZ}
-            text = ", ".join(f"{f:g} Hz {ms(v)}" for f, v in vals.items())
-            return text, all((v > 0) == (f in expected) for f, v in vals.items())
-        return fn
-
-    def stopper(damper):
-        d = {f: s(0.10, f, damper)["d2_max_m"] for f in BUMP_FREQUENCIES_HZ}
-        return ("max d2 [m]: " + ", ".join(f"{f:g} Hz {v:.3f}" for f, v in d.items()),
-                all(s(0.10, f, damper)["compression_stop_engaged"] for f in BUMP_FREQUENCIES_HZ))
-
-    add("Fig. 3 (x_g = 0.02 m): peak accelerations comparable in all four human components", comparable)
-    add("Fig. 3: as the forcing frequency increases, the peak increases first, then decreases", rise_fall)
-    add("Fig. 3: car and seat suspension strongly reduce the accelerations reaching the passenger", isolation)
-    add("Fig. 3f: the suspension spring stays linear (no stopper) at all four frequencies", linear_spring)
-    add("Fig. 3g-h: no lift-off (except a tiny interval at 10 Hz) and no pelvis-seat separation", no_loss_small)
-    add("Fig. 4 (x_g = 0.10 m): non-proportional increase of the accelerations", nonproportional)
-    add("Fig. 4g: tyre lift-off (F1 = 0) at 5, 10 and 20 Hz only", loss("tyre_liftoff_s", {5.0, 10.0, 20.0}))
-    add("Fig. 4h: pelvis-seat separation (F4 = 0) at 5 and 10 Hz only", loss("seat_separation_s", {5.0, 10.0}))
-    add("Fig. 4f: compression stopper (d2 > 0.36 m) engaged at all four frequencies", stopper)
-    return "\n".join(rows)
+    views = [{(a, f): summaries[f"fig0{3 if a == 0.02 else 4}_xg{a:g}_{f:g}Hz_{damper}"]
+              for a in BUMP_AMPLITUDES_M for f in BUMP_FREQUENCIES_HZ} for damper in DAMPERS]
+    return render(FIGS_3_4_STATEMENTS, views, "3.1", DAMPERS)
 
 
 @dataclass

@@ -25,6 +25,8 @@ from exudyn_models.seat_map import run_seat_grid
 from exudyn_models.transient import run_transient
 from postprocess.histories import write_histories
 
+from .statements import Statement, render
+
 KAPPA3 = tuple(np.round(np.arange(0.10, 2.0001, 0.05), 4))
 """kappa3 of Figs. 7-8: 0.10 to 2.00 in steps of 0.05."""
 ZETA3_CURVES = (0.1, 0.3, 0.5, 1.0)
@@ -152,93 +154,115 @@ def figures_5_6(out: Path, dampers=("constant", "bilinear")):
     return files, numbers
 
 
+def _pct(x):
+    return f"{100 * x:.1f} %"
+
+
+def _bump_vs_linear(v):
+    b, bp = v["fig56"]["bump_linearized"], v["fig56"]["bump_linearized_paper_calibration"]
+    return (f"peak pelvis: nonlinear {b['peak_pelvis_nonlinear_m_s2']:.1f} vs linearized "
+            f"{b['peak_pelvis_other_m_s2']:.1f} m/s^2 ({_pct(b['peak_pelvis_rel_difference'])}; paper calibration "
+            f"{bp['peak_pelvis_other_m_s2']:.1f}, {_pct(bp['peak_pelvis_rel_difference'])}); "
+            f"max F4 difference {_pct(b['F4_max_difference_rel'])} of peak")
+
+
+def _large_deviation(v):
+    return all(v["fig56"][k]["peak_pelvis_rel_difference"] > 0.25
+               for k in ("bump_linearized", "bump_linearized_paper_calibration"))
+
+
+def _pothole_smaller(v):
+    b, p = v["fig56"]["bump_linearized"], v["fig56"]["pothole_linearized"]
+    return (0.0 < p["peak_pelvis_rel_difference"] < b["peak_pelvis_rel_difference"]
+            and p["F4_max_difference_rel"] < b["F4_max_difference_rel"])
+
+
+def _pothole_text(v):
+    b, p = v["fig56"]["bump_linearized"], v["fig56"]["pothole_linearized"]
+    return (f"pothole: peak pelvis difference {_pct(p['peak_pelvis_rel_difference'])}, F4 "
+            f"{_pct(p['F4_max_difference_rel'])} (bump: {_pct(b['peak_pelvis_rel_difference'])}, "
+            f"{_pct(b['F4_max_difference_rel'])})")
+
+
+def _biodynamic_text(v):
+    x, full = v["fig56"]["bump_biodynamic_linearized"], v["fig56"]["bump_linearized"]
+    return (f"peak pelvis {x['peak_pelvis_nonlinear_m_s2']:.1f} vs {x['peak_pelvis_other_m_s2']:.1f} m/s^2 "
+            f"({_pct(x['peak_pelvis_rel_difference'])}; full linearization {_pct(full['peak_pelvis_rel_difference'])}); "
+            f"max F4 difference {_pct(x['F4_max_difference_rel'])}")
+
+
+def _small_amplitude_text(v):
+    x = v["fig56"]["small_bump_biodynamic_linearized"]
+    return (f"x_g = 0.02 m: peak pelvis difference {_pct(x['peak_pelvis_rel_difference'])}, "
+            f"max F4 difference {_pct(x['F4_max_difference_rel'])}")
+
+
+def _critical_text(n):
+    c, s0, s1 = n["critical_kappa3"], n["spread_at_smallest_kappa3"], n["spread_at_kappa3_1"]
+    th = n["critical_kappa3_by_threshold"]
+    return (f"spread over the four zeta3 at kappa3 = 0.1: pelvis {_pct(s0['peak_load_pelvis_N'])}, HIC "
+            f"{_pct(s0['hic15'])}; at kappa3 = 1: {_pct(s1['peak_load_pelvis_N'])}, {_pct(s1['hic15'])}; "
+            f"below {_pct(FLAT_SPREAD)} from kappa3 = {c['peak_load_pelvis_N']} (pelvis), "
+            f"{c['peak_load_torso_N']} (torso), {c['peak_load_viscera_N']} (viscera), {c['hic15']} (HIC); "
+            f"with 2 % / 10 % thresholds, pelvis {th['0.02']['peak_load_pelvis_N']} / "
+            f"{th['0.1']['peak_load_pelvis_N']}, HIC {th['0.02']['hic15']} / {th['0.1']['hic15']}")
+
+
+def _critical_holds(n):
+    # "negligible after a critical kappa3": below 5 % for all four at the paper's default seat, kappa3 = 1
+    return n["spread_at_smallest_kappa3"]["peak_load_pelvis_N"] > 0.2 and \
+        all(x < FLAT_SPREAD for x in n["spread_at_kappa3_1"].values())
+
+
+def _largest(v, key):
+    return max(v["fig07"][key], v["fig08"][key])
+
+
+def _fig9_stiffness_text(v):
+    s = v["fig09"]["spread_over_zeta3"]
+    return "spread over zeta3 = 0.02..2 at kappa3 = 0.25 / 0.5 / 1: pelvis " + " / ".join(
+        _pct(s["peak_load_pelvis_N"][k]) for k in ("0.25", "0.5", "1.0")) + "; HIC " + " / ".join(
+        _pct(s["hic15"][k]) for k in ("0.25", "0.5", "1.0"))
+
+
+def _stiffer_less_sensitive(v):
+    s = v["fig09"]["spread_over_zeta3"]
+    return all(s[q]["0.25"] > s[q]["0.5"] > s[q]["1.0"] for q in ("peak_load_pelvis_N", "hic15"))
+
+
+def _fig9_damping_text(v):
+    lo, hi = v["fig09"]["change_zeta3_0.02_to_0.2"], v["fig09"]["change_zeta3_0.2_to_2"]
+    return ("change at kappa3 = 0.25 over zeta3 = 0.02..0.2 / 0.2..2: pelvis "
+            f"{_pct(lo['peak_load_pelvis_N']['0.25'])} / {_pct(hi['peak_load_pelvis_N']['0.25'])}, HIC "
+            f"{_pct(lo['hic15']['0.25'])} / {_pct(hi['hic15']['0.25'])}")
+
+
+FIGS_5_9_STATEMENTS = (
+    Statement("Fig. 5 (x_g = 0.14 m, 10 Hz, bump): large deviations between nonlinear and linearized models",
+              _bump_vs_linear, _large_deviation),
+    Statement("Fig. 5, pothole: differences still noticeable but not as substantial as for the bump",
+              _pothole_text, _pothole_smaller),
+    Statement("Fig. 6: the effect of the biodynamic nonlinearities alone is quite small, even at 0.14 m",
+              _biodynamic_text, lambda v: v["fig56"]["bump_biodynamic_linearized"]["peak_pelvis_rel_difference"] < 0.1),
+    Statement("Fig. 6: for smaller x_g the two models are practically indistinguishable", _small_amplitude_text,
+              lambda v: v["fig56"]["small_bump_biodynamic_linearized"]["peak_pelvis_rel_difference"] < 0.02),
+    Statement("Fig. 7 (10 Hz): seat stiffness and damping matter only for small kappa3; beyond a critical kappa3 their "
+              "effect is negligible", lambda v: _critical_text(v["fig07"]), lambda v: _critical_holds(v["fig07"])),
+    Statement("Fig. 8 (1 Hz): the same picture", lambda v: _critical_text(v["fig08"]), lambda v: _critical_holds(v["fig08"])),
+    Statement("Figs. 7-8: the values are quite small compared with the critical (injury) values",
+              lambda v: (f"largest HIC15 of Figs. 7-8: {_largest(v, 'max_hic15'):.3f} (FMVSS 208 limit for HIC15: 700); "
+                         f"largest pelvis peak load {_largest(v, 'max_peak_load_pelvis_N'):.0f} N"),
+              lambda v: _largest(v, "max_hic15") < 70.0),   # a tenth of the limit
+    Statement("Fig. 9: peak loads and HIC are more sensitive for small seat stiffness", _fig9_stiffness_text,
+              _stiffer_less_sensitive),
+    Statement("Fig. 9: ... and for small seat damping", _fig9_damping_text,
+              lambda v: (v["fig09"]["change_zeta3_0.02_to_0.2"]["peak_load_pelvis_N"]["0.25"]
+                         > v["fig09"]["change_zeta3_0.2_to_2"]["peak_load_pelvis_N"]["0.25"])),
+)
+"""Section 3.1's statements about Figs. 5-9, over one damper's numbers: ``fig56`` and ``fig07``-``fig09``."""
+
+
 def statements_5_9(fig56: dict, fig79: dict, dampers=("constant", "bilinear")) -> str:
     """Section 3.1's statements about Figs. 5-9 next to our numbers, for both dampers."""
-    rows = ["| statement (paper, Section 3.1) | ours, constant damper | ours, bilinear damper | agrees (constant / bilinear) |",
-            "|---|---|---|---|"]
-
-    def add(text, fn):
-        cells = [fn(d) for d in dampers]
-        rows.append(f"| {text} | {cells[0][0]} | {cells[1][0]} | "
-                    + " / ".join("yes" if ok else "**no**" for _, ok in cells) + " |")
-
-    def pct(x):
-        return f"{100 * x:.1f} %"
-
-    def bump_vs_linear(d):
-        b = fig56[d]["bump_linearized"]
-        bp = fig56[d]["bump_linearized_paper_calibration"]
-        return (f"peak pelvis: nonlinear {b['peak_pelvis_nonlinear_m_s2']:.1f} vs linearized "
-                f"{b['peak_pelvis_other_m_s2']:.1f} m/s^2 ({pct(b['peak_pelvis_rel_difference'])}; paper calibration "
-                f"{bp['peak_pelvis_other_m_s2']:.1f}, {pct(bp['peak_pelvis_rel_difference'])}); "
-                f"max F4 difference {pct(b['F4_max_difference_rel'])} of peak",
-                b["peak_pelvis_rel_difference"] > 0.25 and bp["peak_pelvis_rel_difference"] > 0.25)
-
-    def pothole_smaller(d):
-        b, p = fig56[d]["bump_linearized"], fig56[d]["pothole_linearized"]
-        return (f"pothole: peak pelvis difference {pct(p['peak_pelvis_rel_difference'])}, F4 "
-                f"{pct(p['F4_max_difference_rel'])} (bump: {pct(b['peak_pelvis_rel_difference'])}, "
-                f"{pct(b['F4_max_difference_rel'])})",
-                0.0 < p["peak_pelvis_rel_difference"] < b["peak_pelvis_rel_difference"]
-                and p["F4_max_difference_rel"] < b["F4_max_difference_rel"])
-
-    def biodynamic_small(d):
-        x, full = fig56[d]["bump_biodynamic_linearized"], fig56[d]["bump_linearized"]
-        return (f"peak pelvis {x['peak_pelvis_nonlinear_m_s2']:.1f} vs {x['peak_pelvis_other_m_s2']:.1f} m/s^2 "
-                f"({pct(x['peak_pelvis_rel_difference'])}; full linearization {pct(full['peak_pelvis_rel_difference'])}); "
-                f"max F4 difference {pct(x['F4_max_difference_rel'])}",
-                x["peak_pelvis_rel_difference"] < 0.1)
-
-    def biodynamic_small_amplitude(d):
-        x = fig56[d]["small_bump_biodynamic_linearized"]
-        return (f"x_g = 0.02 m: peak pelvis difference {pct(x['peak_pelvis_rel_difference'])}, "
-                f"max F4 difference {pct(x['F4_max_difference_rel'])}",
-                x["peak_pelvis_rel_difference"] < 0.02)
-
-    def critical(figure):
-        def fn(d):
-            n = fig79[f"{figure}_{d}"]
-            c, s0, s1 = n["critical_kappa3"], n["spread_at_smallest_kappa3"], n["spread_at_kappa3_1"]
-            th = n["critical_kappa3_by_threshold"]
-            text = (f"spread over the four zeta3 at kappa3 = 0.1: pelvis {pct(s0['peak_load_pelvis_N'])}, HIC "
-                    f"{pct(s0['hic15'])}; at kappa3 = 1: {pct(s1['peak_load_pelvis_N'])}, {pct(s1['hic15'])}; "
-                    f"below {pct(FLAT_SPREAD)} from kappa3 = {c['peak_load_pelvis_N']} (pelvis), "
-                    f"{c['peak_load_torso_N']} (torso), {c['peak_load_viscera_N']} (viscera), {c['hic15']} (HIC); "
-                    f"with 2 % / 10 % thresholds, pelvis {th['0.02']['peak_load_pelvis_N']} / "
-                    f"{th['0.1']['peak_load_pelvis_N']}, HIC {th['0.02']['hic15']} / {th['0.1']['hic15']}")
-            # "negligible after a critical kappa3": below 5 % for all four at the paper's default seat, kappa3 = 1
-            ok = s0["peak_load_pelvis_N"] > 0.2 and all(v < FLAT_SPREAD for v in s1.values())
-            return text, ok
-        return fn
-
-    def small_values(d):
-        h = max(fig79[f"fig07_{d}"]["max_hic15"], fig79[f"fig08_{d}"]["max_hic15"])
-        return (f"largest HIC15 of Figs. 7-8: {h:.3f} (FMVSS 208 limit for HIC15: 700); largest pelvis peak load "
-                f"{max(fig79[f'fig07_{d}']['max_peak_load_pelvis_N'], fig79[f'fig08_{d}']['max_peak_load_pelvis_N']):.0f} N",
-                h < 70.0)   # a tenth of the limit
-
-    def fig9_stiffness(d):
-        s = fig79[f"fig09_{d}"]["spread_over_zeta3"]
-        text = "spread over zeta3 = 0.02..2 at kappa3 = 0.25 / 0.5 / 1: pelvis " + " / ".join(
-            pct(s["peak_load_pelvis_N"][k]) for k in ("0.25", "0.5", "1.0")) + "; HIC " + " / ".join(
-            pct(s["hic15"][k]) for k in ("0.25", "0.5", "1.0"))
-        ok = all(s[q]["0.25"] > s[q]["0.5"] > s[q]["1.0"] for q in ("peak_load_pelvis_N", "hic15"))
-        return text, ok
-
-    def fig9_damping(d):
-        lo, hi = fig79[f"fig09_{d}"]["change_zeta3_0.02_to_0.2"], fig79[f"fig09_{d}"]["change_zeta3_0.2_to_2"]
-        text = ("change at kappa3 = 0.25 over zeta3 = 0.02..0.2 / 0.2..2: pelvis "
-                f"{pct(lo['peak_load_pelvis_N']['0.25'])} / {pct(hi['peak_load_pelvis_N']['0.25'])}, HIC "
-                f"{pct(lo['hic15']['0.25'])} / {pct(hi['hic15']['0.25'])}")
-        return text, lo["peak_load_pelvis_N"]["0.25"] > hi["peak_load_pelvis_N"]["0.25"]
-
-    add("Fig. 5 (x_g = 0.14 m, 10 Hz, bump): large deviations between nonlinear and linearized models", bump_vs_linear)
-    add("Fig. 5, pothole: differences still noticeable but not as substantial as for the bump", pothole_smaller)
-    add("Fig. 6: the effect of the biodynamic nonlinearities alone is quite small, even at 0.14 m", biodynamic_small)
-    add("Fig. 6: for smaller x_g the two models are practically indistinguishable", biodynamic_small_amplitude)
-    add("Fig. 7 (10 Hz): seat stiffness and damping matter only for small kappa3; beyond a critical kappa3 their effect is negligible", critical("fig07"))
-    add("Fig. 8 (1 Hz): the same picture", critical("fig08"))
-    add("Figs. 7-8: the values are quite small compared with the critical (injury) values", small_values)
-    add("Fig. 9: peak loads and HIC are more sensitive for small seat stiffness", fig9_stiffness)
-    add("Fig. 9: ... and for small seat damping", fig9_damping)
-    return "\n".join(rows)
+    views = [{"fig56": fig56[d], **{f: fig79[f"{f}_{d}"] for f in ("fig07", "fig08", "fig09")}} for d in dampers]
+    return render(FIGS_5_9_STATEMENTS, views, "3.1", dampers)

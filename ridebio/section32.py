@@ -20,6 +20,8 @@ from exudyn_models.harmonic import frequency_sweep, poincare_section, sweep_freq
 from exudyn_models.models import build_model
 from exudyn_models.sweeps import DIRECTIONS, linear_curves, run_sweeps, sweep_figures
 
+from .statements import Statement, render
+
 AMPLITUDES_M = (0.005, 0.01, 0.02)
 """The paper's amplitudes of Figs. 10-12 (at least these three)."""
 POINCARE_HZ = (6.95, 6.97, 7.00, 7.10, 7.28, 9.0, 10.0)
@@ -130,75 +132,106 @@ def summarise_sweeps(sweeps) -> dict:
     return out
 
 
+def _spans(intervals, empty=""):
+    return ", ".join(f"{i[0]:.2f}-{i[1]:.2f}" for i in intervals) or empty
+
+
+def _section32_data(n: dict) -> dict:
+    """What Section 3.2's statements read from the numbers of :func:`figures_10_13`."""
+    s = n["summary"]
+    a = [f"{x:g}" for x in AMPLITUDES_M]
+    gaps = {x: s[f"coupled {x} up"]["non_periodic_intervals_hz"] for x in a}
+    sub = s["coupled 0.02 up"]["subharmonics"] + s["coupled 0.02 down"]["subharmonics"]
+    return {
+        "a": a, "gaps": gaps, "small": n["small_amplitude_vs_linear_tangent"],
+        "resonance": [s[f"coupled {x} up"]["pelvis_resonance_hz"] for x in a],
+        "low": [s[f"coupled {x} up"]["pelvis_rms_per_amplitude_below_1.5_hz"] for x in a],
+        "ns": [b for b in n["branch"]["bifurcations"] if b["kind"] == "Neimark-Sacker"],
+        "sn": [b for b in n["branch"]["bifurcations"] if b["kind"] == "saddle-node"],
+        "near7": [x for x in sub if 6.9 <= x[0] <= 7.1],
+        "last": max([i[1] for i in gaps[a[-1]]] or [0.0]),
+        "down_gaps": s[f"coupled {a[-1]} down"]["non_periodic_intervals_hz"],
+        "shift": {m: s[f"{m} {a[0]} up"]["pelvis_resonance_hz"] - s[f"{m} {a[-1]} up"]["pelvis_resonance_hz"]
+                  for m in ("coupled", "biodynamic")},
+        "gaps_bio": sum(i[1] - i[0] for i in s[f"biodynamic {a[-1]} up"]["non_periodic_intervals_hz"]),
+        "gaps_car": sum(i[1] - i[0] for i in gaps[a[-1]]),
+        "sub_bio": s[f"biodynamic {a[-1]} up"]["subharmonics"],
+        "big": {f: v["spread_x4_mm"] for f, v in n["poincare"].items()},
+    }
+
+
+def _small_text(d):
+    small = d["small"]
+    return (f"x_g = {small['amplitude_m']} m: largest difference in pelvis transmissibility from the tangent linearization "
+            f"{100 * small['max_rel_difference_pelvis_transmissibility']:.2f} % over {small['points_compared']} of "
+            f"{small['points']} frequencies without contact loss (the paper calibration's linear curves describe another "
+            f"linear model: our nonlinear model's tangent is the tangent calibration)")
+
+
+def _sub_bio_text(d):
+    sub_bio = d["sub_bio"]
+    return (f"non-periodic width at {d['a'][-1]} m: biodynamic {d['gaps_bio']:.2f} Hz, coupled {d['gaps_car']:.2f} Hz; "
+            f"the biodynamic model shows period-{sub_bio[0][1] if sub_bio else '-'} motion at "
+            + (f"{sub_bio[0][0]:.2f}-{sub_bio[-1][0]:.2f} Hz" if sub_bio else "no frequency"))
+
+
+SECTION_32_STATEMENTS = (
+    Statement("Fig. 10: at small amplitude the nonlinear transmissibility coincides with the linear one", _small_text,
+              lambda d: d["small"]["max_rel_difference_pelvis_transmissibility"] < 0.02),
+    Statement("the main (pelvis) resonance, near 5 Hz, shifts to lower frequencies as x_g grows",
+              lambda d: ("pelvis transmissibility peak at " + ", ".join(f"{r:.2f} Hz" for r in d["resonance"])
+                         + f" for x_g = {', '.join(d['a'])} m (our tangent model puts this resonance near 3 Hz, "
+                         "the paper's calibration near 5 Hz)"),
+              lambda d: (all(b <= c for b, c in zip(d["resonance"][1:], d["resonance"][:-1]))
+                         and d["resonance"][-1] < d["resonance"][0])),
+    Statement("a resonance near 1 Hz (car body and human) becomes gradually more noticeable",
+              lambda d: ("largest pelvis RMS acceleration below 1.5 Hz per metre of x_g (up sweeps): "
+                         + ", ".join(f"{v:.0f}" for v in d["low"])
+                         + " 1/s^2: flat from 5 to 10 mm, then a jump with tyre lift-off at 20 mm"),
+              lambda d: all(b > 1.1 * c for b, c in zip(d["low"][1:], d["low"][:-1]))),
+    Statement("for large amplitudes there are frequency intervals with no periodic motion",
+              lambda d: "; ".join(f"{x} m: " + (", ".join(f"{i[0]:.2f}-{i[1]:.2f} Hz" for i in d["gaps"][x]) or "none")
+                                  for x in d["a"]) + " (up sweeps)",
+              lambda d: bool(d["gaps"][d["a"][-1]]) and len(d["gaps"][d["a"][0]]) <= len(d["gaps"][d["a"][-1]])),
+    Statement("x_g = 0.02 m: the upper branch loses stability near 6.95 Hz by a (Hopf) Neimark-Sacker bifurcation",
+              lambda d: ("shooting finds Neimark-Sacker points at "
+                         + ", ".join(f"{b['frequency_hz']:.3f} Hz (|mu| = {abs(complex(*b['multiplier'])):.3f})"
+                                     for b in d["ns"])
+                         + "; saddle-nodes at " + ", ".join(f"{b['frequency_hz']:.3f} Hz" for b in d["sn"])),
+              lambda d: any(6.85 <= b["frequency_hz"] <= 7.05 for b in d["ns"])),
+    Statement("... and the upper branch ending near 7.17 Hz loses stability through a subcritical Hopf bifurcation",
+              lambda d: "second Neimark-Sacker point: " + (", ".join(f"{b['frequency_hz']:.3f} Hz" for b in d["ns"][1:])
+                                                           or "none"),
+              lambda d: any(abs(b["frequency_hz"] - 7.17) <= 0.1 for b in d["ns"][1:])),
+    Statement("a period-17 subharmonic near 7.00 Hz",
+              lambda d: "subharmonics at 6.9-7.1 Hz: " + (", ".join(f"n = {x[1]} at {x[0]:.2f} Hz" for x in d["near7"])
+                                                         or "none"),
+              lambda d: any(x[1] == 17 for x in d["near7"])),
+    Statement("the quasi-periodic / chaotic branch born at the Hopf point extends up to at least 10.45 Hz",
+              lambda d: ("the torus after the Neimark-Sacker point spans only " + _spans(d["down_gaps"], "no")
+                         + f" Hz (down sweep); the up sweep's irregular motion up to {d['last']:.2f} Hz lies on a "
+                         "separate large-amplitude branch, reached by the jump off the 7.44 Hz fold"),
+              lambda d: bool(d["down_gaps"]) and max(i[1] for i in d["down_gaps"]) >= 10.4),
+    Statement("coexisting motions and hysteresis: the motion reached depends on the initial conditions",
+              lambda d: ("0.02 m, non-periodic intervals up: " + _spans(d["gaps"][d["a"][-1]])
+                         + " Hz; down: " + _spans(d["down_gaps"], "none") + " Hz"),
+              lambda d: d["gaps"][d["a"][-1]] != d["down_gaps"]),
+    Statement("Fig. 11: the response curves of the biodynamic model alone bend more strongly",
+              lambda d: (f"pelvis resonance shift from {d['a'][0]} to {d['a'][-1]} m (up sweeps): biodynamic "
+                         f"{d['shift']['biodynamic']:.2f} Hz, coupled {d['shift']['coupled']:.2f} Hz "
+                         "(at the 0.05 Hz resolution)"),
+              lambda d: d["shift"]["biodynamic"] > d["shift"]["coupled"]),
+    Statement("Fig. 11: ... and has larger frequency intervals without stable periodic motion", _sub_bio_text,
+              lambda d: d["gaps_bio"] > d["gaps_car"]),
+    Statement("Fig. 13: at 9 and 10 Hz the attractors are much bigger than at 6.95-7.28 Hz",
+              lambda d: "spread of x4 over 300 stroboscopic points: " + ", ".join(f"{f} Hz {v:.3g} mm"
+                                                                                 for f, v in d["big"].items()),
+              lambda d: min(d["big"]["9"], d["big"]["10"]) > 10 * max(d["big"][f] for f in ("6.95", "6.97", "7", "7.1",
+                                                                                            "7.28"))),
+)
+"""Section 3.2's statements (coupled model unless said otherwise), over :func:`_section32_data`."""
+
+
 def statements_section32(n: dict) -> str:
     """Section 3.2's statements next to our numbers (coupled model unless said otherwise)."""
-    s = n["summary"]
-    rows = ["| statement (paper, Section 3.2) | ours | agrees |", "|---|---|---|"]
-
-    def add(text, ours, ok):
-        rows.append(f"| {text} | {ours} | {'yes' if ok else '**no**'} |")
-
-    a = [f"{x:g}" for x in AMPLITUDES_M]
-    res = [s[f"coupled {x} up"]["pelvis_resonance_hz"] for x in a]
-    small = n["small_amplitude_vs_linear_tangent"]
-    add("Fig. 10: at small amplitude the nonlinear transmissibility coincides with the linear one",
-        f"x_g = {small['amplitude_m']} m: largest difference in pelvis transmissibility from the tangent linearization "
-        f"{100 * small['max_rel_difference_pelvis_transmissibility']:.2f} % over {small['points_compared']} of "
-        f"{small['points']} frequencies without contact loss (the paper calibration's linear curves describe another "
-        f"linear model: our nonlinear model's tangent is the tangent calibration)",
-        small["max_rel_difference_pelvis_transmissibility"] < 0.02)
-    add("the main (pelvis) resonance, near 5 Hz, shifts to lower frequencies as x_g grows",
-        "pelvis transmissibility peak at " + ", ".join(f"{r:.2f} Hz" for r in res) + f" for x_g = {', '.join(a)} m "
-        "(our tangent model puts this resonance near 3 Hz, the paper's calibration near 5 Hz)",
-        all(b <= c for b, c in zip(res[1:], res[:-1])) and res[-1] < res[0])
-    low = [s[f"coupled {x} up"]["pelvis_rms_per_amplitude_below_1.5_hz"] for x in a]
-    add("a resonance near 1 Hz (car body and human) becomes gradually more noticeable",
-        "largest pelvis RMS acceleration below 1.5 Hz per metre of x_g (up sweeps): " + ", ".join(f"{v:.0f}" for v in low)
-        + " 1/s^2: flat from 5 to 10 mm, then a jump with tyre lift-off at 20 mm",
-        all(b > 1.1 * c for b, c in zip(low[1:], low[:-1])))
-    gaps = {x: s[f"coupled {x} up"]["non_periodic_intervals_hz"] for x in a}
-    add("for large amplitudes there are frequency intervals with no periodic motion",
-        "; ".join(f"{x} m: " + (", ".join(f"{i[0]:.2f}-{i[1]:.2f} Hz" for i in gaps[x]) or "none") for x in a) + " (up sweeps)",
-        bool(gaps[a[-1]]) and len(gaps[a[0]]) <= len(gaps[a[-1]]))
-    ns = [b for b in n["branch"]["bifurcations"] if b["kind"] == "Neimark-Sacker"]
-    sn = [b for b in n["branch"]["bifurcations"] if b["kind"] == "saddle-node"]
-    add("x_g = 0.02 m: the upper branch loses stability near 6.95 Hz by a (Hopf) Neimark-Sacker bifurcation",
-        "shooting finds Neimark-Sacker points at " + ", ".join(f"{b['frequency_hz']:.3f} Hz (|mu| = {abs(complex(*b['multiplier'])):.3f})" for b in ns)
-        + "; saddle-nodes at " + ", ".join(f"{b['frequency_hz']:.3f} Hz" for b in sn),
-        any(6.85 <= b["frequency_hz"] <= 7.05 for b in ns))
-    add("... and the upper branch ending near 7.17 Hz loses stability through a subcritical Hopf bifurcation",
-        "second Neimark-Sacker point: " + (", ".join(f"{b['frequency_hz']:.3f} Hz" for b in ns[1:]) or "none"),
-        any(abs(b["frequency_hz"] - 7.17) <= 0.1 for b in ns[1:]))
-    sub = s["coupled 0.02 up"]["subharmonics"] + s["coupled 0.02 down"]["subharmonics"]
-    near7 = [x for x in sub if 6.9 <= x[0] <= 7.1]
-    add("a period-17 subharmonic near 7.00 Hz",
-        "subharmonics at 6.9-7.1 Hz: " + (", ".join(f"n = {x[1]} at {x[0]:.2f} Hz" for x in near7) or "none"),
-        any(x[1] == 17 for x in near7))
-    last = max([i[1] for i in gaps[a[-1]]] or [0.0])
-    torus = s[f"coupled {a[-1]} down"]["non_periodic_intervals_hz"]
-    add("the quasi-periodic / chaotic branch born at the Hopf point extends up to at least 10.45 Hz",
-        "the torus after the Neimark-Sacker point spans only " + (", ".join(f"{i[0]:.2f}-{i[1]:.2f}" for i in torus) or "no")
-        + f" Hz (down sweep); the up sweep's irregular motion up to {last:.2f} Hz lies on a separate large-amplitude "
-        "branch, reached by the jump off the 7.44 Hz fold",
-        bool(torus) and max(i[1] for i in torus) >= 10.4)
-    up_gaps, down_gaps = gaps[a[-1]], s[f"coupled {a[-1]} down"]["non_periodic_intervals_hz"]
-    add("coexisting motions and hysteresis: the motion reached depends on the initial conditions",
-        "0.02 m, non-periodic intervals up: " + ", ".join(f"{i[0]:.2f}-{i[1]:.2f}" for i in up_gaps)
-        + " Hz; down: " + (", ".join(f"{i[0]:.2f}-{i[1]:.2f}" for i in down_gaps) or "none") + " Hz",
-        up_gaps != down_gaps)
-    shift = {m: s[f"{m} {a[0]} up"]["pelvis_resonance_hz"] - s[f"{m} {a[-1]} up"]["pelvis_resonance_hz"] for m in ("coupled", "biodynamic")}
-    gaps_bio = sum(i[1] - i[0] for i in s[f"biodynamic {a[-1]} up"]["non_periodic_intervals_hz"])
-    gaps_car = sum(i[1] - i[0] for i in up_gaps)
-    add("Fig. 11: the response curves of the biodynamic model alone bend more strongly",
-        f"pelvis resonance shift from {a[0]} to {a[-1]} m (up sweeps): biodynamic {shift['biodynamic']:.2f} Hz, "
-        f"coupled {shift['coupled']:.2f} Hz (at the 0.05 Hz resolution)", shift["biodynamic"] > shift["coupled"])
-    sub_bio = s[f"biodynamic {a[-1]} up"]["subharmonics"]
-    add("Fig. 11: ... and has larger frequency intervals without stable periodic motion",
-        f"non-periodic width at {a[-1]} m: biodynamic {gaps_bio:.2f} Hz, coupled {gaps_car:.2f} Hz; the biodynamic model "
-        f"shows period-{sub_bio[0][1] if sub_bio else '-'} motion at "
-        + (f"{sub_bio[0][0]:.2f}-{sub_bio[-1][0]:.2f} Hz" if sub_bio else "no frequency"), gaps_bio > gaps_car)
-    big = {f: v["spread_x4_mm"] for f, v in n["poincare"].items()}
-    add("Fig. 13: at 9 and 10 Hz the attractors are much bigger than at 6.95-7.28 Hz",
-        "spread of x4 over 300 stroboscopic points: " + ", ".join(f"{f} Hz {v:.3g} mm" for f, v in big.items()),
-        min(big["9"], big["10"]) > 10 * max(big[f] for f in ("6.95", "6.97", "7", "7.1", "7.28")))
-    return "\n".join(rows)
+    return render(SECTION_32_STATEMENTS, [_section32_data(n)], "3.2")

@@ -18,6 +18,8 @@ from exudyn_models.models import build_model
 from exudyn_models.random_ensemble import ensemble_cases, ensemble_summary, sample_road
 from exudyn_models.study import CasesFailed, run_study
 
+from .statements import Statement, render
+
 LENGTH_M = 1000.0
 F_MAX_HZ = 25.0
 SAMPLES = 300
@@ -114,55 +116,70 @@ def _rms_ratios(entry, key="rms"):
     return {m: entry[key][m] / entry["linear_rms"][m] for m in ("wheel", "pelvis")}
 
 
-def statements_section33(n: dict, other: dict | None = None) -> str:
-    """The report's table of Section 3.3's statements against our numbers ``n`` (from
-    :func:`figures_14_16`); ``other``: the same ensembles with another damper law or road-value
-    unit, for a closing row on how far that moves the spectra."""
-    rows = ["| statement (paper, Section 3.3) | ours | agrees |", "|---|---|---|"]
+def _ratios(n, name, m, entry=None):
+    r = (entry or n[name])["psd_ratio_to_linear"][str(m)]
+    return f"wheel {r['wheel']:.3f}, pelvis {r['pelvis']:.3f}"
 
-    def add(text, ours, ok):
-        rows.append(f"| {text} | {ours} | {'yes' if ok else '**no**'} |")
 
-    def ratios(name, m, entry=None):
-        r = (entry or n[name])["psd_ratio_to_linear"][str(m)]
-        return f"wheel {r['wheel']:.3f}, pelvis {r['pelvis']:.3f}"
+def _rms(n, name):
+    r = _rms_ratios(n[name])
+    return f"RMS nonlinear / eq. (11): wheel {r['wheel']:.3f}, pelvis {r['pelvis']:.3f}"
 
-    def rms(name):
-        r = _rms_ratios(n[name])
-        return f"RMS nonlinear / eq. (11): wheel {r['wheel']:.3f}, pelvis {r['pelvis']:.3f}"
 
-    ra = n["A_120"]["psd_ratio_to_linear"]
-    add("Fig. 14: class A at 120 km/h, the nonlinear spectra coincide with the linear theory of eq. (11)",
-        "median PSD ratio nonlinear / linear over 0.5-20 Hz, m = 300: " + ratios("A_120", 300),
-        all(abs(ra["300"][k] - 1) < 0.05 for k in ("wheel", "pelvis")))
-    add("Fig. 14: the averages converge rapidly: m = 10, 100, 300 virtually coincide",
-        "; ".join(f"m = {m}: {ratios('A_120', m)}" for m in (10, 100, 300)),
-        all(abs(ra[str(m)][k] - ra["300"][k]) < 0.1 for m in (10, 100) for k in ("wheel", "pelvis")))
-    rb60 = n["BC_60"]["psd_ratio_to_linear"]["300"]
-    add("Fig. 16: class B-C at 60 km/h is very close to the linear model", "m = 300: PSD " + ratios("BC_60", 300)
-        + "; " + rms("BC_60"), all(abs(rb60[k] - 1) < 0.1 for k in ("wheel", "pelvis")))
-    b120 = n["BC_120"]
-    rb120 = b120["psd_ratio_to_linear"]
-    add("Fig. 16: class B-C at 120 km/h, m = 10 and 100 almost coincide with the linear model",
-        f"m = 10: {ratios('BC_120', 10)}; m = 100: {ratios('BC_120', 100)}",
-        all(abs(rb120[str(m)][k] - 1) < 0.1 for m in (10, 100) for k in ("wheel", "pelvis")))
-    add("Fig. 16: class B-C at 120 km/h: one of 300 samples has excessive amplitude and spoils the average",
-        f"{b120['large_amplitude_samples']} large-amplitude samples (wheel RMS above median + 5 x 1.4826 MAD); "
-        "m = 300: PSD " + ratios("BC_120", 300) + "; " + rms("BC_120"), b120["large_amplitude_samples"] >= 1)
+def _close_to_linear(n, name, ms, tolerance):
+    r = n[name]["psd_ratio_to_linear"]
+    return all(abs(r[str(m)][k] - 1) < tolerance for m in ms for k in ("wheel", "pelvis"))
+
+
+def _converged(n):
+    r = n["A_120"]["psd_ratio_to_linear"]
+    return all(abs(r[str(m)][k] - r["300"][k]) < 0.1 for m in (10, 100) for k in ("wheel", "pelvis"))
+
+
+def _class_c_text(n):
     c60 = n["C_60"]
     without = ""
     if c60["large_amplitude_samples"] and c60.get("rms_without_large"):
         r = _rms_ratios(c60, "rms_without_large")
         without = f"; without them: wheel {r['wheel']:.3f}, pelvis {r['pelvis']:.3f}"
-    add("class C at 60 km/h: 22 of the first 300 samples have excessive amplitude, the main reason for the "
-        "deviation from the linear model", f"{c60['large_amplitude_samples']} of 300; " + rms("C_60") + without,
-        c60["large_amplitude_samples"] > 0)
-    add("the larger the speed, the larger the spectral density", "pelvis RMS at 60 / 120 km/h (B-C): "
-        f"{n['BC_60']['rms']['pelvis']:.3f} / {n['BC_120']['rms']['pelvis']:.3f} m/s^2",
-        n["BC_120"]["rms"]["pelvis"] > n["BC_60"]["rms"]["pelvis"])
-    if other:
-        label = f"{other['damper']} damper" if other["damper"] != n["damper"] else f"S_g read per {other['sg_unit']}/m"
-        moved = "; ".join(f"{name}: {ratios(name, 300, other[name])}" for name in ENSEMBLES)
-        rows.append(f"| (not in the paper) the same ensembles with the {label}: median PSD ratio to "
-                    f"eq. (11), m = 300 | {moved} | - |")
-    return "\n".join(rows)
+    return f"{c60['large_amplitude_samples']} of 300; " + _rms(n, "C_60") + without
+
+
+SECTION_33_STATEMENTS = (
+    Statement("Fig. 14: class A at 120 km/h, the nonlinear spectra coincide with the linear theory of eq. (11)",
+              lambda n: "median PSD ratio nonlinear / linear over 0.5-20 Hz, m = 300: " + _ratios(n, "A_120", 300),
+              lambda n: _close_to_linear(n, "A_120", (300,), 0.05)),
+    Statement("Fig. 14: the averages converge rapidly: m = 10, 100, 300 virtually coincide",
+              lambda n: "; ".join(f"m = {m}: {_ratios(n, 'A_120', m)}" for m in (10, 100, 300)),
+              _converged),
+    Statement("Fig. 16: class B-C at 60 km/h is very close to the linear model",
+              lambda n: "m = 300: PSD " + _ratios(n, "BC_60", 300) + "; " + _rms(n, "BC_60"),
+              lambda n: _close_to_linear(n, "BC_60", (300,), 0.1)),
+    Statement("Fig. 16: class B-C at 120 km/h, m = 10 and 100 almost coincide with the linear model",
+              lambda n: f"m = 10: {_ratios(n, 'BC_120', 10)}; m = 100: {_ratios(n, 'BC_120', 100)}",
+              lambda n: _close_to_linear(n, "BC_120", (10, 100), 0.1)),
+    Statement("Fig. 16: class B-C at 120 km/h: one of 300 samples has excessive amplitude and spoils the average",
+              lambda n: (f"{n['BC_120']['large_amplitude_samples']} large-amplitude samples (wheel RMS above median + "
+                         "5 x 1.4826 MAD); m = 300: PSD " + _ratios(n, "BC_120", 300) + "; " + _rms(n, "BC_120")),
+              lambda n: n["BC_120"]["large_amplitude_samples"] >= 1),
+    Statement("class C at 60 km/h: 22 of the first 300 samples have excessive amplitude, the main reason for the "
+              "deviation from the linear model", _class_c_text, lambda n: n["C_60"]["large_amplitude_samples"] > 0),
+    Statement("the larger the speed, the larger the spectral density",
+              lambda n: ("pelvis RMS at 60 / 120 km/h (B-C): "
+                         f"{n['BC_60']['rms']['pelvis']:.3f} / {n['BC_120']['rms']['pelvis']:.3f} m/s^2"),
+              lambda n: n["BC_120"]["rms"]["pelvis"] > n["BC_60"]["rms"]["pelvis"]),
+)
+"""Section 3.3's statements, over the numbers of :func:`figures_14_16`."""
+
+
+def statements_section33(n: dict, other: dict | None = None) -> str:
+    """The report's table of Section 3.3's statements against our numbers ``n`` (from
+    :func:`figures_14_16`); ``other``: the same ensembles with another damper law or road-value
+    unit, for a closing row on how far that moves the spectra."""
+    table = render(SECTION_33_STATEMENTS, [n], "3.3")
+    if not other:
+        return table
+    label = f"{other['damper']} damper" if other["damper"] != n["damper"] else f"S_g read per {other['sg_unit']}/m"
+    moved = "; ".join(f"{name}: {_ratios(n, name, 300, other[name])}" for name in ENSEMBLES)
+    return (f"{table}\n| (not in the paper) the same ensembles with the {label}: median PSD ratio to "
+            f"eq. (11), m = 300 | {moved} | - |")
