@@ -328,6 +328,8 @@ def _case_timeout(doc: dict) -> float | None:
 def _check_case_count(doc: dict, axis_lengths: list, per_combination: int, errors: list) -> None:
     """Refuse a study of more than ``[run] max_cases`` (default MAX_CASES) cases before any is built."""
     run = doc.get("run") if isinstance(doc.get("run"), dict) else {}
+    if any(e.startswith("run.max_cases") for e in errors):          # already reported by its own check
+        return
     try:
         limit = check_max_setting("run.max_cases", run["max_cases"]) if "max_cases" in run else MAX_CASES
     except ParameterError as err:

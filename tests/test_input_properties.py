@@ -536,17 +536,22 @@ def harmonic_base() -> dict:
             "frequencies": {"fmin_hz": 1.0, "fmax_hz": 2.0, "df_hz": 0.1, "direction": "up"}}
 
 
-@st.composite
-def harmonic_study(draw):
-    doc = harmonic_base()
+def _changed_study(draw, doc: dict, keys: dict, sweep_keys: dict):
+    """A valid study ``doc`` with up to three of its tables changed and some sweep lists added,
+    hostile values in six draws of ten; (doc, the names the changes touch)."""
     base = copy.deepcopy(doc)
     hostile = draw(st.integers(0, 9)) >= 4
-    for table in draw(st.lists(st.sampled_from(sorted(HARMONIC_KEYS)), max_size=3, unique=True)):
-        draw(table_changes(HARMONIC_KEYS[table], doc, table, hostile=hostile))
-    draw(sweep_lists({"parameters": PARAMETER_VALID, "vehicle": VEHICLE_VALID,
-                      "road": {"amplitude_m": [0.005, 0.01], "speed_kmh": [36.0, 60.0]}}, doc, hostile=hostile))
+    for table in draw(st.lists(st.sampled_from(sorted(keys)), max_size=3, unique=True)):
+        draw(table_changes(keys[table], doc, table, hostile=hostile))
+    draw(sweep_lists(sweep_keys, doc, hostile=hostile))
     return doc, doc_names(base)
 
+
+@st.composite
+def harmonic_study(draw):
+    return _changed_study(draw, harmonic_base(), HARMONIC_KEYS,
+                          {"parameters": PARAMETER_VALID, "vehicle": VEHICLE_VALID,
+                           "road": {"amplitude_m": [0.005, 0.01], "speed_kmh": [36.0, 60.0]}})
 
 RANDOM_KEYS = {
     "model": {"name": ["coupled", "quarter-car", "half-car", "biodynamic"]},
@@ -567,14 +572,8 @@ def random_base() -> dict:
 
 @st.composite
 def random_study(draw):
-    doc = random_base()
-    base = copy.deepcopy(doc)
-    hostile = draw(st.integers(0, 9)) >= 4
-    for table in draw(st.lists(st.sampled_from(sorted(RANDOM_KEYS)), max_size=3, unique=True)):
-        draw(table_changes(RANDOM_KEYS[table], doc, table, hostile=hostile))
-    draw(sweep_lists({"parameters": PARAMETER_VALID, "vehicle": VEHICLE_VALID, "road": RANDOM_KEYS["road"]}, doc,
-                     hostile=hostile))
-    return doc, doc_names(base)
+    return _changed_study(draw, random_base(), RANDOM_KEYS,
+                          {"parameters": PARAMETER_VALID, "vehicle": VEHICLE_VALID, "road": RANDOM_KEYS["road"]})
 
 
 # one hostile value at one numeric key of a valid study: the error must name exactly that key
