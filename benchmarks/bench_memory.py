@@ -15,9 +15,9 @@ from pathlib import Path
 
 from distributed import Client
 
-from exudyn_models.cases import case_parameters, run_case
+from exudyn_models.cases import case_parameters, ensemble_cases, run_case
 from exudyn_models.models import build_model
-from exudyn_models.random_ensemble import ensemble_cases, ensemble_summary
+from exudyn_models.random_ensemble import ensemble_summary
 from exudyn_models.study import run_study, start_local_cluster
 
 ROAD = {"road_class": "A", "speed_kmh": 120.0, "length_m": 1000.0, "f_max_hz": 25.0}
@@ -37,7 +37,7 @@ def main() -> None:
     with Client(cluster) as client, tempfile.TemporaryDirectory() as tmp:
         summary = run_study(cases, Path(tmp), run_case, scheduler=client, progress=True, name="class A, 120 km/h")
         start = time.perf_counter()
-        ensemble, _ = ensemble_summary(cases, Path(tmp), build_model("coupled", case_parameters({})), ROAD)
+        ensemble = ensemble_summary(cases, Path(tmp), build_model("coupled", case_parameters({})), ROAD).as_dict()
         reduce_s = time.perf_counter() - start
         workers = client.run(peak_rss_mb)
     cluster.close()

@@ -17,13 +17,14 @@ both.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 from .linearization import CALIBRATIONS, linearized
 from .models import MODELS, build_model
 from .parameters import (HALF_CAR_DEFAULTS, PAPER_DEFAULTS, HalfCarParameters, ParameterError, check_positive,
                          seat_stiffness_from_kappa3, vehicle_parameters)
 from .road import IsolatedIrregularity
-from .road_profile import RAMP_S, profile_road
+from .road_profile import RAMP_S, profile_road, read_profile
 from .transient import default_step_s
 
 VARIANTS = {"nonlinear": None, "linearized": "all", "biodynamic-linearized": {4, 5, 6, 7}}
@@ -89,6 +90,19 @@ def build_road(road: dict):
     raise ParameterError("road: needs frequency_hz, or speed_kmh and length_m")
 
 
+def with_profile_points(road: dict, base_dir: Path) -> dict:
+    """A profile ``[road]`` table with the points of its ``file`` (read relative to ``base_dir``)
+    as ``distance_m``, ``elevation_m`` [m], so that a case carries its road to any worker;
+    ValueError naming ``road.file`` if it cannot be read."""
+    if "file" not in road:
+        raise ParameterError("road.file: missing (a profile road reads distance and elevation [m] from a two-column file)")
+    try:
+        z, e = read_profile(Path(base_dir) / road["file"])
+    except ValueError as err:
+        raise ParameterError(f"road.file: {err}") from None
+    return {**road, "distance_m": z.tolist(), "elevation_m": e.tolist()}
+
+
 def case_parameters(parameters: dict):
     """ModelParameters from a spec's ``parameters`` table; ``kappa3`` sets k3 = kappa3^2 k_s."""
     changes = dict(parameters)
@@ -105,9 +119,15 @@ def case_vehicle(spec: dict) -> HalfCarParameters | None:
     return vehicle_parameters(vehicle) if vehicle else None
 
 
+def named_model(name: str, parameters: dict | None = None, vehicle: dict | None = None):
+    """The model ``name`` (coupled, biodynamic, quarter-car, half-car) with a ``[parameters]``
+    table of changes to the paper's defaults and a ``[vehicle]`` table of the half car's."""
+    return build_model(name, case_parameters(parameters or {}), case_vehicle({"vehicle": vehicle}))
+
+
 def spec_model(spec: dict):
     """The model a spec names, with its parameters and vehicle (not linearized)."""
-    return build_model(spec["model"]["name"], case_parameters(spec.get("parameters", {})), case_vehicle(spec))
+    return named_model(spec["model"]["name"], spec.get("parameters"), spec.get("vehicle"))
 
 
 def build_case_model(spec: dict):
@@ -138,12 +158,12 @@ Transient 6: per-axle and per-passenger scalars of the half car."""
 def case_duration_s(run: dict, road) -> float:
     """The run's duration [s]: as given, or (None, a profile road) the time to cross the profile."""
     if run.get("duration_s") is None:
-        if not hasattr(road, "t_s"):
+        if road.end_s is None:
             raise ParameterError("run.duration_s: missing")
-        return float(road.t_s[-1])
-    if hasattr(road, "t_s") and not 2 * RAMP_S <= run["duration_s"] <= road.t_s[-1] + 1e-9:
+        return road.end_s
+    if road.end_s is not None and not 2 * RAMP_S <= run["duration_s"] <= road.end_s + 1e-9:
         raise ParameterError(f"run.duration_s = {run['duration_s']} is out of range: allowed {2 * RAMP_S:g} .. "
-                             f"{road.t_s[-1]:.4g} s (the first {RAMP_S:g} s fade the profile in; the profile ends then)")
+                             f"{road.end_s:.4g} s (the first {RAMP_S:g} s fade the profile in; the profile ends then)")
     return float(run["duration_s"])
 
 

@@ -1,133 +1,294 @@
-"""One case of a study: running a case spec (:mod:`exudyn_models.case_spec`) of any analysis,
-and the scalars a transient case gives.
+"""One case of a study, typed: a frozen dataclass per analysis, and running any case.
 
-``run_case`` needs nothing but the spec, so a case runs the same on any worker of a cluster.
-The spec's own vocabulary (:data:`DEFAULT_SPEC`, :data:`SCHEMA`, :func:`case_key`,
-:func:`spec_model`, ...) is imported here too, so that ``exudyn_models.cases`` is the one
-import a study needs.
+- :class:`TransientCase`: one run over a bump, a pothole, an irregularity (eq. (8)) or a
+  measured profile, reduced to scalars (:mod:`exudyn_models.transient_scalars`);
+- :class:`HarmonicSweepCase`: one sweep direction at one road amplitude (Section 3.2,
+  :func:`exudyn_models.harmonic.sweep_record`);
+- :class:`RandomRoadCase`: one phase sample of an eq. (12) random road (Section 3.3,
+  :func:`exudyn_models.random_ensemble.run_sample`).
+
+Each has ``to_dict()`` (the JSON case spec of :mod:`exudyn_models.case_spec`, which the study
+engine stores and sends to its workers), ``from_dict()``, ``key()`` (everything that decides its
+result, hashed into its case id) and ``run()``. ``run_case(spec)`` runs the dict form on any
+worker of a cluster. A case over a measured profile is a :class:`TransientCase` whose road has
+``type = "profile"`` (:meth:`TransientCase.over_profile` builds one from a file).
 """
 from __future__ import annotations
 
-from postprocess.comfort import COMFORT_KEYS
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import ClassVar
+
 from postprocess.histories import to_dataset
 from postprocess.summary import transient_summary
 
 from .accuracy import step_halving_estimate
 from .case_spec import (CASE_FORMAT_VERSIONS, DEFAULT_SPEC, ROAD_TYPES, RUN_LIMITS, SCHEMA, VARIANTS, build_case_model,
-                        build_road, case_duration_s, case_key, case_parameters, case_vehicle, spec_model)
-from .harmonic import run_sweep_case
+                        build_road, case_duration_s, case_key, case_parameters, case_vehicle, named_model,
+                        spec_model, with_profile_points)
+from .harmonic import sweep_frequencies, sweep_record
+from .limits import MAX_CASES, check_count
+from .parameters import ParameterError
 from .profile_run import profile_comfort
-from .random_ensemble import run_random_case
-from .study import make_case
+from .random_ensemble import check_random_road, check_sample_step, run_sample, sample_record, sample_seeds
+from .study import Case, make_case
 from .transient import MAX_STEPS, run_transient
+from .transient_scalars import (AXLE_SCALARS, MASSES, PASSENGER_SCALARS, SCALARS, comfort_names, scalar_names,
+                                transient_scalars)
 
 __all__ = ["AXLE_SCALARS", "CASE_FORMAT_VERSIONS", "DEFAULT_SPEC", "MASSES", "PASSENGER_SCALARS", "ROAD_TYPES",
-           "RUN_LIMITS", "SCALARS", "SCHEMA", "VARIANTS", "build_case_model", "build_road", "case_duration_s",
-           "case_key", "case_parameters", "case_vehicle", "comfort_names", "run_case", "scalar_names", "spec_model",
+           "RUN_LIMITS", "SCALARS", "SCHEMA", "VARIANTS", "HarmonicSweepCase", "RandomRoadCase", "TransientCase",
+           "build_case_model", "build_road", "case_duration_s", "case_from_dict", "case_key", "case_parameters",
+           "case_vehicle", "comfort_names", "ensemble_cases", "named_model", "run_case", "scalar_names", "spec_model",
            "transient_case", "transient_scalars"]
 
-MASSES = ("wheel", "body", "seat", "pelvis", "torso", "viscera", "head")
-SCALARS = tuple(f"peak_abs_acceleration_{m}_m_s2" for m in MASSES) + (
-    "peak_load_pelvis_N", "peak_load_torso_N", "peak_load_viscera_N", "hic15", "d2_max_m", "d2_min_m",
-    "seat_travel_m", "tyre_liftoff_s", "seat_separation_s", "tyre_liftoff_count", "seat_separation_count")
-"""The scalar results a transient case of the quarter-car models can give (a model without some
-masses gives fewer); with ``run.check_accuracy`` also ``estimated_error_<measure>``
-(:mod:`exudyn_models.accuracy`). A model with named passengers (the half car) gives
-:func:`scalar_names`."""
-AXLE_SCALARS = ("d2_max_m", "d2_min_m", "tyre_liftoff_s", "tyre_liftoff_count")
-"""Per axle of a half car, as ``<axle>_<scalar>`` (front_tyre_liftoff_s, ...)."""
-PASSENGER_SCALARS = ("hic15", "peak_load_pelvis_N", "peak_load_torso_N", "peak_load_viscera_N", "seat_travel_m",
-                     "seat_separation_s", "seat_separation_count")
-"""Per named passenger, as ``<passenger>_<scalar>`` (driver_hic15, rear_peak_load_pelvis_N, ...)."""
+
+def _unknown(table: str, given: dict, allowed) -> None:
+    extra = sorted(set(given) - set(allowed))
+    if extra:
+        raise ParameterError(f"{table}.{extra[0]}: unknown key; allowed: {', '.join(sorted(allowed))}")
 
 
-def comfort_names(model) -> tuple[str, ...]:
-    """The ISO 2631-1 scalars of a run over a measured profile
-    (:func:`postprocess.comfort.comfort_scalars`)."""
-    if not model.passenger_names():                               # a car without passenger: its floor only
-        return tuple(f"iso2631_floor_{k}" for k in COMFORT_KEYS) if "body" in model.mass_names else ()
-    prefixes = [f"{n}_" if n else "" for n in model.passenger_names()]
-    return tuple(f"iso2631_{p}{place}_{k}" for p in prefixes for place in ("seat", "floor") for k in COMFORT_KEYS) + \
-        tuple(f"iso2631_{p}seat_percent" for p in prefixes)
+class _TypedCase:
+    """What every typed case does with its dict form."""
+
+    analysis: ClassVar[str]
+
+    def to_dict(self) -> dict:
+        raise NotImplementedError
+
+    def key(self) -> dict:
+        """Everything that determines the result (:func:`~exudyn_models.case_spec.case_key`)."""
+        return case_key(self.to_dict())
+
+    def model(self):
+        """The case's model, with its parameters and vehicle (not linearized)."""
+        return spec_model(self.to_dict())
+
+    def study_case(self, coordinates: dict | None = None) -> Case:
+        """The study engine's case: the dict form, identified by :meth:`key`, at ``coordinates``."""
+        return make_case(self.to_dict(), coordinates, key=self.key())
 
 
-def scalar_names(model, road_type: str | None = None) -> tuple[str, ...]:
-    """The scalars a transient case of ``model`` gives (the names ``output.quantities`` takes);
-    over a measured profile (``road_type = "profile"``) also the ISO 2631-1 ones."""
-    named = [n for n in model.passenger_names() if n]
-    comfort = comfort_names(model) if road_type == "profile" else ()
-    axles = [a for a in model.axles() if a]
-    if not named and not axles:
-        return SCALARS + comfort
-    return (tuple(f"peak_abs_acceleration_{m}_m_s2" for m in model.mass_names)
-            + tuple(f"{a}_{k}" for a in axles for k in AXLE_SCALARS)
-            + tuple(f"{p}_{k}" for p in named for k in PASSENGER_SCALARS) + comfort)
+
+@dataclass(frozen=True)
+class TransientCase(_TypedCase):
+    """One transient run (Section 3.1), in the vocabulary of a study file's tables.
+
+    ``parameters``: changes to the paper's defaults by symbol (``kappa3`` instead of k3);
+    ``vehicle``: the half car's changes; ``road``: a ``[road]`` table
+    (:func:`~exudyn_models.case_spec.build_road`); ``duration_s`` None crosses a profile whole;
+    ``step_s`` None: the default step for the road and model. ``check_accuracy`` and
+    ``max_steps`` None are not given (so the dict form, and the case id, stay as they were).
+    """
+
+    analysis: ClassVar[str] = "transient"
+    model_name: str = "coupled"
+    variant: str = "nonlinear"
+    calibration: str = "tangent"
+    parameters: dict = field(default_factory=dict)
+    vehicle: dict = field(default_factory=dict)
+    road: dict = field(default_factory=lambda: dict(DEFAULT_SPEC["road"]))
+    duration_s: float | None = 3.0
+    step_s: float | None = None
+    user_functions: str = "symbolic"
+    check_accuracy: bool | None = None
+    max_steps: float | None = None
+    histories: bool = False
+    quantities: tuple | None = None
+
+    def to_dict(self) -> dict:
+        run = {"duration_s": self.duration_s, "step_s": self.step_s, "user_functions": self.user_functions}
+        run.update({k: getattr(self, k) for k in ("check_accuracy", "max_steps") if getattr(self, k) is not None})
+        output = {"histories": self.histories}
+        if self.quantities is not None:
+            output["quantities"] = list(self.quantities)
+        return {"analysis": self.analysis,
+                "model": {"name": self.model_name, "variant": self.variant, "calibration": self.calibration},
+                "parameters": dict(self.parameters), "vehicle": dict(self.vehicle), "road": dict(self.road),
+                "run": run, "output": output}
+
+    @classmethod
+    def from_dict(cls, spec: dict) -> "TransientCase":
+        """The case of a transient spec; ParameterError for a key the spec may not have."""
+        _unknown("case", spec, DEFAULT_SPEC)
+        model, run, output = spec.get("model", {}), spec.get("run", {}), spec.get("output", {})
+        _unknown("model", model, SCHEMA["model"])
+        _unknown("run", run, set(SCHEMA["run"]) - {"max_cases", "case_timeout_s"})
+        _unknown("output", output, SCHEMA["output"])
+        quantities = output.get("quantities")
+        return cls(model.get("name", "coupled"), model.get("variant", "nonlinear"), model.get("calibration", "tangent"),
+                   dict(spec.get("parameters", {})), dict(spec.get("vehicle", {})),
+                   dict(spec.get("road", DEFAULT_SPEC["road"])), run.get("duration_s", 3.0), run.get("step_s"),
+                   run.get("user_functions", "symbolic"), run.get("check_accuracy"), run.get("max_steps"),
+                   bool(output.get("histories", False)), None if quantities is None else tuple(quantities))
+
+    @classmethod
+    def over_profile(cls, file: Path, speed_kmh: float, detrend: str = "linear", **fields) -> "TransientCase":
+        """A run over the measured profile in ``file`` (distance, elevation [m]) at v0 [km/h]
+        (:func:`~exudyn_models.case_spec.with_profile_points`); without ``duration_s`` it
+        crosses the profile whole."""
+        road = with_profile_points({"type": "profile", "file": str(file), "speed_kmh": speed_kmh, "detrend": detrend},
+                                   Path.cwd())
+        return cls(road=road, **{"duration_s": None, **fields})
+
+    def run(self) -> dict:
+        """Run it; {"scalars", "dataset" (histories or None), "settings", "warnings"}.
+
+        Scalars are :func:`~exudyn_models.transient_scalars.transient_scalars` (peak absolute
+        accelerations [m/s^2] and peak loads [N] by mass, HIC15, d2 range [m], seat travel [m],
+        lift-off and separation times [s] and counts; on a half car per axle and passenger), over
+        a profile also ISO 2631-1 comfort; with ``check_accuracy`` the step-halving error estimates.
+        """
+        spec = self.to_dict()
+        model = build_case_model(spec)
+        road = build_road(self.road)
+        duration = case_duration_s(spec["run"], road)
+        max_steps = int(self.max_steps or MAX_STEPS)
+        profile = self.road.get("type") == "profile"
+        if self.check_accuracy:
+            result, estimate = step_halving_estimate(model, road, duration, self.step_s,
+                                                     user_functions=self.user_functions, max_steps=2 * max_steps)
+        else:
+            result, estimate = run_transient(model, road, duration, self.step_s, user_functions=self.user_functions,
+                                             max_steps=max_steps, comfort=profile), {}
+        summary = transient_summary(result)
+        scalars = transient_scalars(summary)
+        if profile:                                   # ride comfort over a measured road
+            scalars.update(profile_comfort(model, result))
+        if self.quantities:
+            scalars = {k: v for k, v in scalars.items() if k in self.quantities}
+        scalars.update({f"estimated_error_{k}": v for k, v in estimate.items() if k != "step_s"})
+        return {"scalars": scalars, "dataset": to_dataset(result) if self.histories else None,
+                "settings": result.settings, "warnings": summary["warnings"]}
 
 
-def _measures(summary: dict) -> dict:
-    """Scalar measures of a transient summary (or of one axle's or passenger's part of it):
-    peak loads, HIC15, d2 range, seat travel, contact-loss times and interval counts."""
-    out = {f"peak_load_{k}_N": v for k, v in summary.get("peak_load_N", {}).items()}
-    for key in ("hic15", "d2_max_m", "d2_min_m", "seat_travel_m", "tyre_liftoff_s", "seat_separation_s"):
-        if key in summary:
-            out[key] = summary[key]
-    for key in ("tyre_liftoff", "seat_separation"):
-        if f"{key}_intervals" in summary:
-            out[f"{key}_count"] = len(summary[f"{key}_intervals"])
-    return out
+@dataclass(frozen=True)
+class HarmonicSweepCase(_TypedCase):
+    """One sequential-continuation sweep (Section 3.2): road amplitude x_g [m], frequencies
+    fmin..fmax [Hz] in steps df [Hz], ``direction`` "up" or "down"; ``speed_kmh`` (v0) for the
+    half car's rear-axle delay."""
+
+    analysis: ClassVar[str] = "harmonic-sweep"
+    amplitude_m: float
+    fmin_hz: float
+    fmax_hz: float
+    df_hz: float
+    direction: str = "up"
+    model_name: str = "coupled"
+    parameters: dict = field(default_factory=dict)
+    vehicle: dict = field(default_factory=dict)
+    speed_kmh: float | None = None
+    user_functions: str = "symbolic"
+
+    def to_dict(self) -> dict:
+        sweep = {"amplitude_m": float(self.amplitude_m), "fmin_hz": float(self.fmin_hz),
+                 "fmax_hz": float(self.fmax_hz), "df_hz": float(self.df_hz), "direction": self.direction}
+        if self.speed_kmh is not None:
+            sweep["speed_kmh"] = float(self.speed_kmh)
+        spec = {"analysis": self.analysis, "model": {"name": self.model_name}, "parameters": dict(self.parameters),
+                "run": {"user_functions": self.user_functions}, "sweep": sweep}
+        if self.vehicle:
+            spec["vehicle"] = dict(self.vehicle)
+        return spec
+
+    @classmethod
+    def from_dict(cls, spec: dict) -> "HarmonicSweepCase":
+        _unknown("case", spec, ("analysis", "model", "parameters", "vehicle", "run", "sweep"))
+        sweep = spec["sweep"]
+        _unknown("sweep", sweep, ("amplitude_m", "fmin_hz", "fmax_hz", "df_hz", "direction", "speed_kmh"))
+        return cls(sweep["amplitude_m"], sweep["fmin_hz"], sweep["fmax_hz"], sweep["df_hz"], sweep["direction"],
+                   spec.get("model", {}).get("name", "coupled"), dict(spec.get("parameters", {})),
+                   dict(spec.get("vehicle", {})), sweep.get("speed_kmh"),
+                   spec.get("run", {}).get("user_functions", "symbolic"))
+
+    def run(self) -> dict:
+        """Run the sweep (:func:`exudyn_models.harmonic.sweep_record`)."""
+        frequencies = sweep_frequencies(self.fmin_hz, self.fmax_hz, self.df_hz, self.direction)
+        return sweep_record(self.model(), self.amplitude_m, frequencies, self.direction, self.user_functions,
+                            self.speed_kmh)
 
 
-def transient_scalars(summary: dict) -> dict:
-    """The scalars of a transient case from :func:`postprocess.summary.transient_summary`: peak
-    absolute accelerations by coordinate, then the measures of the whole run and, on a half car,
-    of each axle and passenger, prefixed by its name."""
-    scalars = {f"peak_abs_acceleration_{k}_m_s2": v for k, v in summary["peak_abs_acceleration_m_s2"].items()}
-    scalars.update(_measures(summary))
-    for group in ("axles", "passengers"):
-        for name, part in summary.get(group, {}).items():
-            scalars.update({f"{name}_{k}": v for k, v in _measures(part).items()})
-    return scalars
+@dataclass(frozen=True)
+class RandomRoadCase(_TypedCase):
+    """One sample of a random-road ensemble (Section 3.3): ``road`` as
+    :data:`~exudyn_models.random_ensemble.ROAD_KEYS` (road_class or sg_ref, speed_kmh, length_m,
+    f_max_hz), the sample's index in its ensemble and its phase seed (eq. (12))."""
 
-def transient_case(spec: dict, coordinates: dict | None = None):
-    """A study case of a transient spec, identified by :func:`case_key`."""
-    return make_case(spec, coordinates, key=case_key(spec))
+    analysis: ClassVar[str] = "random-road"
+    road: dict
+    sample_index: int
+    seed: int
+    model_name: str = "coupled"
+    parameters: dict = field(default_factory=dict)
+    vehicle: dict = field(default_factory=dict)
+    step_s: float | None = None
+    max_steps: int | None = None
+
+    def to_dict(self) -> dict:
+        run = {"step_s": self.step_s} if self.max_steps is None else {"step_s": self.step_s, "max_steps": self.max_steps}
+        spec = {"analysis": self.analysis, "model": {"name": self.model_name}, "parameters": dict(self.parameters),
+                "road": dict(self.road), "sample": {"index": self.sample_index, "seed": self.seed}, "run": run}
+        if self.vehicle:
+            spec["vehicle"] = dict(self.vehicle)
+        return spec
+
+    @classmethod
+    def from_dict(cls, spec: dict) -> "RandomRoadCase":
+        _unknown("case", spec, ("analysis", "model", "parameters", "vehicle", "road", "sample", "run"))
+        run = spec.get("run", {})
+        return cls(dict(spec["road"]), spec["sample"]["index"], spec["sample"]["seed"],
+                   spec.get("model", {}).get("name", "coupled"), dict(spec.get("parameters", {})),
+                   dict(spec.get("vehicle", {})), run.get("step_s"), run.get("max_steps"))
+
+    def simulate(self):
+        """Run the sample: (model, TransientResult, harmonics table of eq. (12))."""
+        model = self.model()
+        result, harmonics = run_sample(model, self.road, self.seed, self.step_s, self.max_steps)
+        return model, result, harmonics
+
+    def run(self) -> dict:
+        """Run the sample and reduce it (:func:`exudyn_models.random_ensemble.sample_record`)."""
+        model, result, _ = self.simulate()
+        return sample_record(model, result, self.seed)
+
+
+CASE_TYPES = {c.analysis: c for c in (TransientCase, HarmonicSweepCase, RandomRoadCase)}
+"""The typed case of each analysis, by the spec's ``analysis``."""
+
+
+def case_from_dict(spec: dict):
+    """The typed case of a case spec."""
+    kind = spec.get("analysis", "transient")
+    if kind not in CASE_TYPES:
+        raise ParameterError(f"analysis = {kind!r} is unknown: allowed {', '.join(CASE_TYPES)}")
+    return CASE_TYPES[kind].from_dict(spec)
 
 
 def run_case(spec: dict) -> dict:
-    """Run one case; return {"scalars": {...}, "dataset": xarray.Dataset or None}.
+    """Run one case spec of any analysis; {"scalars": {...}, "dataset": xarray.Dataset or None, ...}.
+    The study engine's runner: it needs nothing but the spec, so it runs the same on any worker."""
+    return case_from_dict(spec).run()
 
-    ``spec["analysis"]`` "harmonic-sweep" runs :func:`exudyn_models.harmonic.run_sweep_case`.
 
-    Scalars are the transient summary (:func:`transient_scalars`): peak absolute accelerations
-    [m/s^2] and peak loads [N] by mass, HIC15, d2 range [m], seat suspension travel
-    max d3 - min d3 [m], total lift-off and separation times [s] and their interval counts; on a
-    half car per axle and per passenger.
-    """
-    if spec["analysis"] == "harmonic-sweep":
-        return run_sweep_case(spec)
-    if spec["analysis"] == "random-road":
-        return run_random_case(spec)
-    model = build_case_model(spec)
-    road = build_road(spec["road"])
-    run = {**spec["run"], "duration_s": case_duration_s(spec["run"], road)}
-    if run.get("check_accuracy"):
-        result, estimate = step_halving_estimate(model, road, run["duration_s"], run.get("step_s"),
-                                                 user_functions=run["user_functions"],
-                                                 max_steps=2 * int(run.get("max_steps", MAX_STEPS)))
-    else:
-        result, estimate = run_transient(model, road, run["duration_s"], run.get("step_s"),
-                                         user_functions=run["user_functions"],
-                                         max_steps=int(run.get("max_steps", MAX_STEPS)),
-                                         comfort=spec["road"].get("type") == "profile"), {}
-    summary = transient_summary(result)
-    scalars = transient_scalars(summary)
-    if spec["road"].get("type") == "profile":              # ride comfort over a measured road
-        scalars.update(profile_comfort(model, result))
-    wanted = spec.get("output", {}).get("quantities")
-    if wanted:
-        scalars = {k: v for k, v in scalars.items() if k in wanted}
-    scalars.update({f"estimated_error_{k}": v for k, v in estimate.items() if k != "step_s"})
-    dataset = None
-    if spec.get("output", {}).get("histories"):
-        dataset = to_dataset(result)
-    return {"scalars": scalars, "dataset": dataset, "settings": result.settings, "warnings": summary["warnings"]}
+def transient_case(spec: dict, coordinates: dict | None = None) -> Case:
+    """The study case of a transient spec, identified by :func:`case_key`."""
+    return TransientCase.from_dict(spec).study_case(coordinates)
+
+
+def ensemble_cases(model_name: str, road: dict, samples: int, seed: int, parameters=None, step_s=None, vehicle=None,
+                   max_steps: int | None = None, max_cases: int = MAX_CASES) -> list[Case]:
+    """Study cases of an ensemble: :class:`RandomRoadCase` identical but for each sample's seed
+    (``vehicle``: the half car's ``[vehicle]`` changes). ``max_steps`` bounds a sample's steps,
+    ``max_cases`` the number of samples (:mod:`exudyn_models.limits`)."""
+    if not (isinstance(samples, int) and not isinstance(samples, bool) and samples >= 1):
+        raise ValueError(f"samples = {samples!r} is out of range: allowed an integer >= 1")
+    if not (isinstance(seed, int) and not isinstance(seed, bool) and seed >= 0):
+        raise ValueError(f"seed = {seed!r} is out of range: allowed an integer >= 0")
+    check_count("samples", samples, max_cases, "cases of the ensemble", "--max-cases ([run] max_cases)")
+    check_random_road(road, step_s, max_steps)
+    first = RandomRoadCase(dict(road), 0, 0, model_name, dict(parameters or {}), dict(vehicle or {}), step_s, max_steps)
+    check_sample_step(first.model(), step_s)
+    return [RandomRoadCase(dict(road), index, s, model_name, dict(parameters or {}), dict(vehicle or {}), step_s,
+                           max_steps).study_case({"sample": index})
+            for index, s in enumerate(sample_seeds(seed, samples))]

@@ -214,7 +214,7 @@ class _LinearElement(CompliantElement):
 
     def add_to_exudyn(self, mbs, upper_marker, lower_marker, base_motion, ops: MathOps, points: bool = False):
         native = type(self).force in (SpringDamper.force, TangentSpringDamper.force)   # a subclass's own law runs as it is
-        moving_base = self.lower == BASE and getattr(base_motion, "moves", True)
+        moving_base = self.lower == BASE and base_motion.moves
         if not native or moving_base or self.stiffness_N_m == 0.0:
             return super().add_to_exudyn(mbs, upper_marker, lower_marker, base_motion, ops, points)
         import exudyn.itemInterface as ei      # Exudyn only when a system is built (see the module docstring)

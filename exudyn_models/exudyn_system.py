@@ -86,10 +86,10 @@ def build_exudyn_system(model: ChainModel, x0, v0=None, base_motion=None,
         nodes.append(node)
         coordinates += [(node, i) for i in m.exudyn_coordinates]
     system = ExudynSystem(sc, mbs, nodes, [], coordinates=coordinates)
-    delays = model.base_delays_s(getattr(base_motion, "speed_m_s", None)) if base_motion.moves else None
+    delays = model.base_delays_s(base_motion.speed_m_s) if base_motion.moves else None
     for i, e in enumerate(model.elements):
         # a tabulated base motion cannot be a symbolic expression: its elements run as Python functions
-        element_ops = SCALAR if e.lower == BASE and not getattr(base_motion, "symbolic", True) else ops
+        element_ops = SCALAR if e.lower == BASE and not base_motion.symbolic else ops
         motion = base_motion if delays is None or not delays[i] else Delayed(base_motion, float(delays[i]))
         points = any(isinstance(bodies[f][0], PitchBody) for f in (e.lower, e.upper) if f != BASE)
         if points:                       # an end on a pitch body: join the two body points vertically

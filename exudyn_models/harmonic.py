@@ -12,13 +12,15 @@ restart disturbs the state at the 1e-4 level and would fake periodicity).
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
+import xarray as xr
 
 from postprocess.dynamics import MAX_PERIOD, detect_period, zero_one_test
 
 from .exudyn_system import build_exudyn_system
-from .case_spec import spec_model
+from .harmonic_results import PoincareSection, SteadyState
 from .integration import DEFAULT_STEP_S, SolverFailed, case_context, solve, steps_per_period
 from .limits import MAX_SWEEP_FREQUENCIES, check_count, check_forcing_frequency
 from .parameters import check_positive
@@ -96,27 +98,27 @@ def _settle_by_shooting(model, road, state, period_range):
     state finds the orbit; it is accepted if stable and within 1 % of the period's range."""
 
     try:
-        orbit, mu, _ = shoot(model, road.amplitude_m, road.frequency_hz, state, max_iterations=8,
-                             speed_m_s=road.speed_m_s)
+        orbit = shoot(model, road.amplitude_m, road.frequency_hz, state, max_iterations=8, speed_m_s=road.speed_m_s)
     except (RuntimeError, np.linalg.LinAlgError):
         return None
-    close = np.all(np.abs(orbit - state) <= 1e-2 * np.maximum(period_range, 1e-12))
-    return orbit if close and np.max(np.abs(mu)) < 1.0 else None
+    close = np.all(np.abs(orbit.state - state) <= 1e-2 * np.maximum(period_range, 1e-12))
+    return orbit if close and orbit.stable else None
 
 
 def steady_state(model, road: HarmonicRoad, state=None, user_functions="symbolic",
-                 max_step_s: float = DEFAULT_STEP_S) -> tuple[dict, tuple]:
+                 max_step_s: float = DEFAULT_STEP_S) -> SteadyState:
     """Steady response to one harmonic road from ``state`` = (x, v) at phase 0 (static equilibrium if None).
 
     The step is fixed (the monitor needs it); if Newton fails at a hard contact switch, the
     frequency is run again with half the step, up to STEP_RETRIES times.
 
-    Returns (point, final state): the point holds the classification, the period n (or None),
-    the convergence mismatch, the periods integrated, the 0-1 test K (non-periodic only), RMS
-    absolute accelerations [m/s^2], seat transmissibilities (RMS ratio to the seat, per
-    passenger), ``contact_loss``: whether each tyre lifts off and each pelvis separates in the
-    final window (keys of :meth:`~exudyn_models.models.ChainModel.contact_elements`), and the
-    last stroboscopic samples of the first passenger's pelvis (x4 [m], x4' [m/s]).
+    Returns the :class:`~exudyn_models.harmonic_results.SteadyState`: the classification, the
+    period n (or None), the convergence mismatch, the periods integrated, the 0-1 test K
+    (non-periodic only), RMS absolute accelerations [m/s^2; rad/s^2 for a pitch coordinate],
+    seat transmissibilities (RMS ratio to the seat, per passenger), ``contact_loss``: whether
+    each tyre lifts off and each pelvis separates in the final window (keys of
+    :meth:`~exudyn_models.models.ChainModel.contact_elements`), the last KEEP_SAMPLES
+    stroboscopic samples of every coordinate, and the final state at phase 0.
     """
     for attempt in range(STEP_RETRIES + 1):
         try:
@@ -145,31 +147,27 @@ def _steady_state(model, road, state, user_functions, max_step_s):
                                          np.array([w[2] for w in monitor.window]), {})
     strobe = np.array(monitor.strobe)
     k = None
-    settled_by = "integration"
     if monitor.period is None:
         orbit = _settle_by_shooting(model, road, strobe[-1], monitor.range)
         if orbit is not None:      # a stable orbit the integration was still creeping towards
-            point, end = steady_state(model, road, (orbit[:n], orbit[n:]), user_functions, max_step_s)
-            point["settled_by"] = "shooting"
-            point["periods_integrated"] += len(strobe) - 1
-            return point, end
+            settled = steady_state(model, road, (orbit.position, orbit.velocity), user_functions, max_step_s)
+            return replace(settled, settled_by="shooting",
+                           periods_integrated=settled.periods_integrated + len(strobe) - 1)
         k = zero_one_test(strobe[MAX_PERIODS + 1 - ZERO_ONE_SAMPLES:MAX_PERIODS + 1, model.mass_index(strobe_coordinate(model))])
         classification = "chaotic" if k > CHAOS_THRESHOLD else "quasi-periodic"
     else:
         classification = "periodic"
-    rms = {name: float(np.sqrt(np.mean(window.a[:, i] ** 2))) for i, name in enumerate(model.mass_names)}   # n spp samples: whole periods
-    pelvis = model.mass_index(strobe_coordinate(model))
+    masses = tuple(model.mass_names)
+    rms = {name: float(np.sqrt(np.mean(window.a[:, i] ** 2))) for i, name in enumerate(masses)}   # n spp samples: whole periods
     kept = np.full((KEEP_SAMPLES, strobe.shape[1]), np.nan)     # the last samples, NaN-padded in front
     kept[-min(KEEP_SAMPLES, len(strobe)):] = strobe[-KEEP_SAMPLES:]
-    point = {
-        "frequency_hz": road.frequency_hz, "amplitude_m": road.amplitude_m, "classification": classification,
-        "period": monitor.period, "convergence_mismatch": monitor.mismatch, "periods_integrated": len(strobe) - 1,
-        "zero_one_K": k, "rms_acceleration_m_s2": rms, "transmissibility": model.transmissibilities(rms),
-        "contact_loss": {key: bool(window.contact_loss.get(number)) for key, number in model.contact_elements().items()},
-        "strobe_x4_m": kept[:, pelvis].tolist(), "strobe_v4_m_s": kept[:, n + pelvis].tolist(),
-        "final_state": strobe[-1].tolist(), "settled_by": settled_by,
-    }
-    return point, (strobe[-1, :n].copy(), strobe[-1, n:].copy())
+    return SteadyState(
+        frequency_hz=road.frequency_hz, amplitude_m=road.amplitude_m, classification=classification,
+        period=monitor.period, convergence_mismatch=monitor.mismatch, periods_integrated=len(strobe) - 1,
+        zero_one_K=k, masses=masses, rms_acceleration=rms, transmissibility=model.transmissibilities(rms),
+        contact_loss={key: bool(window.contact_loss.get(number)) for key, number in model.contact_elements().items()},
+        strobe=PoincareSection(road.frequency_hz, road.amplitude_m, masses, kept[:, :n], kept[:, n:]),
+        strobe_coordinate=strobe_coordinate(model), position=strobe[-1, :n].copy(), velocity=strobe[-1, n:].copy())
 
 
 def frequency_sweep(model, amplitude_m: float, frequencies_hz, user_functions="symbolic", progress=None,
@@ -182,17 +180,19 @@ def frequency_sweep(model, amplitude_m: float, frequencies_hz, user_functions="s
 
     The first frequency starts from static equilibrium, whose transient can outlast MAX_PERIODS
     at high frequency; it is settled twice (the second run from the first one's end).
+
+    Returns the points as a sweep stores them (:meth:`~exudyn_models.harmonic_results.SteadyState.as_point`,
+    the input of :func:`sweep_dataset`); ``progress`` gets each point.
     """
-    state = None
     points = []
     for i, f in enumerate(frequencies_hz):
         road = HarmonicRoad(amplitude_m, float(f), speed_m_s=speed_m_s)
         if i == 0:
-            _, state = steady_state(model, road, None, user_functions, max_step_s)
-        point, state = steady_state(model, road, state, user_functions, max_step_s)
-        points.append(point)
+            settled = steady_state(model, road, None, user_functions, max_step_s)
+        settled = steady_state(model, road, (settled.position, settled.velocity), user_functions, max_step_s)
+        points.append(settled.as_point())
         if progress:
-            progress(point)
+            progress(points[-1])
     return points
 
 
@@ -217,9 +217,11 @@ def sweep_frequencies(fmin_hz: float, fmax_hz: float, df_hz: float, direction: s
 
 
 def sweep_dataset(points: list[dict], attributes: dict):
-    """xarray Dataset of a sweep's points on the frequency axis (in sweep order)."""
-    import xarray as xr
-
+    """xarray Dataset of a sweep's points on the frequency axis (in sweep order), as a study
+    stores it (``cases/<id>.nc``): the per-mass quantities flattened into names
+    (``rms_acceleration_<mass>``, ``transmissibility_<mass>``), the layout of the files of
+    earlier runs. :meth:`~exudyn_models.harmonic_results.Sweep.from_stored` reads it into a
+    result with a real ``mass`` dimension."""
     f = np.array([p["frequency_hz"] for p in points])
     masses = list(points[0]["rms_acceleration_m_s2"])
     data = {
@@ -247,19 +249,17 @@ def sweep_dataset(points: list[dict], attributes: dict):
     return ds
 
 
-def run_sweep_case(spec: dict) -> dict:
-    """A study case: one sweep direction at one amplitude (spec["sweep"]), by sequential continuation."""
-
-    model = spec_model(spec)
-    p = model.parameters
-    sw = spec["sweep"]
-    frequencies = sweep_frequencies(sw["fmin_hz"], sw["fmax_hz"], sw["df_hz"], sw["direction"])
-    speed = sw["speed_kmh"] / 3.6 if sw.get("speed_kmh") is not None else None
-    points = frequency_sweep(model, sw["amplitude_m"], frequencies, spec.get("run", {}).get("user_functions", "symbolic"),
-                             speed_m_s=speed)
-    ds = sweep_dataset(points, {"model": model.name, "damper": p.damper, "amplitude_m": sw["amplitude_m"],
-                                "direction": sw["direction"], "method": "sequential continuation",
-                                "speed_kmh": sw.get("speed_kmh") or "none", "strobe_coordinate": strobe_coordinate(model),
+def sweep_record(model, amplitude_m: float, frequencies_hz, direction: str, user_functions: str = "symbolic",
+                 speed_kmh: float | None = None) -> dict:
+    """One sweep by sequential continuation, as the study engine stores it: {"scalars": the
+    number of periodic, quasi-periodic and chaotic points and the forcing periods integrated,
+    "dataset": :func:`sweep_dataset`}. Road amplitude x_g [m], frequencies [Hz] in sweep order;
+    ``speed_kmh`` (v0) for the half car's rear-axle delay."""
+    speed = None if speed_kmh is None else speed_kmh / 3.6
+    points = frequency_sweep(model, amplitude_m, frequencies_hz, user_functions, speed_m_s=speed)
+    ds = sweep_dataset(points, {"model": model.name, "damper": model.parameters.damper, "amplitude_m": amplitude_m,
+                                "direction": direction, "method": "sequential continuation",
+                                "speed_kmh": speed_kmh or "none", "strobe_coordinate": strobe_coordinate(model),
                                 "model_notes": "; ".join(model.notes)})
     counts = {c: int(sum(q["classification"] == c for q in points)) for c in ("periodic", "quasi-periodic", "chaotic")}
     return {"scalars": {**{f"{c}_points": n for c, n in counts.items()},
@@ -268,9 +268,10 @@ def run_sweep_case(spec: dict) -> dict:
 
 
 def poincare_section(model, amplitude_m: float, frequency_hz: float, state, samples: int = 400,
-                     user_functions="symbolic", speed_m_s: float | None = None) -> np.ndarray:
-    """Stroboscopic states (samples x 2n) from ``state`` (e.g. a sweep's final state), after
-    SETTLE_PERIODS periods; SolverFailed if the run fails."""
+                     user_functions="symbolic", speed_m_s: float | None = None) -> PoincareSection:
+    """The stroboscopic states (Fig. 13), ``samples`` of them from ``state`` = (x, x') (e.g. a
+    sweep's :meth:`~exudyn_models.harmonic_results.Sweep.final_state`), after SETTLE_PERIODS
+    periods; SolverFailed if the run fails."""
     road = HarmonicRoad(amplitude_m, frequency_hz, speed_m_s=speed_m_s)
     n = model.dofs
     spp = steps_per_period(frequency_hz)
@@ -288,4 +289,5 @@ def poincare_section(model, amplitude_m: float, frequency_hz: float, state, samp
         system.mbs.Assemble()
         periods = samples + SETTLE_PERIODS
         solve(system.mbs, periods * road.period_s, periods * spp, context=case_context(model, road))
-    return np.array(strobe[SETTLE_PERIODS:])
+    kept = np.array(strobe[SETTLE_PERIODS:]).reshape(-1, 2 * n)
+    return PoincareSection(frequency_hz, amplitude_m, tuple(model.mass_names), kept[:, :n], kept[:, n:])

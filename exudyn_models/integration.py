@@ -78,7 +78,7 @@ def solve(mbs, end_time_s: float, steps: int, *, context: str, spectral_radius: 
     :func:`exudyn_models.harmonic.steady_state`); the message carries its first line other than
     the banner, and a successful run's output is passed on.
     """
-    import exudyn as exu
+    import exudyn as exu                  # Exudyn on first use: the command line starts without it
 
     settings = exu.SimulationSettings()
     ti = settings.timeIntegration

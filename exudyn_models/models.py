@@ -164,7 +164,7 @@ class ChainModel:
     def base_inputs(self, road, t) -> tuple[np.ndarray, np.ndarray]:
         """Road displacement and velocity at each element (..., elements), with its delay."""
         t = np.asarray(t, dtype=float)
-        delays = self.base_delays_s(getattr(road, "speed_m_s", None))
+        delays = self.base_delays_s(road.speed_m_s)
         x = np.zeros(t.shape + (len(self.elements),))
         v = np.zeros_like(x)
         for i, e in enumerate(self.elements):

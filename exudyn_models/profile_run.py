@@ -9,16 +9,20 @@ profile (:func:`exudyn_models.cases.run_case`) uses too.
 """
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from postprocess.comfort import comfort_scalars
+from postprocess.datasets import ACCELERATION_UNITS, describe, scalar_attributes
 from postprocess.summary import transient_summary
 
-from .road_profile import RAMP_S, linear_comparison, profile_road, profile_warnings, read_profile, roughness
+from .linearization import linearized
+from .road_profile import RAMP_S, profile_road, profile_warnings, read_profile, roughness
 from .transient import MAX_STEPS, TransientResult, check_run_grid, default_step_s, run_transient
+from .transient_scalars import transient_scalars
 
 
 @dataclass(frozen=True)
@@ -65,6 +69,19 @@ def plan_profile_run(profile, speed_kmh: float, model, detrend: str = "linear", 
     return ProfilePlan(model, distance, elevation, file, speed_kmh, detrend, road, step, max_steps)
 
 
+def linear_comparison(model, result, calibration: str = "tangent") -> dict:
+    """The run against the linear theory of eq. (1) on the same road: the model linearized at
+    static equilibrium (contacts bilateral) driven by the same profile through Exudyn, and the
+    RMS accelerations of both after the fade-in. For one road sample this is what eq. (11)
+    gives on average, without estimating the road's spectral density."""
+    linear = run_transient(linearized(model, calibration), result.road, float(result.t[-1]),
+                           float(result.settings["step_s"]))
+    keep = result.t >= RAMP_S
+    rms = lambda r: {m: float(np.sqrt(np.mean(r.a[keep, i] ** 2))) for i, m in enumerate(model.mass_names)}
+    return {"calibration": calibration, "rms_acceleration_m_s2": rms(result),
+            "linear_rms_acceleration_m_s2": rms(linear)}
+
+
 def profile_comfort(model, result: TransientResult) -> dict:
     """The ISO 2631-1 scalars (``iso2631_<place>_<measure>``) of a run over a profile, the first
     RAMP_S [s] (the fade-in) left out: :func:`postprocess.comfort.comfort_scalars`."""
@@ -80,6 +97,45 @@ class ProfileRun:
     result: TransientResult
     roughness: dict
     summary: dict
+
+    def to_dataset(self):
+        """The run as an xarray Dataset (``ridebio profile --out``: histories.nc): the histories on
+        ``time`` [s] (:meth:`TransientResult.to_dataset`), the profile as read on ``distance``
+        [m], per ``mass`` the peak and RMS absolute accelerations (after the fade-in; nonlinear and
+        linearized model), the run's scalars (HIC15, loads, ISO 2631-1, ... named as in a study's
+        results.nc), the roughness spectra on ``wavenumber`` [rad/m] if the profile was
+        classified; units and long names on everything, the roughness fit, the profile's
+        description and the warnings (JSON) in the attributes."""
+        s, masses = self.summary, self.result.mass_names
+        scalars = {k: v for k, v in transient_scalars(s).items() if not k.startswith("peak_abs_acceleration_")}
+        scalars.update({f"iso2631_{k}": v for k, v in s["iso2631"].items()})
+        ds = self.result.to_dataset()
+        ds = ds.assign(
+            profile_elevation=("distance", self.plan.elevation_m),
+            peak_abs_acceleration=("mass", [s["peak_abs_acceleration_m_s2"][m] for m in masses]),
+            rms_acceleration=("mass", [s["linear"]["rms_acceleration_m_s2"][m] for m in masses]),
+            linear_rms_acceleration=("mass", [s["linear"]["linear_rms_acceleration_m_s2"][m] for m in masses]),
+            **{k: float(v) for k, v in scalars.items()})
+        ds = ds.assign_coords(distance=self.plan.distance_m)
+        if "omega_rad_m" in self.roughness:
+            ds = ds.assign(roughness_density=("wavenumber", self.roughness["density_m2_per_rad_m"]),
+                           roughness_fit=("wavenumber", self.roughness["fitted_m2_per_rad_m"]))
+            ds = ds.assign_coords(wavenumber=self.roughness["omega_rad_m"])
+        describe(ds, {k: scalar_attributes(k) for k in scalars})
+        describe(ds, {
+            "profile_elevation": ("m", "elevation of the profile as read (before detrending and the fade-in)"),
+            "distance": ("m", "distance along the profile"),
+            "peak_abs_acceleration": (ACCELERATION_UNITS, "peak absolute acceleration"),
+            "rms_acceleration": (ACCELERATION_UNITS, f"RMS of the absolute acceleration after t = {RAMP_S:g} s"),
+            "linear_rms_acceleration": (ACCELERATION_UNITS, f"RMS of the absolute acceleration after t = "
+                                                            f"{RAMP_S:g} s, model linearized at static equilibrium"),
+            "roughness_density": ("m^2/(rad/m)", "Welch spectral density of the elevation the car sees (after the detrend)"),
+            "roughness_fit": ("m^2/(rad/m)", "eq. (10) fitted to the spectral density"),
+            "wavenumber": ("rad/m", "angular spatial frequency Omega"),
+        })
+        ds.attrs.update(profile=json.dumps(s["road"]), roughness=json.dumps(s["roughness"]),
+                        warnings=json.dumps(s["warnings"]), linear_calibration=s["linear"]["calibration"])
+        return ds
 
 
 def run_profile(plan: ProfilePlan) -> ProfileRun:

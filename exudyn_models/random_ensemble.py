@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import math
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -16,16 +17,15 @@ import xarray as xr
 from scipy.signal import welch
 
 from postprocess.comfort import comfort_scalars
+from postprocess.datasets import ACCELERATION_PSD_UNITS, ACCELERATION_UNITS, describe, scalar_attributes
 from postprocess.summary import physics_warnings
 
-from .case_spec import case_key, spec_model
 from .frequency_response import response_psd
 from .integration import DEFAULT_STEP_S
-from .limits import MAX_CASES, check_count
+from .limits import check_count
 from .parameters import ParameterError, check_positive
 from .random_road import SG_UNITS, density_per_rad, harmonic_amplitudes, ramp_in, road_class_sg_ref, synthesise_profile
 from .road import Stationary, TabulatedRoad
-from .study import make_case
 from .transient import MAX_STEPS, max_step_s, run_transient
 
 WELCH_SEGMENT_S = 8.192
@@ -103,24 +103,29 @@ def sample_road(road: dict, seed: int, step_s: float | None = None):
     return t, ramp_in(t, x), np.column_stack([n, n * omega0, s, phases])
 
 
-def run_sample(spec: dict):
-    """Run one sample of an ensemble case spec: (model, TransientResult, harmonics table of
-    :func:`sample_road`). The histories of a flagged sample are rebuilt this way from its seed."""
-    model = spec_model(spec)
-    road = spec["road"]
-    run = spec.get("run", {})
-    step = DEFAULT_STEP_S if run.get("step_s") is None else run["step_s"]
-    check_random_road(road, step, run.get("max_steps"))
-    t, x, harmonics = sample_road(road, spec["sample"]["seed"], step)
+def run_sample(model, road: dict, seed: int, step_s: float | None = None, max_steps: int | None = None):
+    """Run ``model`` over the sample of ``road`` (:data:`ROAD_KEYS`) with phase seed ``seed``
+    (eq. (12)): (TransientResult, harmonics table of :func:`sample_road`). The histories of a
+    flagged sample are rebuilt this way from its seed.
+
+    The road's table has round(T / step) points over the sample's period T = L / v0; when T is
+    no whole number of steps, the run steps on the table's own spacing T / N (within
+    step / (2 N) of the step asked for), one step per point."""
+    step = DEFAULT_STEP_S if step_s is None else step_s
+    check_random_road(road, step, max_steps)
+    t, x, harmonics = sample_road(road, seed, step)
+    spacing = float(t[1] - t[0])
+    if abs(spacing - step) > 1e-9 * step:
+        step = spacing
     res = run_transient(model, TabulatedRoad(tuple(t), tuple(x), "random road, eq. (12)", road["speed_kmh"] / 3.6),
-                        float(t[-1]), step, comfort=True,
-                        **({"max_steps": run["max_steps"]} if run.get("max_steps") else {}))
-    return model, res, harmonics
+                        float(t[-1]), step, comfort=True, **({"max_steps": max_steps} if max_steps else {}))
+    return res, harmonics
 
 
-def run_random_case(spec: dict) -> dict:
-    """One sample: scalars (RMS by mass, contact loss) and a Dataset of acceleration PSDs."""
-    model, res, _ = run_sample(spec)
+def sample_record(model, res, seed: int) -> dict:
+    """One sample as the study engine stores it: scalars (RMS acceleration by mass after
+    DISCARD_S, contact-loss times, ISO 2631-1 comfort) and a Dataset of the Welch PSDs of the
+    absolute accelerations."""
     keep = res.t >= DISCARD_S
     fs = 1.0 / res.settings["step_s"]
     nper = int(round(WELCH_SEGMENT_S * fs))
@@ -128,18 +133,19 @@ def run_random_case(spec: dict) -> dict:
     for i in range(model.dofs):
         f, p = welch(res.a[keep, i], fs=fs, nperseg=nper)
         psd.append(p)
-    ds = xr.Dataset({"psd": (("mass", "frequency"), np.array(psd))},
-                    coords={"mass": model.mass_names, "frequency": f})
-    ds["psd"].attrs["units"] = "(m/s^2)^2/Hz; (rad/s^2)^2/Hz for a pitch coordinate (*_pitch)"
+    ds = describe(xr.Dataset({"psd": (("mass", "frequency"), np.array(psd))},
+                             coords={"mass": model.mass_names, "frequency": f}),
+                  {"psd": (ACCELERATION_PSD_UNITS, f"Welch PSD of the absolute acceleration after {DISCARD_S:g} s"),
+                   "mass": (None, "mass (coordinate) of the model"), "frequency": ("Hz", "frequency")})
     scalars = {f"rms_acceleration_{m}_m_s2": float(np.sqrt(np.mean(res.a[keep, i] ** 2)))
                for i, m in enumerate(model.mass_names)}
     scalars.update({f"contact_loss_{n}_s": float(sum(e - s for s, e in iv)) for n, iv in res.contact_loss.items()})
     scalars.update(comfort_scalars(model, res, DISCARD_S))
-    return {"scalars": scalars, "dataset": ds, "settings": {"phases_seed": spec["sample"]["seed"], **res.settings},
+    return {"scalars": scalars, "dataset": ds, "settings": {"phases_seed": seed, **res.settings},
             "warnings": physics_warnings(res)}
 
 
-def _check_sample_step(model, step_s: float | None) -> None:
+def check_sample_step(model, step_s: float | None) -> None:
     """ParameterError unless the sample's step resolves the model's highest mode and the Wk band
     of its ISO 2631-1 scalars (:func:`~exudyn_models.transient.max_step_s`; the road table is
     on the step's own grid)."""
@@ -147,30 +153,6 @@ def _check_sample_step(model, step_s: float | None) -> None:
     limit, reason = max_step_s(model, Stationary(), comfort=True)
     if step > limit:
         raise ParameterError(f"step_s = {step} is out of range: allowed <= {limit:.3g} s ({reason})")
-
-
-def ensemble_cases(model_name: str, road: dict, samples: int, seed: int, parameters=None, step_s=None, vehicle=None,
-                   max_steps: int | None = None, max_cases: int = MAX_CASES):
-    """Engine cases of an ensemble: identical but for each sample's seed (``vehicle``: the
-    half car's ``[vehicle]`` changes). ``max_steps`` bounds a sample's steps, ``max_cases`` the
-    number of samples (:mod:`exudyn_models.limits`)."""
-    if not (isinstance(samples, int) and not isinstance(samples, bool) and samples >= 1):
-        raise ValueError(f"samples = {samples!r} is out of range: allowed an integer >= 1")
-    if not (isinstance(seed, int) and not isinstance(seed, bool) and seed >= 0):
-        raise ValueError(f"seed = {seed!r} is out of range: allowed an integer >= 0")
-    check_count("samples", samples, max_cases, "cases of the ensemble", "--max-cases ([run] max_cases)")
-    check_random_road(road, step_s, max_steps)
-    _check_sample_step(spec_model({"model": {"name": model_name}, "parameters": dict(parameters or {}),
-                                   "vehicle": dict(vehicle or {})}), step_s)
-    run = {"step_s": step_s} if max_steps is None else {"step_s": step_s, "max_steps": max_steps}
-    cases = []
-    for index, s in enumerate(sample_seeds(seed, samples)):
-        spec = {"analysis": "random-road", "model": {"name": model_name}, "parameters": dict(parameters or {}),
-                "road": dict(road), "sample": {"index": index, "seed": s}, "run": dict(run)}
-        if vehicle:
-            spec["vehicle"] = dict(vehicle)
-        cases.append(make_case(spec, {"sample": index}, key=case_key(spec)))
-    return cases
 
 
 def large_amplitude_samples(values: np.ndarray, factor: float = 5.0) -> np.ndarray:
@@ -182,26 +164,139 @@ def large_amplitude_samples(values: np.ndarray, factor: float = 5.0) -> np.ndarr
     return v > med + factor * max(mad, 1e-12 * abs(med))
 
 
-def ensemble_summary(cases, out, model, road: dict) -> tuple[dict, object]:
-    """Ensemble statistics of the finished samples in ``out``: mean PSD and its standard error,
-    the linear PSD of eq. (11) on the same frequencies, RMS values (ensemble and linear), and the
-    large-amplitude samples (by wheel RMS) with their seeds. Returns (summary, Dataset)."""
-    psds, rms, seeds = [], [], []
+def _rms_over_samples(values) -> float:
+    """Root mean square over samples of the samples' RMS values (an ensemble's RMS)."""
+    return float(np.sqrt(np.mean([v ** 2 for v in values])))
+
+
+@dataclass(frozen=True, eq=False)
+class Ensemble:
+    """The statistics of the finished samples of a random-road ensemble (Section 3.3), from
+    :func:`ensemble_summary`.
+
+    Per mass on the Welch grid ``frequency_hz`` [Hz] (mass x frequency, (m/s^2)^2/Hz;
+    (rad/s^2)^2/Hz for a pitch coordinate): ``psd_mean`` and ``psd_standard_error`` over all
+    samples, ``psd_mean_without_large`` without the large-amplitude ones (all samples if every
+    one is), ``psd_linear`` of eq. (11) (NaN outside the road's band v0 / L .. f_max);
+    ``linear_rms_acceleration_m_s2``, eq. (11)'s RMS per mass. Per sample, in the cases' order:
+    its ``sample`` index and phase ``seed``, the RMS absolute acceleration
+    ``sample_rms_acceleration_m_s2`` (sample x mass, after DISCARD_S; rad/s^2 for a pitch
+    coordinate), ``large_amplitude`` (:func:`large_amplitude_samples` of a wheel's RMS) and its
+    other scalars by name, ``sample_scalars`` (ISO 2631-1, contact loss).
+    """
+    model: str
+    damper: str
+    road: dict
+    mass: tuple
+    frequency_hz: np.ndarray
+    psd_mean: np.ndarray
+    psd_standard_error: np.ndarray
+    psd_mean_without_large: np.ndarray
+    psd_linear: np.ndarray
+    linear_rms_acceleration_m_s2: np.ndarray
+    sample: np.ndarray
+    seed: tuple
+    sample_rms_acceleration_m_s2: np.ndarray
+    large_amplitude: np.ndarray
+    sample_scalars: dict
+
+    @property
+    def samples(self) -> int:
+        return len(self.sample)
+
+    def rms_acceleration_m_s2(self, without_large: bool = False) -> dict | None:
+        """The ensemble's RMS absolute acceleration per mass [m/s^2] (root mean square of the
+        samples' RMS), of all samples or of those not of large amplitude (None if every one is)."""
+        keep = ~self.large_amplitude if without_large else np.ones(self.samples, dtype=bool)
+        if not keep.any():
+            return None
+        return {m: _rms_over_samples(self.sample_rms_acceleration_m_s2[keep, i].tolist())
+                for i, m in enumerate(self.mass)}
+
+    @property
+    def large_amplitude_seeds(self) -> list[int]:
+        """The phase seeds of the large-amplitude samples (their roads rebuild from them, :func:`sample_road`)."""
+        return [int(s) for s, flagged in zip(self.seed, self.large_amplitude) if flagged]
+
+    def as_dict(self) -> dict:
+        """The summary (``ridebio random --json``, ``<label>.json``): RMS per mass against eq. (11),
+        the large-amplitude samples with their seeds, the ISO 2631-1 means over the samples."""
+        return {
+            "samples": self.samples, "road": self.road, "model": self.model, "damper": self.damper,
+            "rms_acceleration_m_s2": self.rms_acceleration_m_s2(),
+            "linear_rms_acceleration_m_s2": {m: float(v) for m, v in zip(self.mass, self.linear_rms_acceleration_m_s2)},
+            "large_amplitude_samples": int(self.large_amplitude.sum()),
+            "iso2631": {k.removeprefix("iso2631_"): float(np.mean(v)) for k, v in self.sample_scalars.items()
+                        if k.startswith("iso2631_")},
+            "large_amplitude_indices": [int(i) for i in self.sample[self.large_amplitude]],
+            "large_amplitude_seeds": self.large_amplitude_seeds,
+            "rms_acceleration_without_large_m_s2": self.rms_acceleration_m_s2(without_large=True),
+        }
+
+    def to_dataset(self) -> xr.Dataset:
+        """The ensemble as an xarray Dataset on ``mass``, ``frequency`` [Hz] and ``sample``: the
+        PSDs, the RMS values (per sample, of the ensemble, of eq. (11)), the large-amplitude flags
+        and the samples' other scalars; units and long names on everything, the seeds (63-bit,
+        beyond NetCDF 3's integers) and the road in the attributes."""
+        def per_mass(values: dict | None):
+            return "mass", np.array([np.nan if values is None else values[m] for m in self.mass])
+
+        ds = xr.Dataset({"psd_mean": (("mass", "frequency"), self.psd_mean),
+                         "psd_standard_error": (("mass", "frequency"), self.psd_standard_error),
+                         "psd_mean_without_large": (("mass", "frequency"), self.psd_mean_without_large),
+                         "psd_linear": (("mass", "frequency"), self.psd_linear),
+                         "rms_acceleration": (("sample", "mass"), self.sample_rms_acceleration_m_s2),
+                         "ensemble_rms_acceleration": per_mass(self.rms_acceleration_m_s2()),
+                         "ensemble_rms_acceleration_without_large": per_mass(self.rms_acceleration_m_s2(True)),
+                         "linear_rms_acceleration": ("mass", self.linear_rms_acceleration_m_s2),
+                         "large_amplitude": ("sample", self.large_amplitude),
+                         **{k: ("sample", v) for k, v in self.sample_scalars.items()}},
+                        coords={"mass": list(self.mass), "frequency": self.frequency_hz, "sample": self.sample})
+        describe(ds, {k: scalar_attributes(k) for k in self.sample_scalars})
+        psd, rms = ACCELERATION_PSD_UNITS, ACCELERATION_UNITS
+        describe(ds, {
+            "psd_mean": (psd, "ensemble mean of the samples' Welch PSD of the absolute acceleration"),
+            "psd_standard_error": (psd, "standard error of the ensemble mean PSD"),
+            "psd_mean_without_large": (psd, "ensemble mean PSD without the large-amplitude samples"),
+            "psd_linear": (psd, "PSD of the absolute acceleration by linear theory, eq. (11) (NaN outside the "
+                                "road's band v0 / L .. f_max)"),
+            "rms_acceleration": (rms, f"RMS of the sample's absolute acceleration after t = {DISCARD_S:g} s"),
+            "ensemble_rms_acceleration": (rms, "RMS over the samples of their RMS absolute acceleration"),
+            "ensemble_rms_acceleration_without_large": (rms, "RMS over the samples not of large amplitude (NaN if "
+                                                             "every one is)"),
+            "linear_rms_acceleration": (rms, "RMS absolute acceleration by linear theory, eq. (11)"),
+            "large_amplitude": ("1", "sample of excessive amplitude: a wheel's RMS above median + 5 x 1.4826 MAD"),
+            "mass": (None, "mass (coordinate) of the model"),
+            "frequency": ("Hz", f"frequency of the Welch PSD ({WELCH_SEGMENT_S:g} s segments)"),
+            "sample": scalar_attributes("sample"),
+        })
+        ds.attrs.update(samples=self.samples, model=self.model, damper=self.damper, road=json.dumps(self.road),
+                        seeds=json.dumps(list(self.seed)), large_amplitude_seeds=json.dumps(self.large_amplitude_seeds))
+        return ds
+
+
+def ensemble_summary(cases, out, model, road: dict) -> Ensemble:
+    """The :class:`Ensemble` of the finished samples of ``cases`` in ``out``: mean PSD and its
+    standard error, the linear PSD of eq. (11) on the same frequencies, RMS values (per sample,
+    ensemble and linear), and the large-amplitude samples (by wheel RMS) with their seeds."""
+    psds, records, indices, seeds = [], [], [], []
     for c in cases:
         record = Path(out) / "cases" / f"{c.case_id}.json"
         if record.exists():
             with xr.open_dataset(Path(out) / "cases" / f"{c.case_id}.nc") as ds:
                 psds.append(ds.psd.values)
                 f = ds.frequency.values
-            rms.append(json.loads(record.read_text())["scalars"])
-            seeds.append((c.spec["sample"]["index"], c.spec["sample"]["seed"]))
+            records.append(json.loads(record.read_text())["scalars"])
+            indices.append(c.spec["sample"]["index"])
+            seeds.append(int(c.spec["sample"]["seed"]))
     if not psds:
         raise RuntimeError("no finished sample in the ensemble")
     psds = np.array(psds)
     names = model.mass_names
-    wheels = [m for m in names if m.endswith("wheel")] or names[:1]        # every axle of a half car
-    flags = np.any([large_amplitude_samples(np.array([r[f"rms_acceleration_{m}_m_s2"] for r in rms])) for m in wheels],
-                   axis=0)
+    rms_names = [f"rms_acceleration_{m}_m_s2" for m in names]
+    rms = np.array([[r[k] for k in rms_names] for r in records], dtype=float)
+    wheels = [i for i, m in enumerate(names) if m.endswith("wheel")] or [0]        # every axle of a half car
+    flags = np.any([large_amplitude_samples(rms[:, i]) for i in wheels], axis=0)
     v0 = road["speed_kmh"] / 3.6
     band = (f > v0 * 2 * math.pi / road["length_m"] / (2 * math.pi)) & (f <= road["f_max_hz"])
     linear = response_psd(model, f[band], road_sg_ref(road), v0)
@@ -210,33 +305,13 @@ def ensemble_summary(cases, out, model, road: dict) -> tuple[dict, object]:
         mean = psds[sel].mean(axis=0)
         return mean, psds[sel].std(axis=0, ddof=1) / math.sqrt(sel.sum()) if sel.sum() > 1 else np.zeros_like(mean)
 
-    everyone = np.ones(len(psds), dtype=bool)
-    mean_all, se_all = stats(everyone)
+    mean_all, se_all = stats(np.ones(len(psds), dtype=bool))
     mean_in, _ = stats(~flags) if (~flags).any() else (mean_all, None)
-    df = f[1] - f[0]
-    summary = {
-        "samples": len(psds), "road": road, "model": model.name, "damper": model.parameters.damper,
-        "rms_acceleration_m_s2": {m: float(np.sqrt(np.mean([r[f"rms_acceleration_{m}_m_s2"] ** 2 for r in rms])))
-                                  for m in names},
-        "linear_rms_acceleration_m_s2": {m: float(np.sqrt(np.sum(linear[m]) * df)) for m in names},
-        "large_amplitude_samples": int(flags.sum()),
-        "iso2631": {k.removeprefix("iso2631_"): float(np.mean([r[k] for r in rms]))
-                    for k in rms[0] if k.startswith("iso2631_")},
-        "large_amplitude_indices": [int(i) for (i, _), fl in zip(seeds, flags) if fl],
-        "large_amplitude_seeds": [int(s) for (_, s), fl in zip(seeds, flags) if fl],
-        "rms_acceleration_without_large_m_s2": {m: float(np.sqrt(np.mean([r[f"rms_acceleration_{m}_m_s2"] ** 2
-                                                                          for r, fl in zip(rms, flags) if not fl])))
-                                                for m in names} if (~flags).any() else None,
-    }
     full_linear = np.full((len(names), len(f)), np.nan)
     for i, m in enumerate(names):
         full_linear[i, band] = linear[m]
-    ds = xr.Dataset({"psd_mean": (("mass", "frequency"), mean_all), "psd_standard_error": (("mass", "frequency"), se_all),
-                     "psd_mean_without_large": (("mass", "frequency"), mean_in),
-                     "psd_linear": (("mass", "frequency"), full_linear)},
-                    coords={"mass": names, "frequency": f})
-    for v in ds.data_vars:
-        ds[v].attrs["units"] = "(m/s^2)^2/Hz; (rad/s^2)^2/Hz for a pitch coordinate (*_pitch)"
-    ds.attrs.update(samples=len(psds), damper=model.parameters.damper, road=json.dumps(road),
-                    large_amplitude_seeds=json.dumps(summary["large_amplitude_seeds"]))
-    return summary, ds
+    df = f[1] - f[0]
+    others = [k for k in records[0] if k not in rms_names]
+    return Ensemble(model.name, model.parameters.damper, road, tuple(names), f, mean_all, se_all, mean_in, full_linear,
+                    np.array([np.sqrt(np.sum(linear[m]) * df) for m in names]), np.array(indices), tuple(seeds), rms,
+                    flags, {k: np.array([r[k] for r in records], dtype=float) for k in others})

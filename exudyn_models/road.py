@@ -1,13 +1,14 @@
 """Road inputs: prescribed vertical motion x_g(t) of the base flange.
 
-A road input has ``position(t, ops)`` and ``velocity(t, ops)`` written with the
-:mod:`exudyn_models.mathops` back ends, so it runs inside the compiled Exudyn user function of
-the element attached to the base, and on numpy arrays in post-processing.
+A road input (:class:`RoadInput`) has ``position(t, ops)`` and ``velocity(t, ops)`` written with
+the :mod:`exudyn_models.mathops` back ends, so it runs inside the compiled Exudyn user function
+of the element attached to the base, and on numpy arrays in post-processing.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 
@@ -21,6 +22,29 @@ def check_speed(speed_m_s) -> None:
         raise ParameterError(f"speed_m_s = {speed_m_s!r} is out of range: allowed > 0 (math.inf: contacts in phase)")
 
 
+@runtime_checkable
+class RoadInput(Protocol):
+    """What a model, the Exudyn system and the integrators ask of a road."""
+
+    moves: bool
+    """False for a base at rest (no base motion is applied)."""
+    symbolic: bool
+    """True if ``position`` and ``velocity`` are symbolic expressions (compiled into Exudyn's
+    user functions); False for a table, which runs as a Python user function."""
+    speed_m_s: float | None
+    """Vehicle speed v0 [m/s]; needed only by models with several road contacts (their delays)."""
+    breakpoints_s: tuple
+    """Times [s] where x_g(t) has a kink (an integrator steps onto them)."""
+    end_s: float | None
+    """Time [s] after which the road is at rest (a table's end), or None (defined for all time)."""
+
+    def position(self, t, ops: MathOps = NUMPY): ...
+
+    def velocity(self, t, ops: MathOps = NUMPY): ...
+
+    def describe(self) -> dict: ...
+
+
 @dataclass(frozen=True)
 class Stationary:
     """A base at rest at x_g = 0 (statics, modes, free response)."""
@@ -32,7 +56,10 @@ class Stationary:
         return 0.0 * t
 
     moves = False
+    symbolic = True
+    speed_m_s = None
     breakpoints_s = ()
+    end_s = None
 
     def describe(self) -> dict:
         return {"road": "stationary"}
@@ -55,6 +82,8 @@ class IsolatedIrregularity:
     """Vehicle speed v0 [m/s], needed only where several road contacts see the input at different
     times (a half car); ``math.inf`` puts every contact in phase."""
     moves = True
+    symbolic = True
+    end_s = None
 
     def __post_init__(self) -> None:
         check_non_negative("amplitude_m", self.amplitude_m)
@@ -128,6 +157,8 @@ class HarmonicRoad:
     speed_m_s: float | None = None
     """Vehicle speed v0 [m/s] (wavelength v0 / f), needed only by models with several road contacts."""
     moves = True
+    symbolic = True
+    end_s = None
     breakpoints_s = ()
 
     def __post_init__(self) -> None:
@@ -174,6 +205,11 @@ class TabulatedRoad:
     symbolic = False
     breakpoints_s = ()
 
+    @property
+    def end_s(self) -> float:
+        """The table's last time [s]."""
+        return float(self.t_s[-1])
+
     def __post_init__(self) -> None:
         t = np.asarray(self.t_s, dtype=float)
         if t.ndim != 1 or len(t) < 2 or not np.all(np.diff(t) > 0):
@@ -208,16 +244,24 @@ class Delayed:
     """A road input reaching a contact ``delay_s`` later: x(t) = road(t - delay) (the rear
     wheel of a half car, delay = wheelbase / v0)."""
 
-    road: object
+    road: RoadInput
     delay_s: float
 
     @property
     def moves(self) -> bool:
-        return getattr(self.road, "moves", True)
+        return self.road.moves
 
     @property
     def symbolic(self) -> bool:
-        return getattr(self.road, "symbolic", True)
+        return self.road.symbolic
+
+    @property
+    def speed_m_s(self) -> float | None:
+        return self.road.speed_m_s
+
+    @property
+    def end_s(self) -> float | None:
+        return None if self.road.end_s is None else self.road.end_s + self.delay_s
 
     @property
     def breakpoints_s(self) -> tuple[float, ...]:

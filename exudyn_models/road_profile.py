@@ -23,11 +23,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .linearization import linearized
 from .parameters import ParameterError, check_positive
 from .random_road import OMEGA_REF_RAD_M, ROAD_CLASSES, ramp_in, spectral_density
 from .road import TabulatedRoad
-from .transient import run_transient
 
 RAMP_S = 2.0
 """Fade-in of a measured profile [s] (left out of the comfort statistics)."""
@@ -217,16 +215,3 @@ def roughness(distance_m, elevation_m, detrend: str = "linear") -> dict:
             "omega_rad_m": omega, "density_m2_per_rad_m": g_rad,
             "fitted_m2_per_rad_m": spectral_density(np.maximum(omega, 1e-12), g_ref_rad),
             "omega_ref_rad_m": OMEGA_REF_RAD_M}
-
-
-def linear_comparison(model, result, calibration: str = "tangent") -> dict:
-    """The run against the linear theory of eq. (1) on the same road: the model linearized at
-    static equilibrium (contacts bilateral) driven by the same profile through Exudyn, and the
-    RMS accelerations of both after the fade-in. For one road sample this is what eq. (11)
-    gives on average, without estimating the road's spectral density."""
-    linear = run_transient(linearized(model, calibration), result.road, float(result.t[-1]),
-                           float(result.settings["step_s"]))
-    keep = result.t >= RAMP_S
-    rms = lambda r: {m: float(np.sqrt(np.mean(r.a[keep, i] ** 2))) for i, m in enumerate(model.mass_names)}
-    return {"calibration": calibration, "rms_acceleration_m_s2": rms(result),
-            "linear_rms_acceleration_m_s2": rms(linear)}

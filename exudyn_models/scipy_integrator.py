@@ -30,7 +30,7 @@ def equations_of_motion(model: ChainModel, road):
     elements = model.elements
     n = model.dofs
 
-    delays = model.base_delays_s(getattr(road, "speed_m_s", None))
+    delays = model.base_delays_s(road.speed_m_s)
     contacts = [i for i, e in enumerate(elements) if b[i]]        # elements on the road
     xb, vb = np.zeros(len(elements)), np.zeros(len(elements))
 
@@ -57,8 +57,8 @@ def integrate_with_scipy(model: ChainModel, road, duration_s: float = 3.0, outpu
     rhs, accelerations = equations_of_motion(model, road)
     steps = int(round(duration_s / output_step_s))
     t_out = np.linspace(0.0, steps * output_step_s, steps + 1)
-    delays = sorted(set(model.base_delays_s(getattr(road, "speed_m_s", None)).tolist()))
-    kinks = sorted({tb + delay for tb in getattr(road, "breakpoints_s", ()) for delay in delays})
+    delays = sorted(set(model.base_delays_s(road.speed_m_s).tolist()))
+    kinks = sorted({tb + delay for tb in road.breakpoints_s for delay in delays})
     breaks = [0.0] + [tb for tb in kinks if 0.0 < tb < t_out[-1]] + [t_out[-1]]
     y = np.concatenate([static_equilibrium(model).x, np.zeros(n)])
     out = np.empty((len(t_out), 2 * n))

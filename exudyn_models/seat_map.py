@@ -4,30 +4,28 @@ region within the user's limits and the best point. kappa3 = sqrt(k3 / k_s), k_s
 """
 from __future__ import annotations
 
-import copy
 import math
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
+from postprocess.datasets import describe
+
 from . import json_output
-from .cases import DEFAULT_SPEC, run_case, transient_case
+from .cases import TransientCase, run_case
 from .limits import MAX_CASES, check_count
 from .parameters import seat_stiffness_from_kappa3
 from .study import CasesFailed, run_study
 
 
 def seat_cases(amplitude_m, frequency_hz, kappa3_values, zeta3_values, damper="constant", phase="bump"):
-    """Engine cases of the coupled model over a (kappa3, zeta3) grid for one bump or pothole
+    """Study cases of the coupled model over a (kappa3, zeta3) grid for one bump or pothole
     (``phase``) of amplitude x_g [m] at omega / 2 pi [Hz], eq. (8)."""
-    cases = []
-    for kappa3, zeta3 in ((k, z) for k in kappa3_values for z in zeta3_values):
-        spec = copy.deepcopy(DEFAULT_SPEC)
-        spec["parameters"].update(kappa3=float(kappa3), zeta3=float(zeta3), damper=damper)
-        spec["road"] = {"type": phase, "amplitude_m": amplitude_m, "frequency_hz": frequency_hz}
-        cases.append(transient_case(spec, {"kappa3": float(kappa3), "zeta3": float(zeta3)}))
-    return cases
+    road = {"type": phase, "amplitude_m": amplitude_m, "frequency_hz": frequency_hz}
+    return [TransientCase(parameters={"kappa3": float(k), "zeta3": float(z), "damper": damper}, road=road).study_case(
+        {"kappa3": float(k), "zeta3": float(z)}) for k in kappa3_values for z in zeta3_values]
 
 
 def run_seat_grid(out: Path, amplitude_m, frequency_hz, kappa3_values, zeta3_values, damper, workers, progress,
@@ -60,14 +58,62 @@ def seat_grid(kappa3=(0.1, 2.0, 20), zeta3=(0.05, 2.0, 12), max_cases=MAX_CASES)
     return k_values, z_values
 
 
+@dataclass(frozen=True, eq=False)
+class SeatMap:
+    """What :func:`seat_map` gives: the bump (x_g = ``amplitude_m`` [m] at ``frequency_hz``
+    [Hz], eq. (8)), the damper law, the limits (None: no limit) on HIC15 (eq. (9)), the pelvis
+    peak load [N] and the seat suspension travel [m]; the grid's ``results`` (the study's
+    results.nc on kappa3 x zeta3: HIC15, peak loads [N], seat travel [m], ...), the ``feasible``
+    mask (kappa3 x zeta3), the ``best`` point (None if no point is feasible), the engine's wall
+    time [s] and failures, and the files written.
+    """
+    amplitude_m: float
+    frequency_hz: float
+    damper: str
+    hic_limit: float | None
+    pelvis_load_limit_N: float | None
+    seat_travel_limit_m: float | None
+    results: xr.Dataset
+    feasible: np.ndarray
+    best: dict | None
+    wall_time_s: float
+    failed: list
+    files: tuple
+
+    def as_dict(self) -> dict:
+        """The report (``seat_map.json``): the bump, the limits, the grid, the feasible points and the best one."""
+        return {"amplitude_m": self.amplitude_m, "frequency_hz": self.frequency_hz, "damper": self.damper,
+                "hic_limit": self.hic_limit, "pelvis_load_limit_N": self.pelvis_load_limit_N,
+                "seat_travel_limit_m": self.seat_travel_limit_m,
+                "grid": {"kappa3": self.results.kappa3.values.tolist(), "zeta3": self.results.zeta3.values.tolist()},
+                "feasible_points": int(self.feasible.sum()), "total_points": int(self.feasible.size), "best": self.best,
+                "wall_time_s": self.wall_time_s, "failed": self.failed, "files": [str(f) for f in self.files]}
+
+    def to_dataset(self) -> xr.Dataset:
+        """The map as an xarray Dataset on ``kappa3`` x ``zeta3`` (``seat_map.nc``): the grid's
+        results, k3 [N/m] beside kappa3, the ``feasible`` mask; the bump, the limits ("None":
+        no limit) and the best point (``best_kappa3``, ..., absent if none) in the attributes;
+        units and long names on everything."""
+        ds = self.results.copy()
+        ds["feasible"] = (("kappa3", "zeta3"), self.feasible)
+        ds = ds.assign_coords(k3=("kappa3", [seat_stiffness_from_kappa3(k) for k in ds.kappa3.values]))
+        describe(ds, {"feasible": ("1", "within every limit: HIC15, pelvis peak load, seat travel"),
+                      "k3": ("N/m", "seat suspension stiffness k3 = kappa3^2 k_s, k_s = 500 kN/m")})
+        ds.attrs.update(hic_limit=str(self.hic_limit), pelvis_load_limit_N=str(self.pelvis_load_limit_N),
+                        seat_travel_limit_m=str(self.seat_travel_limit_m), feasible_points=int(self.feasible.sum()))
+        ds.attrs.update({f"best_{k}": int(v) if isinstance(v, bool) else v for k, v in (self.best or {}).items()})
+        return ds
+
+
 def seat_map(out: Path, amplitude_m=0.10, frequency_hz=10.0, kappa3=(0.1, 2.0, 20), zeta3=(0.05, 2.0, 12),
              hic_limit=None, pelvis_load_limit_N=None, seat_travel_limit_m=None, damper="constant",
-             workers=None, progress=True, max_cases=MAX_CASES):
+             workers=None, progress=True, max_cases=MAX_CASES) -> SeatMap:
     """HIC15 and pelvis peak load over a (kappa3, zeta3) grid, the region within the limits and the best point.
 
     Limits (None: no limit) apply to HIC15, the pelvis peak load [N] and the seat suspension
     travel max d3 - min d3 [m]. The best point is the feasible grid point with the smallest
-    pelvis peak load (ties: smaller HIC).
+    pelvis peak load (ties: smaller HIC). Writes ``seat_map.png``, ``seat_map.nc``
+    (:meth:`SeatMap.to_dataset`) and ``seat_map.json`` (:meth:`SeatMap.as_dict`) into ``out``.
     """
     from postprocess.plots import plot_seat_map  # matplotlib: only when figures are drawn
 
@@ -98,16 +144,9 @@ def seat_map(out: Path, amplitude_m=0.10, frequency_hz=10.0, kappa3=(0.1, 2.0, 2
              f"{limit(hic_limit)}, pelvis {limit(pelvis_load_limit_N, ' N')}, seat travel {limit(seat_travel_limit_m, ' m')}")
     figure = plot_seat_map(k_values, z_values, hic, load, feasible,
                            None if best is None else (best["kappa3"], best["zeta3"]), out / "seat_map.png", title)
-    ds["feasible"] = (("kappa3", "zeta3"), feasible)
-    ds.attrs.update(hic_limit=str(hic_limit), pelvis_load_limit_N=str(pelvis_load_limit_N),
-                    seat_travel_limit_m=str(seat_travel_limit_m))
-    ds.to_netcdf(out / "seat_map.nc", engine="scipy")
-    report = {"amplitude_m": amplitude_m, "frequency_hz": frequency_hz, "damper": damper,
-              "hic_limit": hic_limit, "pelvis_load_limit_N": pelvis_load_limit_N,
-              "seat_travel_limit_m": seat_travel_limit_m,
-              "grid": {"kappa3": k_values.tolist(), "zeta3": z_values.tolist()},
-              "feasible_points": int(feasible.sum()), "total_points": int(feasible.size), "best": best,
-              "wall_time_s": summary.wall_time_s, "failed": summary.failed,
-              "files": [str(figure), str(out / "seat_map.nc"), str(out / "seat_map.json")]}
-    (out / "seat_map.json").write_text(json_output.dumps(report, indent=1))
-    return report
+    result = SeatMap(amplitude_m, frequency_hz, damper, hic_limit, pelvis_load_limit_N, seat_travel_limit_m, ds,
+                     feasible, best, summary.wall_time_s, summary.failed,
+                     (figure, out / "seat_map.nc", out / "seat_map.json"))
+    result.to_dataset().to_netcdf(out / "seat_map.nc", engine="scipy")
+    (out / "seat_map.json").write_text(json_output.dumps(result.as_dict(), indent=1))
+    return result

@@ -12,14 +12,17 @@ period-doubling (-1) or a Neimark-Sacker (complex pair) bifurcation.
 from __future__ import annotations
 
 import numpy as np
+from scipy.optimize import linear_sum_assignment
 
 from postprocess.dynamics import MAX_PERIOD
 
 from .exudyn_system import build_exudyn_system
+from .harmonic_results import Orbit
 from .integration import DEFAULT_STEP_S, QUIET_MAP_NEWTON, case_context, solve, steps_per_period
 from .limits import BRANCH_DS_RANGE, check_forcing_frequency
 from .parameters import ParameterError
 from .road import HarmonicRoad
+from .transient import run_transient
 
 FD_RELATIVE_STEP = 1e-6
 """Finite-difference step of the monodromy matrix, relative to each coordinate's scale."""
@@ -57,8 +60,10 @@ def monodromy(model, amplitude_m, frequency_hz, state, periods=1, image=None, sp
     return p0, J
 
 
-def shoot(model, amplitude_m, frequency_hz, guess, periods=1, tolerance=1e-9, max_iterations=12, speed_m_s=None):
-    """Newton's method on P_n(s) - s = 0 from ``guess``; returns (orbit state, Floquet multipliers, iterations).
+def shoot(model, amplitude_m, frequency_hz, guess, periods=1, tolerance=1e-9, max_iterations=12,
+          speed_m_s=None) -> Orbit:
+    """Newton's method on P_n(s) - s = 0 from ``guess``; returns the
+    :class:`~exudyn_models.harmonic_results.Orbit` (state, Floquet multipliers, iterations).
 
     Converged when the correction is below ``tolerance`` relative to the state's scale.
     """
@@ -70,7 +75,8 @@ def shoot(model, amplitude_m, frequency_hz, guess, periods=1, tolerance=1e-9, ma
         s = s + ds
         if np.max(np.abs(ds) / _scale(s, n)) < tolerance:
             _, J = monodromy(model, amplitude_m, frequency_hz, s, periods, speed_m_s=speed_m_s)
-            return s, np.linalg.eigvals(J), it
+            return Orbit(frequency_hz, amplitude_m, periods, tuple(model.mass_names), s[:n], s[n:],
+                         np.linalg.eigvals(J), it, speed_m_s)
     raise RuntimeError(f"shooting did not converge at {frequency_hz} Hz in {max_iterations} iterations")
 
 
@@ -81,8 +87,6 @@ def crossing(before: np.ndarray, after: np.ndarray) -> tuple[str | None, complex
     matched pairs that changed side of the unit circle are the ones that crossed. The reported
     multiplier is the crossing one on the side where it lies outside; when several cross in one
     step, the kinds are joined with " + "."""
-    from scipy.optimize import linear_sum_assignment
-
     before, after = np.asarray(before, dtype=complex), np.asarray(after, dtype=complex)
     rows, cols = linear_sum_assignment(np.abs(before[:, None] - after[None, :]))
     kinds, first = [], None
@@ -132,7 +136,8 @@ def continue_branch(model, amplitude_m, f_start, f_stop, guess, periods=1, ds=0.
     """
     check_branch(f_start, f_stop, periods, ds)
     n = model.dofs
-    s0, mu, _ = shoot(model, amplitude_m, f_start, guess, periods, speed_m_s=speed_m_s)
+    orbit = shoot(model, amplitude_m, f_start, guess, periods, speed_m_s=speed_m_s)
+    s0, mu = orbit.state, orbit.multipliers
     scale = np.concatenate([_scale(s0, n), [1.0]])
     direction = 1.0 if f_stop > f_start else -1.0
     points = [{"frequency_hz": f_start, "state": s0, "multipliers": mu}]
@@ -191,8 +196,6 @@ def continue_branch(model, amplitude_m, f_start, f_stop, guess, periods=1, ds=0.
 
 def orbit_response(model, amplitude_m, frequency_hz, state, periods=1, speed_m_s=None) -> dict:
     """RMS absolute accelerations [m/s^2], seat transmissibilities and contact losses over one period-n orbit."""
-    from .transient import run_transient
-
     road = HarmonicRoad(amplitude_m, frequency_hz, speed_m_s=speed_m_s)
     spp = steps_per_period(frequency_hz)
     n = model.dofs
@@ -201,34 +204,3 @@ def orbit_response(model, amplitude_m, frequency_hz, state, periods=1, speed_m_s
     rms = {m: float(np.sqrt(np.mean(res.a[1:, i] ** 2))) for i, m in enumerate(model.mass_names)}
     return {"rms_acceleration_m_s2": rms, "transmissibility": model.transmissibilities(rms),
             "contact_loss": {key: bool(res.contact_loss.get(number)) for key, number in model.contact_elements().items()}}
-
-
-def branch_dataset(model, amplitude_m, points, periods=1, attributes=None, speed_m_s=None):
-    """xarray Dataset along a continued branch (dimension ``point``): frequency, stability, multipliers,
-    bifurcations and the response quantities of each orbit."""
-    import xarray as xr
-
-    responses = [orbit_response(model, amplitude_m, p["frequency_hz"], p["state"], periods, speed_m_s) for p in points]
-    masses = list(responses[0]["rms_acceleration_m_s2"])
-    mu = np.array([np.sort_complex(p["multipliers"])[::-1] for p in points])
-    data = {"frequency": ("point", np.array([p["frequency_hz"] for p in points])),
-            "stable": ("point", np.array([int(p["stable"]) for p in points])),
-            "max_multiplier_modulus": ("point", np.abs(mu).max(axis=1)),
-            "multiplier_real": (("point", "multiplier"), mu.real),
-            "multiplier_imag": (("point", "multiplier"), mu.imag),
-            "bifurcation": ("point", np.array([p["bifurcation"] or "" for p in points])),
-            "crossing_multiplier_real": ("point", np.array([np.nan if p["crossing_multiplier"] is None
-                                                            else p["crossing_multiplier"].real for p in points])),
-            "crossing_multiplier_imag": ("point", np.array([np.nan if p["crossing_multiplier"] is None
-                                                            else p["crossing_multiplier"].imag for p in points])),
-            "state": (("point", "state"), np.array([p["state"] for p in points]))}
-    for m in masses:
-        data[f"rms_acceleration_{m}"] = ("point", np.array([r["rms_acceleration_m_s2"][m] for r in responses]))
-    for key in responses[0]["contact_loss"]:
-        data[key] = ("point", np.array([int(r["contact_loss"][key]) for r in responses]))
-    for m in responses[0]["transmissibility"]:
-        data[f"transmissibility_{m}"] = ("point", np.array([r["transmissibility"][m] for r in responses]))
-    ds = xr.Dataset(data)
-    ds.attrs.update({"amplitude_m": amplitude_m, "period": periods, "method": "shooting + pseudo-arclength continuation",
-                     **(attributes or {})})
-    return ds

@@ -20,6 +20,7 @@
 """
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import itertools
 import logging
@@ -41,7 +42,10 @@ import numpy as np
 from scipy.io import netcdf_file
 from tqdm import tqdm
 
+from postprocess.datasets import describe, scalar_attributes
+
 from . import json_output
+from .parameters import HalfCarParameters, ModelParameters
 
 
 CHUNKS_PER_WORKER = 4
@@ -655,7 +659,8 @@ def gather_results(cases: list[Case], store: _Store, attributes: dict, grid_axes
 
     Every case has a place: a case that failed or has not run yet has NaN scalars, and the
     ``status`` variable says which ("done", "failed", "missing"). Grid coordinates keep the
-    order of the study. Without a full grid the dimension is ``case``.
+    order of the study. Without a full grid the dimension is ``case``. Every variable and
+    coordinate has units and a long name (:func:`_described`).
     """
     import xarray as xr          # here: the command line imports this module at start, and starts without xarray
 
@@ -685,4 +690,19 @@ def gather_results(cases: list[Case], store: _Store, attributes: dict, grid_axes
                 ds = ds.swap_dims(case=grid_axes[0]).drop_vars("case")
             else:
                 ds = ds.set_index(case=list(grid_axes)).unstack("case").reindex(order)
-    return ds
+    return _described(ds, axes)
+
+
+def _described(ds, axes: list):
+    """``ds`` with units and long names on every variable and coordinate: a scalar's and a
+    sweep coordinate's from its name (:func:`postprocess.datasets.scalar_attributes`), a swept
+    model or vehicle parameter's from its field (:mod:`exudyn_models.parameters`)."""
+    fields = {f.name: (f.metadata["unit"] or "1", f.metadata["doc"])
+              for kind in (ModelParameters, HalfCarParameters) for f in dataclasses.fields(kind)}
+    attributes = {}
+    for name, variable in ds.variables.items():
+        units, long_name = fields[name] if name in axes and name in fields else scalar_attributes(name)
+        attributes[name] = (None if variable.dtype.kind in "USO" else units, long_name)
+    attributes["status"] = (None, "state of the case: done, failed (failures/<case_id>.json) or missing (not run)")
+    attributes["case_id"] = (None, "case id: cases/<case_id>.json holds its spec and results")
+    return describe(ds, attributes)

@@ -32,22 +32,21 @@ import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
-from .cases import (DEFAULT_SPEC, RUN_LIMITS, SCALARS, SCHEMA, build_case_model, build_road, case_duration_s, case_key,
-                    case_parameters, scalar_names, spec_model, transient_case)
+from .case_spec import with_profile_points
+from .cases import (DEFAULT_SPEC, RUN_LIMITS, SCALARS, SCHEMA, HarmonicSweepCase, RandomRoadCase, TransientCase,
+                    build_case_model, build_road, case_duration_s, case_parameters, ensemble_cases, scalar_names)
 from .harmonic import sweep_frequencies
 from .limits import MAX_CASES, check_count, check_max_setting
 from .models import MODELS, build_model
 from .parameters import (SEAT_POSITION_SUFFIX, HalfCarParameters, ModelParameters, ParameterError, is_finite_number,
                          check_non_negative, check_parameter, check_positive, vehicle_parameters)
-from .random_ensemble import ROAD_KEYS, check_random_road, ensemble_cases
-from .road_profile import profile_warnings, read_profile
-from .study import make_case
+from .random_ensemble import ROAD_KEYS, check_random_road, check_sample_step
+from .road_profile import profile_warnings
 from .transient import MAX_STEPS, check_run_grid, default_step_s
 
 _PARAMETER_TYPES = {f.name: (str if f.name == "damper" else float) for f in dataclasses.fields(ModelParameters)}
 _PARAMETER_TYPES["kappa3"] = float
 _STUDY_KEYS = {"name": str, "description": str, "analysis": SCHEMA["analysis"]}
-_SWEEPABLE = ("parameters", "vehicle", "road", "run", "model")
 
 
 class _VehicleKeys(dict):
@@ -163,12 +162,8 @@ def _value_error(table: str, key: str, value) -> str | None:
     return None
 
 
-def load_study(path: Path, max_cases: int | None = None) -> Study:
-    """Parse and validate a study file; raise StudyFileError listing every problem.
-
-    ``max_cases`` replaces the file's ``[run] max_cases`` (default MAX_CASES): a study of more
-    cases is refused before any case is built."""
-    path = Path(path)
+def _read(path: Path) -> tuple[str, dict]:
+    """The text and the TOML document of a study file (StudyFileError if it cannot be read)."""
     try:
         info = path.stat()
         if not stat.S_ISREG(info.st_mode):
@@ -177,135 +172,382 @@ def load_study(path: Path, max_cases: int | None = None) -> Study:
             raise StudyFileError(f"{path}: {info.st_size} bytes is out of range: allowed <= {MAX_STUDY_FILE_BYTES} "
                                  "bytes (a study file holds settings and sweep lists, not data)")
         text = path.read_text()
-        doc = tomllib.loads(text)
+        return text, tomllib.loads(text)
     except OSError as err:
         raise StudyFileError(f"{path}: cannot read: {err.strerror or err}")
     except UnicodeDecodeError as err:
         raise StudyFileError(f"{path}: not UTF-8 text: {err}")
     except tomllib.TOMLDecodeError as err:
         raise StudyFileError(f"{path}: not valid TOML: {err}")
-    if max_cases is not None and isinstance(doc.get("run", {}), dict):
-        doc.setdefault("run", {})["max_cases"] = max_cases
-    if isinstance(doc.get("study"), dict) and doc["study"].get("analysis") == "harmonic-sweep":
-        return _load_harmonic_study(path, text, doc)
-    if isinstance(doc.get("study"), dict) and doc["study"].get("analysis") == "random-road":
-        return _load_random_study(path, text, doc)
-    errors: list[str] = []
-    allowed_tables = {"study", "sweep", *DEFAULT_SPEC} - {"analysis"}
-    for key in doc:
-        if key not in allowed_tables:
-            errors.append(f"{key}: unknown table; allowed: {', '.join(sorted(allowed_tables))}")
+
+
+def _table(doc: dict, name: str) -> dict:
+    """A table of the document, or {} if it is missing or not a table (reported elsewhere)."""
+    value = doc.get(name)
+    return value if isinstance(value, dict) else {}
+
+
+class _Analysis:
+    """What one analysis contributes to a study file: its tables and their keys, the tables and
+    keys a sweep may change, how a swept value is checked on its own, how one grid point is
+    checked, and the cases of a grid point. :func:`load_study` does the rest once for all."""
+
+    tables: dict = {}
+    """{table: schema} of the analysis, besides ``[study]`` and ``[sweep]``."""
+    sweepable: dict = {}
+    """{table: schema} of the keys that ``[sweep.<table>]`` may list."""
+    extra_axes: tuple = ()
+    """Grid axes each grid point adds (its cases' own coordinate: ``direction``, ``sample``)."""
+    base_label = "road"
+    """Where an error of an unswept study's one grid point is reported."""
+
+    def __init__(self, path: Path, doc: dict):
+        self.path, self.doc = path, doc
+
+    def value_error(self, table: str, key: str, value) -> str | None:
+        return _value_error(table, key, value)
+
+    def unsweepable(self, table: str, key: str, items: list) -> str | None:
+        """Why ``sweep.<table>.<key>`` cannot be swept, or None."""
+        if self.sweepable[table][key] is list:
+            return f"cannot be swept (sweep <passenger>{SEAT_POSITION_SUFFIX} to move a seat)"
+        return None
+
+    def check(self, errors: list) -> None:
+        """Checks of the analysis's own tables, after keys, types and single values."""
+
+    def cases_per_point(self) -> int:
+        return 1
+
+    def base(self, errors: list) -> dict:
+        """The tables of the base case {table: {key: value}}, which a sweep's values change."""
+        raise NotImplementedError
+
+    def at(self, base: dict, changes: list) -> dict:
+        """The tables at one grid point: ``base`` with the (table, key, value) ``changes``."""
+        return _with(base, changes)
+
+    def validate(self, tables: dict) -> None:
+        """Raise ParameterError/ValueError if the grid point's tables cannot give a case."""
+
+    def cases(self, tables: dict, coordinates: dict, first: int) -> list:
+        """The study cases of one grid point (``first``: the index of its first case)."""
+        raise NotImplementedError
+
+    def attributes(self, base: dict) -> dict:
+        return {}
+
+    def ensembles(self) -> tuple:
+        return ()
+
+
+class _Transient(_Analysis):
+    """``analysis = "transient"``: one :class:`~exudyn_models.cases.TransientCase` per grid point."""
+
+    tables = {"model": SCHEMA["model"], "parameters": _PARAMETER_TYPES, "vehicle": _VEHICLE_TYPES,
+              "road": SCHEMA["road"], "run": SCHEMA["run"], "output": SCHEMA["output"]}
+    sweepable = {"parameters": _PARAMETER_TYPES, "vehicle": _VEHICLE_TYPES, "road": SCHEMA["road"],
+                 "run": SCHEMA["run"], "model": SCHEMA["model"]}
+    base_label = "base case"
+
+    def unsweepable(self, table, key, items):
+        if table == "run" and key in RUN_LIMITS:
+            return "cannot be swept (a limit of the whole study)"
+        if table == "road" and (key == "file" or (key == "type" and "profile" in items)):
+            return "cannot be swept (a profile file is read once per study: one study per file)"
+        return super().unsweepable(table, key, items)
+
+    def check(self, errors):
+        names = _model_names(self.doc)
+        road_type = _table(self.doc, "road").get("type")
+        allowed = list(dict.fromkeys(q for n in names for q in scalar_names(build_model(n), road_type))) \
+            if names else SCALARS
+        quantities = _table(self.doc, "output").get("quantities", [])
+        for i, name in enumerate(quantities if isinstance(quantities, list) else []):
+            if not isinstance(name, str) or name not in allowed:
+                errors.append(f"output.quantities[{i}] = {name!r} is unknown for model {', '.join(names)}; "
+                              f"allowed: {', '.join(allowed)}")
+
+    def base(self, errors):
+        spec = copy.deepcopy(DEFAULT_SPEC)
+        for table in ("model", "parameters", "vehicle", "run", "output"):
+            spec[table].update(_table(self.doc, table))
+        for key in ("max_cases", "case_timeout_s"):       # the study's, not a case's
+            spec["run"].pop(key, None)
+        if "road" in self.doc:                            # a road given replaces the default road whole
+            spec["road"] = dict(self.doc["road"])
+        if spec["road"].get("type") == "profile":
+            try:
+                spec["road"] = with_profile_points(spec["road"], self.path.parent)
+            except ParameterError as err:
+                errors.append(str(err))
+            if "duration_s" not in _table(self.doc, "run"):     # without one, a run crosses the profile
+                spec["run"]["duration_s"] = None
+        return spec
+
+    def validate(self, tables):
+        _validate_case(tables)
+
+    def cases(self, tables, coordinates, first):
+        return [TransientCase.from_dict(tables).study_case(coordinates)]
+
+    def attributes(self, base):
+        out = {"base_case": _without_profile_data(base)}
+        road = base["road"]
+        if road.get("type") == "profile":
+            speed = road.get("speed_kmh")
+            out["warnings"] = profile_warnings(road["distance_m"], road["elevation_m"],
+                                               None if speed is None else speed / 3.6, road.get("detrend", "linear"))
+        return out
+
+
+class _HarmonicSweep(_Analysis):
+    """``analysis = "harmonic-sweep"``: ``[road] amplitude_m`` (and ``speed_kmh``, v0, which the
+    half car needs for its rear axle's delay), ``[frequencies] fmin_hz, fmax_hz, df_hz,
+    direction``; one :class:`~exudyn_models.cases.HarmonicSweepCase` per direction and grid point."""
+
+    _ROAD = {"amplitude_m": float, "speed_kmh": float}
+    tables = {"model": {"name": ("coupled", "biodynamic", "half-car")}, "parameters": _PARAMETER_TYPES,
+              "vehicle": _VEHICLE_TYPES, "road": {"type": ("harmonic",), **_ROAD},
+              "frequencies": {"fmin_hz": float, "fmax_hz": float, "df_hz": float, "direction": ("up", "down", "both")},
+              "run": {"user_functions": ("symbolic", "python"), "max_cases": float, "case_timeout_s": float}}
+    sweepable = {"parameters": _PARAMETER_TYPES, "vehicle": _VEHICLE_TYPES, "road": _ROAD}
+    extra_axes = ("direction",)
+
+    def value_error(self, table, key, value):
+        if table == "road":
+            return None if key not in self._ROAD or value > 0 else f"{key} = {value} is out of range: allowed > 0"
+        return super().value_error(table, key, value)
+
+    def _directions(self) -> tuple:
+        direction = _table(self.doc, "frequencies").get("direction", "both")
+        return ("up", "down") if direction == "both" else (direction,)
+
+    def cases_per_point(self):
+        return len(self._directions())
+
+    def check(self, errors):
+        road, freq = _table(self.doc, "road"), _table(self.doc, "frequencies")
+        errors += [f"frequencies.{k}: missing" for k in ("fmin_hz", "fmax_hz", "df_hz") if k not in freq]
+        swept = _table(_table(self.doc, "sweep"), "road")
+        if "amplitude_m" not in road and "amplitude_m" not in swept:
+            errors.append("road.amplitude_m: missing (or sweep.road.amplitude_m)")
+        if not errors:
+            try:
+                sweep_frequencies(freq["fmin_hz"], freq["fmax_hz"], freq["df_hz"], "up")
+            except (ParameterError, ValueError) as err:
+                errors.append(f"frequencies: {err}")
+
+    def base(self, errors):
+        road = _table(self.doc, "road")
+        return {"parameters": dict(_table(self.doc, "parameters")), "vehicle": dict(_table(self.doc, "vehicle")),
+                "road": {k: road[k] for k in self._ROAD if k in road}}
+
+    def _case(self, tables, direction) -> HarmonicSweepCase:
+        freq, road = _table(self.doc, "frequencies"), tables["road"]
+        return HarmonicSweepCase(road["amplitude_m"], freq["fmin_hz"], freq["fmax_hz"], freq["df_hz"], direction,
+                                 _table(self.doc, "model").get("name", "coupled"), tables["parameters"],
+                                 tables["vehicle"], road.get("speed_kmh"),
+                                 _table(self.doc, "run").get("user_functions", "symbolic"))
+
+    def validate(self, tables):
+        speed = tables["road"].get("speed_kmh")
+        self._case(tables, "up").model().base_delays_s(None if speed is None else speed / 3.6)
+
+    def cases(self, tables, coordinates, first):
+        return [self._case(tables, d).study_case({**coordinates, "direction": d}) for d in self._directions()]
+
+
+class _RandomRoad(_Analysis):
+    """``analysis = "random-road"``: ``[road]`` (road_class or sg_ref, speed_kmh, length_m,
+    f_max_hz), ``[ensemble] samples, seed``; one ensemble of ``samples``
+    :class:`~exudyn_models.cases.RandomRoadCase` per grid point."""
+
+    tables = {"model": {"name": ("coupled", "quarter-car", "half-car")}, "parameters": _PARAMETER_TYPES,
+              "vehicle": _VEHICLE_TYPES, "road": ROAD_KEYS, "ensemble": {"samples": int, "seed": int},
+              "run": {"step_s": float, "max_steps": float, "max_cases": float, "case_timeout_s": float}}
+    sweepable = {"parameters": _PARAMETER_TYPES, "vehicle": _VEHICLE_TYPES, "road": ROAD_KEYS}
+    extra_axes = ("sample",)
+
+    def __init__(self, path, doc):
+        super().__init__(path, doc)
+        self._ensembles = []
+
+    def value_error(self, table, key, value):
+        return None if table == "road" else super().value_error(table, key, value)   # a road: per grid point
+
+    def check(self, errors):
+        ensemble = _table(self.doc, "ensemble")
+        for key, low in (("samples", 1), ("seed", 0)):
+            value = ensemble.get(key)
+            if isinstance(value, int) and not isinstance(value, bool) and value < low:
+                errors.append(f"ensemble.{key} = {value} is out of range: allowed >= {low}")
+        if "samples" not in ensemble:
+            errors.append("ensemble.samples: missing")
+
+    def cases_per_point(self):
+        samples = _table(self.doc, "ensemble").get("samples")
+        return samples if isinstance(samples, int) and not isinstance(samples, bool) and samples >= 1 else None
+
+    def base(self, errors):
+        return {t: dict(_table(self.doc, t)) for t in ("parameters", "vehicle", "road")}
+
+    def at(self, base, changes):
+        tables = super().at(base, changes)
+        swept = {k for _, k, _ in changes}
+        if "road_class" in swept:           # a swept class replaces a given S_g, and the reverse
+            tables["road"].pop("sg_ref", None)
+        if "sg_ref" in swept:
+            tables["road"].pop("road_class", None)
+        return tables
+
+    def _run(self) -> tuple:
+        run = _table(self.doc, "run")
+        return run.get("step_s"), (int(run["max_steps"]) if "max_steps" in run else None)
+
+    def validate(self, tables):
+        step, max_steps = self._run()
+        check_random_road(tables["road"], step, max_steps)
+        check_sample_step(RandomRoadCase(tables["road"], 0, 0, _table(self.doc, "model").get("name", "coupled"),
+                                         tables["parameters"], tables["vehicle"], step, max_steps).model(), step)
+
+    def cases(self, tables, coordinates, first):
+        ensemble, (step, max_steps) = _table(self.doc, "ensemble"), self._run()
+        model = _table(self.doc, "model").get("name", "coupled")
+        members = ensemble_cases(model, tables["road"], ensemble["samples"], ensemble.get("seed", 0),
+                                 tables["parameters"], step, tables["vehicle"], max_steps,
+                                 max_cases=int(_table(self.doc, "run").get("max_cases", MAX_CASES)))
+        self._ensembles.append({"label": "ensemble" + "".join(f"_{k}_{v}" for k, v in coordinates.items()),
+                                "coordinates": coordinates, "model": model, "parameters": tables["parameters"],
+                                "vehicle": tables["vehicle"], "road": tables["road"],
+                                "cases": list(range(first, first + len(members)))})
+        return [dataclasses.replace(c, coordinates={**coordinates, **c.coordinates}) for c in members]
+
+    def ensembles(self):
+        return tuple(self._ensembles)
+
+
+ANALYSES = {"transient": _Transient, "harmonic-sweep": _HarmonicSweep, "random-road": _RandomRoad}
+
+
+def _check_values(doc: dict, form: _Analysis, errors: list) -> None:
+    """Unknown tables, and every table's keys, types and single-value ranges."""
+    allowed = {"study", "sweep", *form.tables}
+    errors += [f"{k}: unknown table; allowed: {', '.join(sorted(allowed))}" for k in doc if k not in allowed]
     _check_table(doc.get("study", {}), _STUDY_KEYS, "study", errors)
-    for table in ("model", "parameters", "vehicle", "road", "run"):
-        _check_table(doc.get(table, {}), _schema(table), table, errors)
-    _check_table(doc.get("output", {}), SCHEMA["output"], "output", errors)
-    names = _model_names(doc)
-    road_type = doc.get("road", {}).get("type") if isinstance(doc.get("road"), dict) else None
-    allowed_scalars = list(dict.fromkeys(q for n in names for q in scalar_names(build_model(n), road_type))) \
-        if names else SCALARS
-    quantities = doc.get("output", {}).get("quantities", []) if isinstance(doc.get("output"), dict) else []
-    for i, name in enumerate(quantities if isinstance(quantities, list) else []):
-        if not isinstance(name, str) or name not in allowed_scalars:
-            errors.append(f"output.quantities[{i}] = {name!r} is unknown for model {', '.join(names)}; "
-                          f"allowed: {', '.join(allowed_scalars)}")
+    for table, schema in form.tables.items():
+        _check_table(doc.get(table, {}), schema, table, errors)
+        for key, value in _table(doc, table).items():
+            if key in schema and not _type_error("", value, schema[key]):
+                problem = form.value_error(table, key, value) if table in ("parameters", "vehicle", "road", "run") \
+                    else None
+                if problem:
+                    errors.append(f"{table}.{key}: {problem}")
+    _check_parameter_set(doc, errors)
+
+
+def _sweep_axes(doc: dict, form: _Analysis, errors: list) -> list:
+    """The (table, key, values) axes of ``[sweep.<table>]``, each value checked on its own."""
     sweep = doc.get("sweep", {})
-    axes: list[tuple[str, str, list]] = []
     if not isinstance(sweep, dict):
         errors.append("sweep: expected a table")
-        sweep = {}
+        return []
+    axes = []
     for table, values in sweep.items():
-        if table not in _SWEEPABLE:
-            errors.append(f"sweep.{table}: unknown table; allowed: {', '.join(_SWEEPABLE)}")
+        schema = form.sweepable.get(table)
+        if schema is None:
+            errors.append(f"sweep.{table}: unknown table; allowed: {', '.join(form.sweepable)}")
             continue
         if not isinstance(values, dict):
             errors.append(f"sweep.{table}: expected a table of lists")
             continue
         for key, items in values.items():
             where = f"sweep.{table}.{key}"
-            if key not in _schema(table):
-                errors.append(f"{where}: unknown key; allowed: {', '.join(sorted(_schema(table)))}")
+            if key not in schema:
+                errors.append(f"{where}: unknown key; allowed: {', '.join(sorted(schema))}")
             elif not isinstance(items, list) or not items:
                 errors.append(f"{where}: expected a non-empty list of values")
-            elif _schema(table)[key] is list:
-                errors.append(f"{where}: cannot be swept (sweep <passenger>{SEAT_POSITION_SUFFIX} to move a seat)")
-            elif table == "run" and key in RUN_LIMITS:
-                errors.append(f"{where}: cannot be swept (a limit of the whole study)")
-            elif table == "road" and (key == "file" or (key == "type" and "profile" in items)):
-                errors.append(f"{where}: cannot be swept (a profile file is read once per study: one study per file)")
+            elif (reason := form.unsweepable(table, key, items)) is not None:
+                errors.append(f"{where}: {reason}")
             else:
-                bad = [_type_error(f"{where}[{i}]", v, _schema(table)[key]) for i, v in enumerate(items)]
+                bad = [_type_error(f"{where}[{i}]", v, schema[key]) for i, v in enumerate(items)]
+                if not any(bad):
+                    bad = [(p := form.value_error(table, key, v)) and f"{where}[{i}]: {p}" for i, v in enumerate(items)]
+                    bad += [f"{where}[{i}]: {v!r} repeats [{items.index(v)}]" for i, v in enumerate(items)
+                            if v in items[:i]]
                 errors.extend(b for b in bad if b)
                 if not any(bad):
                     axes.append((table, key, items))
-    names = [key for _, key, _ in axes]
-    for key in {k for k in names if names.count(k) > 1}:
-        errors.append(f"sweep: {key!r} is swept in two tables")
-    for table in ("parameters", "vehicle", "road", "run"):
-        for key, value in doc.get(table, {}).items() if isinstance(doc.get(table), dict) else ():
-            if key in _schema(table) and not _type_error("", value, _schema(table)[key]):
-                problem = _value_error(table, key, value)
-                if problem:
-                    errors.append(f"{table}.{key}: {problem}")
-    _check_parameter_set(doc, errors)
+    keys = [key for _, key, _ in axes]
+    errors += [f"sweep: {key!r} is swept in two tables" for key in sorted({k for k in keys if keys.count(k) > 1})]
+    return axes
+
+
+def _check_each_value(form: _Analysis, base: dict, axes: list, errors: list) -> None:
+    """The base case (the first value of every sweep list), then each swept value alone, so that
+    an error names the list and index that caused it."""
+    first = [(t, k, items[0]) for t, k, items in axes]
+    base_error = None
+    try:
+        form.validate(form.at(base, first))
+    except (ParameterError, ValueError) as err:
+        base_error = str(err)
+        errors.append(f"{'base case' if axes else form.base_label}: {err}")
     for table, key, items in axes:
         for i, value in enumerate(items):
-            problem = _value_error(table, key, value)
-            if problem:
-                errors.append(f"sweep.{table}.{key}[{i}]: {problem}")
-            if value in items[:i]:
-                errors.append(f"sweep.{table}.{key}[{i}]: {value!r} repeats [{items.index(value)}]")
-    _check_case_count(doc, [len(items) for _, _, items in axes], 1, errors)
+            try:
+                form.validate(form.at(base, [c for c in first if c[:2] != (table, key)] + [(table, key, value)]))
+            except (ParameterError, ValueError) as err:
+                if str(err) != base_error:                # the base case's problem, not this value's
+                    errors.append(f"sweep.{table}.{key}[{i}]: {err}")
+
+
+def _fail_on(path: Path, errors: list) -> None:
     if errors:
         raise StudyFileError(f"{path}:\n  " + "\n  ".join(errors))
 
-    base = copy.deepcopy(DEFAULT_SPEC)
-    base["analysis"] = doc.get("study", {}).get("analysis", base["analysis"])
-    for table in ("model", "parameters", "vehicle", "run", "output"):
-        base[table].update(doc.get(table, {}))
-    for key in ("max_cases", "case_timeout_s"):       # the study's, not a case's
-        base["run"].pop(key, None)
-    if "road" in doc:                          # a road given replaces the default road whole
-        base["road"] = dict(doc["road"])
-    if base["road"].get("type") == "profile":
-        _read_profile_into(base, path, doc, errors)
-    base_error = None
-    try:
-        _validate_case(base if not axes else _with(base, [(t, k, items[0]) for t, k, items in axes]))
-    except (ParameterError, ValueError) as err:
-        base_error = str(err)
-        errors.append(f"base case: {err}")
-    for table, key, items in axes:            # each swept value alone, so its index can be named
-        for i, value in enumerate(items):
-            trial = _with(base, [(t, k, its[0]) for t, k, its in axes if (t, k) != (table, key)] + [(table, key, value)])
-            try:
-                _validate_case(trial)
-            except (ParameterError, ValueError) as err:
-                if str(err) != base_error:          # the base case's problem, not this value's
-                    errors.append(f"sweep.{table}.{key}[{i}]: {err}")
-    if errors:
-        raise StudyFileError(f"{path}:\n  " + "\n  ".join(errors))
+
+def load_study(path: Path, max_cases: int | None = None) -> Study:
+    """Parse and validate a study file of any analysis; raise StudyFileError listing every problem.
+
+    The steps are the same for every analysis (:data:`ANALYSES` says what differs): the tables'
+    keys, types and single values; the sweep lists; the number of cases against ``[run]
+    max_cases`` (``max_cases`` replaces it; default MAX_CASES) before any case is built; the base
+    case and each swept value alone; then the grid, expanded once, into typed cases."""
+    path = Path(path)
+    text, doc = _read(path)
+    if max_cases is not None and isinstance(doc.get("run", {}), dict):
+        doc.setdefault("run", {})["max_cases"] = max_cases
+    kind = _table(doc, "study").get("analysis", "transient")
+    form = ANALYSES.get(kind, _Transient)(path, doc)         # an unknown analysis is reported by [study]'s check
+    errors: list[str] = []
+    _check_values(doc, form, errors)
+    form.check(errors)
+    axes = _sweep_axes(doc, form, errors)
+    per_point = form.cases_per_point()
+    if per_point is not None:
+        _check_case_count(doc, [len(items) for _, _, items in axes], per_point, errors)
+    _fail_on(path, errors)
+    base = form.base(errors)
+    _fail_on(path, errors)
+    _check_each_value(form, base, axes, errors)
+    _fail_on(path, errors)
     cases = []
     for combo in itertools.product(*[items for _, _, items in axes]):
         changes = [(t, k, v) for (t, k, _), v in zip(axes, combo)]
-        spec = _with(base, changes)
         coordinates = {k: v for _, k, v in changes}
         try:
-            _validate_case(spec)
+            tables = form.at(base, changes)
+            form.validate(tables)
+            cases += form.cases(tables, coordinates, len(cases))
         except (ParameterError, ValueError) as err:
-            errors.append(f"sweep case {coordinates}: {err}")
-            continue
-        cases.append(transient_case(spec, coordinates))
-    if errors:
-        raise StudyFileError(f"{path}:\n  " + "\n  ".join(errors))
-    study = doc.get("study", {})
+            errors.append(f"sweep case {coordinates}: {err}" if coordinates else f"road: {err}")
+    _fail_on(path, errors)
+    study = _table(doc, "study")
     attributes = {"study_name": study.get("name", path.stem), "description": study.get("description", ""),
-                  "study_file": text, "base_case": _without_profile_data(base)}
-    if base["road"].get("type") == "profile":
-        road = base["road"]
-        speed = road.get("speed_kmh")
-        attributes["warnings"] = profile_warnings(road["distance_m"], road["elevation_m"],
-                                                  None if speed is None else speed / 3.6, road.get("detrend", "linear"))
-    return Study(study.get("name", path.stem), cases, names, attributes, case_timeout_s=_case_timeout(doc))
+                  "study_file": text, **form.attributes(base)}
+    return Study(study.get("name", path.stem), cases, [k for _, k, _ in axes] + list(form.extra_axes), attributes,
+                 form.ensembles(), _case_timeout(doc))
 
 
 def _check_parameter_set(doc: dict, errors: list) -> None:
@@ -354,23 +596,6 @@ def _without_profile_data(spec: dict) -> dict:
             | {"points": len(road["distance_m"]), "data_sha1": digest}}
 
 
-def _read_profile_into(base: dict, path: Path, doc: dict, errors: list) -> None:
-    """A profile road: read ``road.file`` (relative to the study file) into the spec, so that
-    each case carries its road to any worker; without ``run.duration_s`` a run crosses it whole."""
-    road = base["road"]
-    if "file" not in road:
-        errors.append("road.file: missing (a profile road reads distance and elevation [m] from a two-column file)")
-        return
-    try:
-        z, e = read_profile(path.parent / road["file"])
-    except ValueError as err:
-        errors.append(f"road.file: {err}")
-        return
-    road["distance_m"], road["elevation_m"] = z.tolist(), e.tolist()
-    if "duration_s" not in (doc.get("run") or {}):
-        base["run"]["duration_s"] = None
-
-
 def _with(base: dict, changes) -> dict:
     spec = copy.deepcopy(base)
     for table, key, value in changes:
@@ -378,191 +603,3 @@ def _with(base: dict, changes) -> dict:
     return spec
 
 
-def _check_form(doc: dict, own_tables: set, schemas: dict) -> list[str]:
-    """The errors of a harmonic or random-road study's tables: unknown tables, the keys and
-    types of ``schemas`` and ``[study]``, and ``[parameters]`` / ``[vehicle]`` with their ranges."""
-    errors: list[str] = []
-    allowed = {"study", "model", "parameters", "vehicle", "road", "run", "sweep"} | own_tables
-    errors += [f"{k}: unknown table; allowed: {', '.join(sorted(allowed))}" for k in doc if k not in allowed]
-    _check_table(doc.get("study", {}), _STUDY_KEYS, "study", errors)
-    for table, schema in schemas.items():
-        _check_table(doc.get(table, {}), schema, table, errors)
-    _check_tables_and_values(doc, ("parameters", "vehicle"), errors)
-    _check_parameter_set(doc, errors)
-    return errors
-
-
-def _check_tables_and_values(doc: dict, tables, errors: list, schema: dict | None = None) -> None:
-    """Keys, types and single-value ranges of the given tables of a harmonic or random-road study
-    (``schema``: that of a table the analysis restricts, such as its ``[run]``)."""
-    for table in tables:
-        known = schema or _schema(table)
-        if schema is None:
-            _check_table(doc.get(table, {}), known, table, errors)
-        for key, value in doc.get(table, {}).items() if isinstance(doc.get(table), dict) else ():
-            if key in known and not _type_error("", value, known[key]):
-                problem = _value_error(table, key, value)
-                if problem:
-                    errors.append(f"{table}.{key}: {problem}")
-
-
-def _sweep_lists(sweep, schemas: dict, errors: list, value_error=None) -> list:
-    """The (table, key, values) axes of a ``[sweep.<table>]`` of a harmonic or random-road study,
-    each value checked against its type and by ``value_error(table, key, value)``."""
-    axes = []
-    for table, values in (sweep.items() if isinstance(sweep, dict) else ()):
-        schema = schemas.get(table)
-        if schema is None or not isinstance(values, dict):
-            errors.append(f"sweep.{table}: unknown table; allowed: {', '.join(schemas)}")
-            continue
-        for key, items in values.items():
-            where = f"sweep.{table}.{key}"
-            if key not in schema:
-                errors.append(f"{where}: unknown key; allowed: {', '.join(sorted(schema))}")
-            elif not isinstance(items, list) or not items:
-                errors.append(f"{where}: expected a non-empty list of values")
-            elif schema[key] is list:
-                errors.append(f"{where}: cannot be swept (sweep <passenger>{SEAT_POSITION_SUFFIX} to move a seat)")
-            else:
-                bad = []
-                for i, v in enumerate(items):
-                    problem = _type_error(f"{where}[{i}]", v, schema[key]) or (value_error and value_error(table, key, v))
-                    if problem:
-                        bad.append(problem if problem.startswith(where) else f"{where}[{i}]: {problem}")
-                errors.extend(bad)
-                if not bad:
-                    axes.append((table, key, items))
-    return axes
-
-
-_HARMONIC = {"model": {"name": ("coupled", "biodynamic", "half-car")},
-             "road": {"type": ("harmonic",), "amplitude_m": float, "speed_kmh": float},
-             "frequencies": {"fmin_hz": float, "fmax_hz": float, "df_hz": float, "direction": ("up", "down", "both")},
-             "run": {"user_functions": ("symbolic", "python"), "max_cases": float, "case_timeout_s": float}}
-
-
-def _load_harmonic_study(path: Path, text: str, doc: dict) -> Study:
-    """A harmonic-sweep study: ``[road] amplitude_m``, ``[frequencies] fmin_hz, fmax_hz, df_hz, direction``,
-    optional ``[model] name``, ``[road] speed_kmh`` (v0: the half car needs it for the rear axle's
-    delay), ``[parameters]`` and ``[sweep.parameters]`` / ``[sweep.road] amplitude_m, speed_kmh``
-    lists. Each case is one sweep direction at one amplitude (:func:`exudyn_models.harmonic.run_sweep_case`)."""
-    errors = _check_form(doc, {"frequencies"}, _HARMONIC)
-    _check_tables_and_values(doc, ("run",), errors, _HARMONIC["run"])
-    road = doc.get("road", {}) if isinstance(doc.get("road"), dict) else {}
-    freq = doc.get("frequencies", {}) if isinstance(doc.get("frequencies"), dict) else {}
-    for key in ("fmin_hz", "fmax_hz", "df_hz"):
-        if key not in freq:
-            errors.append(f"frequencies.{key}: missing")
-    axes = _sweep_lists(doc.get("sweep", {}), {"parameters": _PARAMETER_TYPES, "vehicle": _VEHICLE_TYPES,
-                                               "road": {"amplitude_m": float, "speed_kmh": float}}, errors,
-                        lambda table, key, v: _value_error(table, key, v) if table != "road" else
-                        (None if v > 0 else f"{key} = {v} is out of range: allowed > 0"))
-    if "amplitude_m" not in road and not any(k == "amplitude_m" for _, k, _ in axes):
-        errors.append("road.amplitude_m: missing (or sweep.road.amplitude_m)")
-    for key in ("amplitude_m", "speed_kmh"):
-        if key in road and not _type_error("", road[key], float) and not road[key] > 0:
-            errors.append(f"road.{key} = {road[key]} is out of range: allowed > 0")
-    if not errors:
-        try:
-            sweep_frequencies(freq["fmin_hz"], freq["fmax_hz"], freq["df_hz"], "up")
-        except (ParameterError, ValueError) as err:
-            errors.append(f"frequencies: {err}")
-    directions = ("up", "down") if freq.get("direction", "both") == "both" else (freq.get("direction"),)
-    _check_case_count(doc, [len(items) for _, _, items in axes], len(directions), errors)
-    if errors:
-        raise StudyFileError(f"{path}:\n  " + "\n  ".join(errors))
-    model_name = doc.get("model", {}).get("name", "coupled")
-    cases = []
-    for combo in itertools.product(*[items for _, _, items in axes]):
-        params, vehicle = dict(doc.get("parameters", {})), dict(doc.get("vehicle", {}))
-        harmonic = {k: road[k] for k in ("amplitude_m", "speed_kmh") if k in road}
-        coordinates = {}
-        for (table, key, _), value in zip(axes, combo):
-            coordinates[key] = value
-            {"parameters": params, "vehicle": vehicle, "road": harmonic}[table][key] = value
-        try:
-            speed = harmonic.get("speed_kmh")
-            spec_model({"model": {"name": model_name}, "parameters": params, "vehicle": vehicle}).base_delays_s(
-                None if speed is None else speed / 3.6)
-        except (ParameterError, ValueError) as err:
-            errors.append(f"sweep case {coordinates}: {err}" if coordinates else f"road: {err}")
-            continue
-        for direction in directions:
-            spec = {"analysis": "harmonic-sweep", "model": {"name": model_name},
-                    "parameters": params, "run": {"user_functions": doc.get("run", {}).get("user_functions", "symbolic")},
-                    "sweep": {"amplitude_m": float(harmonic["amplitude_m"]), "fmin_hz": float(freq["fmin_hz"]),
-                              "fmax_hz": float(freq["fmax_hz"]), "df_hz": float(freq["df_hz"]), "direction": direction}}
-            if "speed_kmh" in harmonic:
-                spec["sweep"]["speed_kmh"] = float(harmonic["speed_kmh"])
-            if vehicle:
-                spec["vehicle"] = vehicle
-            cases.append(make_case(spec, {**coordinates, "direction": direction}, key=case_key(spec)))
-    if errors:
-        raise StudyFileError(f"{path}:\n  " + "\n  ".join(errors))
-    study = doc.get("study", {})
-    attributes = {"study_name": study.get("name", path.stem), "description": study.get("description", ""),
-                  "study_file": text}
-    return Study(study.get("name", path.stem), cases, [k for _, k, _ in axes] + ["direction"], attributes,
-                 case_timeout_s=_case_timeout(doc))
-
-
-_RANDOM = {"model": {"name": ("coupled", "quarter-car", "half-car")}, "ensemble": {"samples": int, "seed": int},
-           "run": {"step_s": float, "max_steps": float, "max_cases": float, "case_timeout_s": float}}
-
-
-def _load_random_study(path: Path, text: str, doc: dict) -> Study:
-    """A random-road study: ``[road]`` (road_class or sg_ref, speed_kmh, length_m, f_max_hz),
-    ``[ensemble] samples, seed``, optional ``[model] name``, ``[parameters]``, ``[run] step_s`` and
-    ``[sweep.parameters]`` / ``[sweep.road]`` lists. Each combination of the swept values is one
-    ensemble of ``samples`` cases (:func:`exudyn_models.random_ensemble.ensemble_cases`)."""
-    errors = _check_form(doc, {"ensemble"}, {**_RANDOM, "road": ROAD_KEYS})
-    ensemble = doc.get("ensemble", {}) if isinstance(doc.get("ensemble"), dict) else {}
-    for key, low in (("samples", 1), ("seed", 0)):
-        value = ensemble.get(key)
-        if isinstance(value, int) and not isinstance(value, bool) and value < low:
-            errors.append(f"ensemble.{key} = {value} is out of range: allowed >= {low}")
-    if "samples" not in ensemble:
-        errors.append("ensemble.samples: missing")
-    _check_tables_and_values(doc, ("run",), errors, _RANDOM["run"])
-    axes = _sweep_lists(doc.get("sweep", {}), {"parameters": _PARAMETER_TYPES, "vehicle": _VEHICLE_TYPES,
-                                               "road": ROAD_KEYS}, errors,
-                        lambda table, key, v: _value_error(table, key, v) if table == "vehicle" else None)
-    if isinstance(ensemble.get("samples"), int) and not isinstance(ensemble["samples"], bool):
-        _check_case_count(doc, [len(items) for _, _, items in axes], ensemble["samples"], errors)
-    if errors:
-        raise StudyFileError(f"{path}:\n  " + "\n  ".join(errors))
-    model_name = doc.get("model", {}).get("name", "coupled")
-    run = doc.get("run", {})
-    step, max_steps = run.get("step_s"), (int(run["max_steps"]) if "max_steps" in run else None)
-    samples, seed = ensemble["samples"], ensemble.get("seed", 0)
-    cases, ensembles = [], []
-    for combo in itertools.product(*[items for _, _, items in axes]):
-        params, road, vehicle = dict(doc.get("parameters", {})), dict(doc.get("road", {})), dict(doc.get("vehicle", {}))
-        coordinates = {}
-        for (table, key, _), value in zip(axes, combo):
-            coordinates[key] = value
-            {"parameters": params, "vehicle": vehicle, "road": road}[table][key] = value
-        if "road_class" in coordinates:           # a swept class replaces a given S_g, and the reverse
-            road.pop("sg_ref", None)
-        if "sg_ref" in coordinates:
-            road.pop("road_class", None)
-        where = f"sweep case {coordinates}" if coordinates else "road"
-        try:
-            spec_model({"model": {"name": model_name}, "parameters": params, "vehicle": vehicle})
-            check_random_road(road, step, max_steps)
-            members = ensemble_cases(model_name, road, samples, seed, params, step, vehicle, max_steps,
-                                     max_cases=int(run.get("max_cases", MAX_CASES)))
-        except (ParameterError, ValueError) as err:
-            errors.append(f"{where}: {err}")
-            continue
-        label = "ensemble" + "".join(f"_{k}_{v}" for k, v in coordinates.items())
-        ensembles.append({"label": label, "coordinates": coordinates, "model": model_name, "parameters": params,
-                          "vehicle": vehicle, "road": road, "cases": list(range(len(cases), len(cases) + samples))})
-        cases += [dataclasses.replace(c, coordinates={**coordinates, **c.coordinates}) for c in members]
-    if errors:
-        raise StudyFileError(f"{path}:\n  " + "\n  ".join(errors))
-    study = doc.get("study", {})
-    attributes = {"study_name": study.get("name", path.stem), "description": study.get("description", ""),
-                  "study_file": text}
-    return Study(study.get("name", path.stem), cases, [k for _, k, _ in axes] + ["sample"], attributes,
-                 tuple(ensembles), _case_timeout(doc))

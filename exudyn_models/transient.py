@@ -22,6 +22,7 @@ from .integration import (DEFAULT_SPECTRAL_RADIUS, DEFAULT_STEP_S, NEWTON_ABSOLU
 from .linearization import tangent_matrices
 from .models import ChainModel
 from .parameters import ParameterError, check_positive
+from .road import Delayed, HarmonicRoad, IsolatedIrregularity, TabulatedRoad
 from .statics import static_equilibrium
 
 STEPS_PER_CROSSING = 25
@@ -114,10 +115,17 @@ class TransientResult:
                 return getattr(self, quantity)[:, i]
         raise KeyError(f"model {self.model.name} has no element {number}")
 
+    def to_dataset(self):
+        """The histories as an xarray Dataset on ``time`` [s], ``mass`` and ``element``, units and
+        long names on every variable (:func:`postprocess.histories.to_dataset`)."""
+        from postprocess.histories import to_dataset  # xarray: only when a Dataset is asked for
+
+        return to_dataset(self)
+
 
 def _base_road(road):
     """The road behind a :class:`~exudyn_models.road.Delayed` one (its limits are the same)."""
-    while hasattr(road, "road") and hasattr(road, "delay_s"):
+    while isinstance(road, Delayed):
         road = road.road
     return road
 
@@ -141,18 +149,16 @@ def road_step_limit(road) -> tuple[float, str]:
     profile (linear between points: a longer step skips points, aliasing the shortest waves
     of the table, 2 dz / v0 long). inf for a road at rest."""
     base = _base_road(road)
-    tau = getattr(base, "tau_s", None)
-    if tau is not None:
-        return tau / MIN_STEPS_PER_CROSSING, (f"the road's crossing time tau = {tau:.3g} s needs at least "
-                                              f"{MIN_STEPS_PER_CROSSING} steps")
-    period = getattr(base, "period_s", None)
-    if period is not None:
-        return period / MIN_STEPS_PER_CROSSING, (f"the road's period {period:.3g} s needs at least "
-                                                 f"{MIN_STEPS_PER_CROSSING} steps")
-    t = getattr(base, "t_s", None)
-    if t is not None and len(t) >= 2:
-        spacing = float(np.median(np.diff(np.asarray(t, dtype=float))))
-        speed = getattr(base, "speed_m_s", None)
+    if isinstance(base, IsolatedIrregularity):
+        return base.tau_s / MIN_STEPS_PER_CROSSING, (f"the road's crossing time tau = {base.tau_s:.3g} s needs at "
+                                                     f"least {MIN_STEPS_PER_CROSSING} steps")
+    if isinstance(base, HarmonicRoad):
+        return base.period_s / MIN_STEPS_PER_CROSSING, (f"the road's period {base.period_s:.3g} s needs at least "
+                                                        f"{MIN_STEPS_PER_CROSSING} steps")
+    if isinstance(base, TabulatedRoad):
+        t = np.asarray(base.t_s, dtype=float)
+        spacing = float(np.median(np.diff(t)))
+        speed = base.speed_m_s
         at = f" ({spacing * speed:.3g} m at {speed * 3.6:.3g} km/h)" if speed else ""
         # the table's own rounding (t = k dt in floating point) must not refuse a step equal to dt
         return spacing * (1 + 1e-6), f"the road's point spacing in time, {spacing:.3g} s{at}, needs one step per point"
@@ -218,7 +224,7 @@ def check_run_grid(road, duration_s: float, step_s: float, rear_delay_s: float =
     until the rear wheel has crossed it (duration_s >= rear_delay_s + tau)."""
     check_positive("duration_s", duration_s)
     check_positive("step_s", step_s)
-    tau = getattr(road, "tau_s", None)
+    tau = road.tau_s if isinstance(road, IsolatedIrregularity) else None
     if tau is not None and rear_delay_s > 0 and duration_s < rear_delay_s + tau:
         raise ParameterError(f"duration_s = {duration_s} is out of range: allowed >= {rear_delay_s + tau:.3g} s (the "
                              f"rear axle meets the irregularity {rear_delay_s:.3g} s after the front one, wheelbase / "
@@ -235,7 +241,7 @@ def default_step_s(road, model: ChainModel | None = None) -> float:
     """DEFAULT_STEP_S, or tau / STEPS_PER_CROSSING for an irregularity crossed faster than 25 ms;
     no longer than :func:`max_step_s` of the road (a finely tabulated road: its point spacing)
     and, given ``model``, of its highest mode (a model stiffer than the paper's)."""
-    step = min(DEFAULT_STEP_S, getattr(road, "tau_s", np.inf) / STEPS_PER_CROSSING)
+    step = min(DEFAULT_STEP_S, (road.tau_s if isinstance(road, IsolatedIrregularity) else np.inf) / STEPS_PER_CROSSING)
     return min(step, max_step_s(model, road)[0])
 
 
@@ -297,7 +303,7 @@ def run_transient(model: ChainModel, road, duration_s: float = 3.0, step_s: floa
     accelerations will be Wk-weighted), at most ``max_steps`` steps); after the run, that the
     solver kept the uniform grid and did not diverge.
     """
-    import exudyn as exu
+    import exudyn as exu                  # Exudyn on first use: the command line starts without it
 
     given = step_s
     step_s = default_step_s(road, model) if step_s is None else step_s
@@ -307,7 +313,7 @@ def run_transient(model: ChainModel, road, duration_s: float = 3.0, step_s: floa
         raise ValueError(f"output_every = {output_every} is out of range: allowed an integer >= 1")
     output_every = int(output_every)
     try:
-        check_run_grid(road, duration_s, step_s, float(np.max(model.base_delays_s(getattr(road, "speed_m_s", None)))),
+        check_run_grid(road, duration_s, step_s, float(np.max(model.base_delays_s(road.speed_m_s))),
                        model=model, comfort=comfort, max_steps=max_steps)
     except ParameterError as err:
         if given is None and step_s < DEFAULT_STEP_S:    # say why the default step became so short

@@ -7,6 +7,8 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from .datasets import describe
+
 UNITS = {"x": "m", "v": "m/s", "a": "m/s^2", "d": "m", "d_dot": "m/s", "F": "N",
          "x_base": "m", "v_base": "m/s"}
 PITCH_UNITS = {"x": "rad", "v": "rad/s", "a": "rad/s^2"}
@@ -16,11 +18,17 @@ PITCH_UNITS = {"x": "rad", "v": "rad/s", "a": "rad/s^2"}
 def coordinate_unit(quantity: str, name: str) -> str:
     """Unit of x, v or a of the coordinate ``name``: m, m/s, m/s^2, or rad ... for a pitch angle."""
     return PITCH_UNITS[quantity] if name.endswith("_pitch") else UNITS[quantity]
+
+
 LONG_NAMES = {"x": "absolute displacement, positive up, from the unstretched configuration",
               "v": "absolute velocity", "a": "absolute acceleration",
               "d": "element deformation, compression positive", "d_dot": "element deformation rate",
               "F": "element force, positive pushing the flanges apart",
               "x_base": "prescribed base (road) displacement", "v_base": "prescribed base velocity"}
+COORDINATES = {"time": ("s", "time"), "mass": (None, "mass (coordinate) of the model, paper's numbering x1..x7"),
+               "element": ("1", "element number, paper's numbering d1..d7, F1..F7 (hundreds: axle or passenger)"),
+               "element_name": (None, "element")}
+"""Units and long names of the coordinates of :func:`to_dataset`."""
 
 
 def to_dataset(result) -> xr.Dataset:
@@ -37,12 +45,10 @@ def to_dataset(result) -> xr.Dataset:
     ds = xr.Dataset(data, coords={"time": result.t, "mass": model.mass_names,
                                   "element": [int(n) for n in elements],
                                   "element_name": ("element", [e.name for e in model.elements])})
-    for q in data:
-        ds[q].attrs.update(units=UNITS[q], long_name=LONG_NAMES[q])
-    if any(n.endswith("_pitch") for n in model.mass_names):
-        for q in ("x", "v", "a"):
-            ds[q].attrs["units"] = f"{UNITS[q]} ({PITCH_UNITS[q]} for a pitch coordinate, *_pitch)"
-    ds["time"].attrs.update(units="s")
+    pitch = any(n.endswith("_pitch") for n in model.mass_names)
+    describe(ds, {q: (f"{UNITS[q]} ({PITCH_UNITS[q]} for a pitch coordinate, *_pitch)"
+                      if pitch and q in PITCH_UNITS else UNITS[q], LONG_NAMES[q]) for q in data})
+    describe(ds, COORDINATES)
     ds.attrs.update(model=model.name, variant=model.variant, damper=model.parameters.damper,
                     notes=json.dumps(list(model.notes)),
                     parameters=json.dumps(model.parameters.as_dict()),
@@ -51,10 +57,12 @@ def to_dataset(result) -> xr.Dataset:
     return ds
 
 
-def write_histories(result, folder: Path, stem: str = "histories") -> list[Path]:
-    """Write ``stem``.nc (labelled NetCDF) and ``stem``.csv (one column per quantity, units in the header)."""
+def write_histories(result, folder: Path, stem: str = "histories", dataset: xr.Dataset | None = None) -> list[Path]:
+    """Write ``stem``.nc (labelled NetCDF: ``dataset``, default :func:`to_dataset` of ``result``, e.g.
+    a profile run's with its road and comfort values) and ``stem``.csv (one column per quantity,
+    units in the header)."""
     folder = Path(folder)
-    ds = to_dataset(result)
+    ds = to_dataset(result) if dataset is None else dataset
     nc = folder / f"{stem}.nc"
     ds.to_netcdf(nc, engine="scipy")
     columns = {"t_s": result.t}

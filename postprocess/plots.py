@@ -158,30 +158,33 @@ def plot_seat_map(kappa3, zeta3, hic, pelvis_load, feasible, best, path: Path, t
     return Path(path)
 
 
-def _sweep_axes_plot(ax, ds, key, label, color, ls):
+def _sweep_axes_plot(ax, ds, variable, mass, label, color, ls):
     f = ds.frequency.values
     order = np.argsort(f)
-    y = ds[key].values
+    y = ds[variable].sel(mass=mass).values
     ax.plot(f[order], y[order], color=color, ls=ls, lw=1.1, label=label)
     irregular = ds.classification.values != "periodic"
     if irregular.any():
         ax.plot(f[irregular], y[irregular], "x", color=color, ms=4)
 
 
-def plot_sweep_response(sweeps, linear, keys, titles, ylabels, path: Path, title: str, log=False) -> Path:
-    """Frequency-response panels (Figs. 10-12): nonlinear sweeps (x: non-periodic points) and linear curves.
+def plot_sweep_response(sweeps, linear, variable, masses, titles, ylabels, path: Path, title: str,
+                        log=False) -> Path:
+    """Frequency-response panels (Figs. 10-12) of ``variable`` (a Dataset variable on
+    (frequency, mass)), one per mass: nonlinear sweeps (x: non-periodic points) and linear curves.
 
-    ``sweeps``: (Dataset, label, color, linestyle); ``linear``: (frequencies, {key: values}, label, color).
+    ``sweeps``: (Dataset, label, color, linestyle); ``linear``: (Dataset, label, color).
     """
     cols = 2
-    rows = (len(keys) + 1) // 2
+    rows = (len(masses) + 1) // 2
     with plt.rc_context(STYLE):
         fig, axes = plt.subplots(rows, cols, figsize=(7.4, 3.0 * rows + 0.6), squeeze=False)
-        for ax, key, name, ylabel in zip(axes.ravel(), keys, titles, ylabels):
-            for f, values, label, color in linear:
-                ax.plot(f, values[key], color=color, lw=0.6, ls=":", label=label)
+        for ax, mass, name, ylabel in zip(axes.ravel(), masses, titles, ylabels):
+            for lin, label, color in linear:
+                ax.plot(lin.frequency.values, lin[variable].sel(mass=mass).values, color=color, lw=0.6, ls=":",
+                        label=label)
             for ds, label, color, ls in sweeps:
-                _sweep_axes_plot(ax, ds, key, label, color, ls)
+                _sweep_axes_plot(ax, ds, variable, mass, label, color, ls)
             ax.set_title(name, loc="left")
             ax.set_ylabel(ylabel)
             ax.set_xlabel("forcing frequency [Hz]")
@@ -196,12 +199,13 @@ def plot_sweep_response(sweeps, linear, keys, titles, ylabels, path: Path, title
 
 
 def plot_bifurcation(sweeps, path: Path, title: str) -> Path:
-    """Stroboscopic pelvis displacement x4 (once per forcing period) against the forcing frequency."""
+    """Stroboscopic pelvis displacement x4 (``strobe_position``, once per forcing period) against
+    the forcing frequency; ``sweeps``: (Dataset, label, color, linestyle)."""
     with plt.rc_context(STYLE):
         fig, ax = plt.subplots(figsize=(7.0, 3.8))
         for ds, label, color, _ in sweeps:
             f = np.repeat(ds.frequency.values, ds.sizes["sample"])
-            ax.plot(f, 1e3 * ds.strobe_x4.values.ravel(), ".", ms=1.2, color=color, label=label, alpha=0.7)
+            ax.plot(f, 1e3 * ds.strobe_position.values.ravel(), ".", ms=1.2, color=color, label=label, alpha=0.7)
         ax.set_xlabel("forcing frequency [Hz]")
         ax.set_ylabel(r"$x_4$ at phase 0 [mm]")
         ax.set_title(title, loc="left")
@@ -228,24 +232,27 @@ def plot_poincare(sections, path: Path, title: str) -> Path:
     return Path(path)
 
 
-BRANCH_PANELS = (("rms_acceleration_wheel", "(a) wheel"), ("rms_acceleration_pelvis", "(b) pelvis"))
+BRANCH_PANELS = (("wheel", "(a) wheel"), ("pelvis", "(b) pelvis"))
+"""(mass, title) of the branch's RMS-acceleration panels."""
 
 
 def plot_branch(ds, path: Path, title: str, sweeps=(), panels=BRANCH_PANELS) -> Path:
-    """A continued branch: RMS accelerations (``panels``: (variable, title) pairs; wheel and pelvis
-    by default), stable (solid) and unstable (dashed), bifurcations marked; optional
-    sequential-continuation sweeps (Dataset, label, color) behind it."""
+    """A continued branch (a Dataset on (point, mass)): RMS accelerations (``panels``: (mass, title)
+    pairs; wheel and pelvis by default), stable (solid) and unstable (dashed), bifurcations
+    marked; optional sequential-continuation sweeps (Dataset on (frequency, mass), label, color)
+    behind it."""
     with plt.rc_context(STYLE):
         fig, axes = plt.subplots(1, len(panels), figsize=(4.2 * len(panels), 3.6), squeeze=False)
         axes = axes.ravel()
         f = ds.frequency.values
         stable = ds.stable.values.astype(bool)
-        for ax, (key, name) in zip(axes, panels):
-            if key not in ds:
+        for ax, (mass, name) in zip(axes, panels):
+            if mass not in ds.mass:
                 continue
             for sw, label, color in sweeps:
-                ax.plot(sw.frequency.values, sw[key].values, ".", ms=2.5, color=color, label=label)
-            y = ds[key].values
+                ax.plot(sw.frequency.values, sw.rms_acceleration.sel(mass=mass).values, ".", ms=2.5, color=color,
+                        label=label)
+            y = ds.rms_acceleration.sel(mass=mass).values
             ax.plot(np.where(stable, f, np.nan), np.where(stable, y, np.nan), "k-", lw=1.3, label="stable orbit")
             ax.plot(np.where(~stable, f, np.nan), np.where(~stable, y, np.nan), "r--", lw=1.0, label="unstable orbit")
             marks = {"saddle-node": "s", "period-doubling": "^", "Neimark-Sacker": "o"}

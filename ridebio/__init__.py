@@ -33,7 +33,7 @@ _EXPORTS = {
     "steady_state": "exudyn_models.harmonic", "frequency_sweep": "exudyn_models.harmonic",
     "sweep_frequencies": "exudyn_models.harmonic", "poincare_section": "exudyn_models.harmonic",
     "shoot": "exudyn_models.shooting", "continue_branch": "exudyn_models.shooting",
-    "ensemble_cases": "exudyn_models.random_ensemble", "harmonic_sweep": "exudyn_models.sweeps",
+    "ensemble_cases": "exudyn_models.cases", "harmonic_sweep": "exudyn_models.sweeps",
     "follow_branch": "exudyn_models.branches", "seat_map": "exudyn_models.seat_map",
     "plan_profile_run": "exudyn_models.profile_run", "run_profile": "exudyn_models.profile_run",
     # studies
@@ -41,6 +41,11 @@ _EXPORTS = {
     "run_case": "exudyn_models.cases",
     # results and what is computed from them
     "TransientResult": "exudyn_models.transient", "transient_summary": "postprocess.summary",
+    "SteadyState": "exudyn_models.harmonic_results", "Sweep": "exudyn_models.harmonic_results",
+    "PoincareSection": "exudyn_models.harmonic_results", "Orbit": "exudyn_models.harmonic_results",
+    "HarmonicSweep": "exudyn_models.sweeps", "Branch": "exudyn_models.branches",
+    "Ensemble": "exudyn_models.random_ensemble", "ensemble_summary": "exudyn_models.random_ensemble",
+    "ProfileRun": "exudyn_models.profile_run", "SeatMap": "exudyn_models.seat_map",
     "head_injury_criterion": "postprocess.injury", "comfort_measures": "postprocess.comfort",
     "to_dataset": "postprocess.histories", "write_histories": "postprocess.histories",
 }

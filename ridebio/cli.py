@@ -1,4 +1,9 @@
-"""``ridebio`` command line: natural frequencies, single bump/pothole runs, the paper report."""
+"""``ridebio`` command line: it parses, checks, calls the library and prints.
+
+Each command imports what it runs inside its own function, so that ``ridebio --help``, a
+``--dry-run`` and every refused input answer without loading Exudyn, xarray, matplotlib or
+dask (about 2 s of imports); ``tests/test_public_api.py`` checks that the start loads none.
+"""
 from __future__ import annotations
 
 import argparse
@@ -11,7 +16,7 @@ import warnings
 from pathlib import Path
 
 from exudyn_models import json_output
-from exudyn_models.case_spec import spec_model
+from exudyn_models.case_spec import named_model
 from exudyn_models.limits import MAX_CASES
 from exudyn_models.linearization import CALIBRATIONS
 from exudyn_models.mathops import USER_FUNCTIONS
@@ -35,7 +40,7 @@ def _vehicle(args) -> dict:
 
 def _model(args):
     """The model of ``--model``, ``--damper`` and ``--vehicle`` (checked: a vehicle only on the half car)."""
-    return spec_model({"model": {"name": args.model}, "parameters": {"damper": args.damper}, "vehicle": _vehicle(args)})
+    return named_model(args.model, {"damper": args.damper}, _vehicle(args))
 
 
 def _vehicle_change(text: str):
@@ -250,13 +255,14 @@ def _study_ensembles(study, out: Path, quiet: bool) -> list:
     reports = []
     for e in study.ensembles:
         cases = [study.cases[i] for i in e["cases"]]
-        model = spec_model({"model": {"name": e["model"]}, "parameters": e["parameters"], "vehicle": e["vehicle"]})
+        model = named_model(e["model"], e["parameters"], e["vehicle"])
         title = f"{study.name}: " + (", ".join(f"{k} = {v}" for k, v in e["coordinates"].items()) or "ensemble")
         try:
-            summary, files = write_ensemble(out, cases, model, e["road"], e["label"], title)
+            ensemble, files = write_ensemble(out, cases, model, e["road"], e["label"], title)
         except RuntimeError as err:               # no finished sample (all failed)
             reports.append({"label": e["label"], "coordinates": e["coordinates"], "error": str(err)})
             continue
+        summary = ensemble.as_dict()
         reports.append({"label": e["label"], "coordinates": e["coordinates"], **summary,
                         "files": [str(f) for f in files]})
         if not quiet:
@@ -277,7 +283,7 @@ def _cmd_seat_map(args) -> dict:
         return _plan("seat-map", cases=len(grid[0]) * len(grid[1]), kappa3=grid[0].tolist(), zeta3=grid[1].tolist())
     report = seat_map(args.out, args.amplitude, args.frequency, tuple(args.kappa3), tuple(args.zeta3),
                       args.hic_limit, args.pelvis_load_limit, args.seat_travel_limit, args.damper, args.workers,
-                      progress=not args.json, max_cases=args.max_cases or MAX_CASES)
+                      progress=not args.json, max_cases=args.max_cases or MAX_CASES).as_dict()
     if report["failed"]:
         args.exit_status = EXIT_CASES_FAILED
     if not args.json:
@@ -360,8 +366,7 @@ def _cmd_branch(args) -> dict:
 def _cmd_random(args) -> dict:
     import tempfile
 
-    from exudyn_models.cases import run_case
-    from exudyn_models.random_ensemble import ensemble_cases
+    from exudyn_models.cases import ensemble_cases, run_case
     from exudyn_models.study import run_study
 
     from .section33 import write_ensemble
@@ -387,8 +392,8 @@ def _cmd_random(args) -> dict:
         if run.failed:
             args.exit_status = EXIT_CASES_FAILED
         title = f"road {args.road_class or args.sg_ref}, {args.speed_kmh:g} km/h, {args.model} model, {args.damper} damper"
-        summary, files = write_ensemble(out, cases, model, road, "ensemble", title)
-        summary.update(wall_time_s=run.wall_time_s, failed=run.failed)
+        ensemble, files = write_ensemble(out, cases, model, road, "ensemble", title)
+        summary = {**ensemble.as_dict(), "wall_time_s": run.wall_time_s, "failed": run.failed}
         if args.out:
             summary["files"] = [str(f) for f in files]
             (out / "ensemble.json").write_text(json_output.dumps(summary, indent=1))
@@ -414,7 +419,8 @@ def _rerun_sample(args, road: dict) -> dict:
     """One sample of the ensemble (``--sample K``) with its histories, road and harmonics."""
     import numpy as np
 
-    from exudyn_models.random_ensemble import DISCARD_S, ensemble_cases, run_sample
+    from exudyn_models.cases import RandomRoadCase, ensemble_cases
+    from exudyn_models.random_ensemble import DISCARD_S
     from postprocess.histories import write_histories
 
     if not 0 <= args.sample < args.samples:
@@ -426,7 +432,7 @@ def _rerun_sample(args, road: dict) -> dict:
                           max_cases=args.max_cases or MAX_CASES)[args.sample]
     if args.dry_run:
         return _plan("random", road=road, sample=args.sample, seed=case.spec["sample"]["seed"])
-    model, result, harmonics = run_sample(case.spec)
+    model, result, harmonics = RandomRoadCase.from_dict(case.spec).simulate()
     files = write_histories(result, args.out, stem=f"sample_{args.sample}_histories")
     path = args.out / f"sample_{args.sample}_harmonics.csv"
     np.savetxt(path, harmonics, delimiter=",", header="n,omega_rad_s,amplitude_m,phase_rad")
@@ -460,7 +466,7 @@ def _cmd_profile(args) -> dict:
         from postprocess.histories import write_histories
         from postprocess.plots import plot_profile_run
 
-        files = write_histories(result, args.out)
+        files = write_histories(result, args.out, dataset=run.to_dataset())
         files.append(plot_profile_run(result, rough, args.out / "profile_run.png",
                                       f"{args.file.name} at {args.speed_kmh:g} km/h, {model.name} model, "
                                       f"{args.damper} damper"))

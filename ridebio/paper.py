@@ -21,7 +21,7 @@ from exudyn_models.models import build_model, coupled_model
 from exudyn_models.modes import modes, natural_frequencies_versus
 from exudyn_models.parameters import PAPER_DEFAULTS, ModelParameters
 from exudyn_models.road import IsolatedIrregularity
-from exudyn_models.seat_map import seat_map
+from exudyn_models.seat_map import SeatMap, seat_map
 from exudyn_models.transient import run_transient
 from postprocess.histories import write_histories
 from postprocess.summary import transient_summary
@@ -215,7 +215,7 @@ class Reproduction:
     fig56: dict
     fig79: dict
     seat_sweep_wall_s: float
-    seat_map: dict
+    seat_map: SeatMap
     harmonic: dict | None
     random: dict | None
     files: list = field(default_factory=list)
@@ -245,7 +245,7 @@ def run_reproduction(out: Path, progress: bool = True, workers: int | None = Non
     log_progress(progress, "seat map: HIC15 and pelvis peak load over (kappa3, zeta3)")
     design = seat_map(out / "seat_map", hic_limit=0.10, pelvis_load_limit_N=550.0, seat_travel_limit_m=0.10,
                       workers=workers, progress=progress)
-    files += fig56_files + fig79_files + [Path(f) for f in design["files"]]
+    files += fig56_files + fig79_files + [Path(f) for f in design.files]
     h = r = None
     if harmonic:
         log_progress(progress, "Figs. 10-13: harmonic sweeps (0.5-15 Hz, 0.05 Hz, both directions), shooting, Poincare sections")

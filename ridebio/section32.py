@@ -16,7 +16,8 @@ from exudyn_models import json_output
 from exudyn_models.branches import follow_branch
 from exudyn_models.cases import case_parameters
 from exudyn_models.frequency_response import linear_harmonic_response
-from exudyn_models.harmonic import frequency_sweep, poincare_section, sweep_frequencies
+from exudyn_models.harmonic import frequency_sweep, poincare_section, strobe_coordinate, sweep_frequencies
+from exudyn_models.harmonic_results import Sweep
 from exudyn_models.models import build_model
 from exudyn_models.sweeps import DIRECTIONS, linear_curves, run_sweeps, sweep_figures
 
@@ -29,10 +30,6 @@ POINCARE_HZ = (6.95, 6.97, 7.00, 7.10, 7.28, 9.0, 10.0)
 SWEEP_RANGE = (0.5, 15.0, 0.05)
 
 
-def _nearest(ds, f):
-    return int(np.argmin(np.abs(ds.frequency.values - f)))
-
-
 def figures_10_13(out: Path, workers=None, progress=True, damper="constant"):
     """Figs. 10-13, a shooting branch through the 7 Hz region, and the numbers for the report."""
     from postprocess.plots import plot_branch, plot_poincare  # matplotlib: only when figures are drawn
@@ -43,13 +40,14 @@ def figures_10_13(out: Path, workers=None, progress=True, damper="constant"):
     for model_name, figure in (("coupled", "fig10"), ("biodynamic", "fig11")):
         start = time.perf_counter()
         folder = out / "data" / f"sweeps_{model_name}_{damper}"
-        sweeps[model_name], summary = run_sweeps(folder, AMPLITUDES_M, fmin, fmax, df, DIRECTIONS, model_name, damper,
-                                                 workers, progress)
+        stored, summary = run_sweeps(folder, AMPLITUDES_M, fmin, fmax, df, DIRECTIONS, model_name, damper, workers,
+                                     progress)
+        sweeps[model_name] = {key: Sweep.from_stored(ds) for key, ds in stored.items()}
         numbers[f"{model_name}_sweep_wall_time_s"] = time.perf_counter() - start
         numbers[f"{model_name}_sweep_worker_time_s"] = float(sum(json.loads(p.read_text())["wall_time_s"]
                                                                  for p in (folder / "cases").glob("*.json")))
-        numbers[f"{model_name}_periods_integrated"] = int(sum(int(ds.periods_integrated.sum())
-                                                               for ds in sweeps[model_name].values()))
+        numbers[f"{model_name}_periods_integrated"] = int(sum(int(sw.periods_integrated.sum())
+                                                               for sw in sweeps[model_name].values()))
         built = build_model(model_name, case_parameters({"damper": damper}))
         linear = {cal: linear_curves(built, AMPLITUDES_M, fmin, fmax, cal) for cal in ("tangent", "paper")}
         files += sweep_figures(out, sweeps[model_name], linear, f"Fig. {figure[-2:]}: {model_name} model, {damper} damper",
@@ -57,24 +55,25 @@ def figures_10_13(out: Path, workers=None, progress=True, damper="constant"):
     coupled = sweeps["coupled"]
     up, down = coupled[0.02, "up"], coupled[0.02, "down"]
     model = build_model("coupled", case_parameters({"damper": damper}))
+    pelvis = strobe_coordinate(model)       # x4
     sections = []
     for f in POINCARE_HZ:
         # 6.95-7.28 Hz: the down sweep, on the upper branch where the paper's torus is; 9-10 Hz: the up sweep
         source = down if f < 8.0 else up
-        strobe = poincare_section(model, 0.02, f, source.final_state.values[_nearest(source, f)], samples=300)
-        sections.append((f"{f:g} Hz", strobe[:, 3], strobe[:, 7 + 3]))
+        strobe = poincare_section(model, 0.02, f, source.final_state(f), samples=300)
+        sections.append((f"{f:g} Hz", strobe.position(pelvis), strobe.velocity(pelvis)))
     files.append(plot_poincare(sections[:5], out / f"fig13a_{damper}.png", "Fig. 13a: Poincare sections, 0.02 m"))
     files.append(plot_poincare(sections[5:], out / f"fig13b_{damper}.png", "Fig. 13b: Poincare sections, 0.02 m"))
     branch = follow_branch(None, 0.02, 6.5, 8.0, 1, 0.05, "coupled", damper, progress=False)
-    ds_branch, bifurcations, wall = branch.dataset, branch.bifurcations, branch.wall_time_s
+    ds_branch = branch.to_dataset()
     ds_branch.to_netcdf(out / "data" / f"branch_0.02_{damper}.nc", engine="scipy")
     files.append(plot_branch(ds_branch, out / f"fig12_branch_{damper}.png",
                              f"Period-1 branch by shooting, 0.02 m, {damper} damper",
-                             sweeps=[(up, "sweep up", "C0"), (down, "sweep down", "C1")]))
-    numbers["branch"] = {"wall_time_s": wall, "orbits": int(ds_branch.sizes["point"]),
+                             sweeps=[(up.to_dataset(), "sweep up", "C0"), (down.to_dataset(), "sweep down", "C1")]))
+    numbers["branch"] = {"wall_time_s": branch.wall_time_s, "orbits": len(branch.frequency_hz),
                          "bifurcations": [{"frequency_hz": b["frequency_hz"], "kind": b["kind"],
                                            "multiplier": [b["crossing_multiplier"].real, b["crossing_multiplier"].imag]}
-                                          for b in bifurcations]}
+                                          for b in branch.bifurcations]}
     start = time.perf_counter()       # the brute-force sweep over the branch's range, timed the same way
     brute = frequency_sweep(model, 0.02, sweep_frequencies(6.5, 8.0, df, "up"))
     numbers["brute_force_6.5_8"] = {"wall_time_s": time.perf_counter() - start, "frequencies": len(brute),
@@ -83,12 +82,11 @@ def figures_10_13(out: Path, workers=None, progress=True, damper="constant"):
     numbers["poincare"] = {f"{f:g}": {"spread_x4_mm": float(1e3 * np.ptp(s[1])), "points": len(s[1])}
                            for f, s in zip(POINCARE_HZ, sections)}
     numbers["summary"] = summarise_sweeps(sweeps)
-    small = coupled[min(AMPLITUDES_M), "up"]
-    regular = (small.classification.values == "periodic") & (small.tyre_liftoff.values == 0) & \
-        (small.seat_separation.values == 0)
+    small = coupled[min(AMPLITUDES_M), "up"].to_dataset()
+    regular = ((small.classification == "periodic") & ~small.contact_loss.any("contact")).values  # no lift-off, no separation
     for calibration in ("tangent", "paper"):
         theory = linear_harmonic_response(model, min(AMPLITUDES_M), small.frequency.values, calibration)
-        rel = np.abs(small.transmissibility_pelvis.values / theory["transmissibility"]["pelvis"] - 1)
+        rel = np.abs(small.transmissibility.sel(mass="pelvis").values / theory["transmissibility"]["pelvis"] - 1)
         numbers[f"small_amplitude_vs_linear_{calibration}"] = {
             "amplitude_m": min(AMPLITUDES_M), "max_rel_difference_pelvis_transmissibility": float(rel[regular].max()),
             "points_compared": int(regular.sum()), "points": int(len(rel))}
@@ -111,15 +109,18 @@ def _intervals(frequencies, mask):
 
 
 def summarise_sweeps(sweeps) -> dict:
-    """Per model, amplitude and direction: the pelvis resonance, the 1 Hz peak, the non-periodic intervals."""
+    """Per model, amplitude and direction of ``sweeps`` {model: {(amplitude, direction): Sweep}}:
+    the pelvis resonance, the 1 Hz peak, the non-periodic intervals."""
     out = {}
     for model_name, per in sweeps.items():
-        for (a, d), ds in per.items():
+        for (a, d), sweep in per.items():
+            ds = sweep.to_dataset()
             order = np.argsort(ds.frequency.values)
             f = ds.frequency.values[order]
-            tp = ds.transmissibility_pelvis.values[order]
+            tp = ds.transmissibility.sel(mass="pelvis").values[order]
             low = f <= 1.5
-            peak_low = float(np.max(ds.rms_acceleration_pelvis.values[order][low]) / a) if low.any() else None
+            peak_low = (float(np.max(ds.rms_acceleration.sel(mass="pelvis").values[order][low]) / a)
+                        if low.any() else None)
             band = (f >= 2.0) & (f <= 8.0)
             out[f"{model_name} {a:g} {d}"] = {
                 "pelvis_resonance_hz": float(f[band][np.argmax(tp[band])]),

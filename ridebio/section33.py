@@ -13,9 +13,9 @@ from pathlib import Path
 import numpy as np
 
 from exudyn_models import json_output
-from exudyn_models.cases import case_parameters, run_case
+from exudyn_models.cases import case_parameters, ensemble_cases, run_case
 from exudyn_models.models import build_model
-from exudyn_models.random_ensemble import ensemble_cases, ensemble_summary, sample_road
+from exudyn_models.random_ensemble import Ensemble, ensemble_summary, sample_road
 from exudyn_models.study import CasesFailed, run_study
 
 from .statements import Statement, render
@@ -38,21 +38,23 @@ def run_ensemble(out: Path, name: str, road: dict, samples=SAMPLES, seed=0, damp
     return cases, build_model("coupled", case_parameters({"damper": damper}))
 
 
-def write_ensemble(out: Path, cases, model, road: dict, label: str, title: str) -> tuple[dict, list[Path]]:
-    """Summarise the finished samples of an ensemble whose cases are in ``out/cases`` and write
-    ``<label>.nc`` (mean PSDs, standard errors, eq. (11)), ``<label>.json`` (summary),
+def write_ensemble(out: Path, cases, model, road: dict, label: str, title: str) -> tuple[Ensemble, list[Path]]:
+    """Summarise the finished samples of an ensemble whose cases are in ``out/cases`` (the
+    :class:`~exudyn_models.random_ensemble.Ensemble`) and write ``<label>.nc`` (its Dataset: mean
+    PSDs, standard errors, eq. (11), per-sample RMS), ``<label>.json`` (its summary),
     ``<label>_psd.png`` and, per large-amplitude sample, the harmonics (n, omega, amplitude,
     phase) of its road in ``<label>_large_amplitude/sample_<index>_harmonics.csv``."""
     from postprocess.plots import plot_ensemble_psd  # matplotlib: only when figures are drawn
 
     out = Path(out)
-    summary, ds = ensemble_summary(cases, out, model, road)
+    ensemble = ensemble_summary(cases, out, model, road)
+    ds = ensemble.to_dataset()
     files = [out / f"{label}.nc", out / f"{label}.json"]
     ds.to_netcdf(files[0], engine="scipy")
     masses = [m for m in model.mass_names if m.endswith("wheel")] + [m for m in model.mass_names if m.endswith("pelvis")]
     files.append(plot_ensemble_psd(ds, masses, out / f"{label}_psd.png", title))
     step = cases[0].spec.get("run", {}).get("step_s")
-    for index, seed in zip(summary["large_amplitude_indices"], summary["large_amplitude_seeds"]):
+    for index, seed in zip(ensemble.sample[ensemble.large_amplitude], ensemble.large_amplitude_seeds):
         folder = out / f"{label}_large_amplitude"
         folder.mkdir(exist_ok=True)
         _, _, harmonics = sample_road(road, seed, step)
@@ -60,8 +62,8 @@ def write_ensemble(out: Path, cases, model, road: dict, label: str, title: str) 
         np.savetxt(path, harmonics, delimiter=",", header=f"sample {index}, seed {seed}, road {json.dumps(road)}\n"
                    "n,omega_rad_s,amplitude_m,phase_rad (eq. (12): x_g = sum amplitude sin(omega t + phase))")
         files.append(path)
-    files[1].write_text(json_output.dumps(summary, indent=1))
-    return summary, files
+    files[1].write_text(json_output.dumps(ensemble.as_dict(), indent=1))
+    return ensemble, files
 
 
 def _band_ratio(ds, mass):
@@ -87,8 +89,8 @@ def figures_14_16(out: Path, workers=None, progress=True, damper="constant", sg_
         folder = out / "data" / f"ensemble_{name}_{variant}"
         per_m = {}
         for m in (10, 100, 300):
-            summary, ds = ensemble_summary(cases[:m], folder, model, road)
-            per_m[m] = (summary, ds)
+            ensemble = ensemble_summary(cases[:m], folder, model, road)
+            per_m[m] = (ensemble.as_dict(), ensemble.to_dataset())
         results[name] = per_m
         worker_time = sum(json.loads(p.read_text())["wall_time_s"] for p in (folder / "cases").glob("*.json"))
         s300, d300 = per_m[300]

@@ -14,9 +14,9 @@ import csv
 import json
 from pathlib import Path
 
-from exudyn_models.cases import run_case
+from exudyn_models.cases import ensemble_cases, run_case
 from exudyn_models.models import half_car_model
-from exudyn_models.random_ensemble import ensemble_cases, ensemble_summary
+from exudyn_models.random_ensemble import ensemble_summary
 from exudyn_models.road import IsolatedIrregularity
 from exudyn_models.study import run_study
 from exudyn_models.transient import run_transient
@@ -55,7 +55,7 @@ if __name__ == "__main__":
     cases = ensemble_cases("half-car", ROAD, args.samples, seed=0)
     folder = args.out / "comfort_samples"
     run_study(cases, folder, run_case, workers=args.workers, name="class B road, half car")
-    ensemble, _ = ensemble_summary(cases, folder, model, ROAD)
+    ensemble = ensemble_summary(cases, folder, model, ROAD).as_dict()
     comfort = {name: {k.removeprefix(f"{name}_"): v for k, v in ensemble["iso2631"].items() if k.startswith(f"{name}_")}
                for name in model.passenger_names()}
     for name, c in comfort.items():

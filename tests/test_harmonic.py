@@ -15,9 +15,9 @@ def test_linearized_steady_state_against_its_frequency_response(builder, f):
     theory = linear_harmonic_response(model, 0.01, [f])
     errors = []
     for step in (1e-3, 2.5e-4):
-        point, _ = steady_state(lin, HarmonicRoad(0.01, f), max_step_s=step)
-        assert point["classification"] == "periodic" and point["period"] == 1
-        errors.append(max(abs(point["rms_acceleration_m_s2"][n] / theory["rms_acceleration_m_s2"][n][0] - 1)
+        steady = steady_state(lin, HarmonicRoad(0.01, f), max_step_s=step)
+        assert steady.classification == "periodic" and steady.period == 1
+        errors.append(max(abs(steady.rms_acceleration[n] / theory["rms_acceleration_m_s2"][n][0] - 1)
                           for n in ("seat", "pelvis", "head")))
     # the RMS converges to the closed form at second order: measured 1.8e-3 at 1 ms (9 Hz,
     # beside the wheel resonance), 1.2e-4 at 0.25 ms; 1.4e-4 and 8e-6 at 4.5 Hz
@@ -35,12 +35,12 @@ def test_weakly_excited_nonlinear_model_follows_the_linear_one():
 
 
 def test_sweep_dataset_holds_every_point(tmp_path):
-    from exudyn_models.harmonic import run_sweep_case
+    from exudyn_models.cases import run_case
 
     spec = {"analysis": "harmonic-sweep", "model": {"name": "coupled"}, "parameters": {},
             "sweep": {"amplitude_m": 0.001, "fmin_hz": 3.0, "fmax_hz": 3.2, "df_hz": 0.1, "direction": "down"},
             "run": {"user_functions": "symbolic"}}
-    out = run_sweep_case(spec)
+    out = run_case(spec)
     ds = out["dataset"]
     assert list(ds.frequency.values) == [3.2, 3.1, 3.0] and ds.strobe_x4.shape[0] == 3
     assert out["scalars"]["periodic_points"] == 3 and ds.attrs["damper"] == "constant"

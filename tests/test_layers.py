@@ -2,11 +2,14 @@
 
 An import graph of the three packages is read from the source with ``ast`` (nothing is
 imported): every ``import`` and ``from ... import`` at module level and inside functions,
-relative imports resolved. Checked: no cycle through module-level imports; ``postprocess``
-imports nothing from ``ridebio`` and from ``exudyn_models`` only :data:`ALLOWED_FROM_MODEL`;
-``exudyn_models`` imports nothing from ``ridebio``. Cycles closed only by function-level
-imports are printed (``pytest -s``), not yet failed. And, in fresh processes: importing
-``postprocess`` loads no Exudyn, and the symbolic back end is built on first use.
+relative imports resolved. Checked: no import cycle at all; each ``exudyn_models`` module
+imports only modules of its own or a lower layer (:data:`LAYERS`); ``postprocess`` imports
+nothing from ``ridebio`` and from ``exudyn_models`` only :data:`ALLOWED_FROM_MODEL`;
+``exudyn_models`` imports nothing from ``ridebio``; an import inside a function of the
+library states its reason in a comment on its line (the command line's are explained once, in
+its module docstring: it starts without Exudyn, xarray and matplotlib). And, in fresh
+processes: importing ``postprocess`` loads no Exudyn, and the symbolic back end is built on
+first use. ``pytest -s tests/test_layers.py`` prints the layer graph.
 """
 from __future__ import annotations
 
@@ -22,6 +25,20 @@ ALLOWED_FROM_MODEL = {("postprocess.plots", "exudyn_models.random_road")}
 """(postprocess module, exudyn_models module) imports allowed: the road-class reference lines of
 ``plot_profile_run`` come from the paper's class levels and eq. (10), defined once in
 ``random_road`` (numpy only), and ``ridebio profile`` calls the plot without passing them."""
+
+
+LAYERS = {
+    "model": ("parameters", "force_laws", "mathops", "components", "models", "road", "road_profile", "random_road",
+              "limits", "json_output", "linearization", "exudyn_system", "statics", "integration"),
+    "analyses": ("modes", "frequency_response", "transient", "accuracy", "scipy_integrator", "harmonic",
+                 "harmonic_results", "shooting", "random_ensemble", "profile_run", "transient_scalars"),
+    "studies": ("case_spec", "cases", "study", "study_file", "sweeps", "branches", "seat_map"),
+}
+"""The layers of ``exudyn_models``, lowest first: the model (parameters, force laws, components,
+their composition, roads, statics and linearization, the Exudyn system and its one solver
+call), the analyses on a model (modes, eq. (11), transient, harmonic, shooting, random-road
+samples, profile runs), and the studies (typed cases, the study engine and its files, and the
+design tools built on them). ``ridebio`` (command line, paper report) sits above them all."""
 
 
 def _modules() -> dict[str, Path]:
@@ -132,17 +149,74 @@ def test_the_model_package_imports_nothing_from_the_command_line():
                 if t.startswith("ridebio")}
 
 
-def test_report_cycles_hidden_in_function_level_imports():
-    """Printed, not failed (yet): each cycle that needs a function-level import, and those imports."""
+def test_no_cycle_hidden_in_function_level_imports():
+    top, inner, _ = import_graph()
+    assert strongly_connected({m: top[m] | inner[m] for m in MODULES}) == []
+
+
+def _layer(module: str) -> int:
+    if module.startswith("ridebio"):
+        return len(LAYERS)
+    short = module.removeprefix("exudyn_models.")
+    return next(i for i, members in enumerate(LAYERS.values()) if short in members)
+
+
+def test_every_model_module_has_a_layer():
+    listed = [m for members in LAYERS.values() for m in members]
+    assert len(listed) == len(set(listed))
+    assert sorted(listed) == sorted(m.removeprefix("exudyn_models.") for m in MODULES
+                                    if m.startswith("exudyn_models."))
+
+
+def test_layers_import_only_downwards():
+    top, inner, _ = import_graph()
+    upward = sorted(f"{m} -> {t}" for m in MODULES if m.startswith("exudyn_models.") for t in top[m] | inner[m]
+                    if t.startswith("exudyn_models.") and _layer(t) > _layer(m))
+    assert upward == []
+
+
+def _explained(lines: list[str], i: int) -> bool:
+    """An import line with a comment, under a comment line, or in a block of imports led by one."""
+    while i >= 0:
+        line = lines[i].strip()
+        if "#" in line:
+            return True
+        if not line.startswith(("import ", "from ")):
+            return False
+        i -= 1
+    return False
+
+
+def test_imports_inside_library_functions_state_their_reason():
+    unexplained = []
+    for module, path in MODULES.items():
+        if module == "ridebio.cli":
+            continue                      # its module docstring states the reason for all of them
+        lines = path.read_text().splitlines()
+        for node in ast.walk(ast.parse("\n".join(lines))):
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                for sub in ast.walk(node):
+                    if isinstance(sub, (ast.Import, ast.ImportFrom)) and not _explained(lines, sub.lineno - 1):
+                        unexplained.append(f"{path.relative_to(ROOT)}:{sub.lineno}: {lines[sub.lineno - 1].strip()}")
+    assert unexplained == []
+
+
+def test_print_the_layer_graph():
+    """``pytest -s``: which layer imports which, at module level (the closing note's graph)."""
     top, inner, count = import_graph()
-    full = {m: top[m] | inner[m] for m in MODULES}
-    groups = strongly_connected(full)
-    print(f"\n{count} function-level import statements in {', '.join(PACKAGES)}")
-    for group in groups:
-        members = set(group)
-        closing = sorted(f"{m} -> {t}" for m in group for t in inner[m] - top[m] if t in members)
-        print(f"cycle through function-level imports: {' <-> '.join(group)}; closed by: {'; '.join(closing)}")
-    assert all(len(g) > 1 for g in groups)
+    names = [*LAYERS, "ridebio"]
+    edges = {}
+    for m in MODULES:
+        if m.startswith("postprocess") or m == "exudyn_models":
+            continue
+        for t in top[m] | inner[m]:
+            if t.startswith("postprocess"):
+                edges.setdefault((names[_layer(m)], "postprocess"), set()).add(t.removeprefix("postprocess."))
+            elif t != "exudyn_models":
+                edges.setdefault((names[_layer(m)], names[_layer(t)]), set()).add(t.rpartition(".")[2])
+    print(f"\n{count} function-level import statements")
+    for (a, b), targets in sorted(edges.items(), key=lambda e: (names + ["postprocess"]).index(e[0][0])):
+        print(f"{a:>8} -> {b:<11} ({', '.join(sorted(targets))})")
 
 
 def _fresh(code: str) -> None:

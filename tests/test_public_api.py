@@ -15,8 +15,10 @@ def test_every_exported_name_resolves():
         assert getattr(ridebio, name) is not None, name
 
 
-def test_import_ridebio_loads_no_exudyn():
-    code = "import sys, ridebio, ridebio.cli; assert 'exudyn' not in sys.modules, 'exudyn imported'"
+def test_import_ridebio_and_the_command_line_load_no_heavy_dependency():
+    code = ("import sys, ridebio, ridebio.cli\n"
+            "for heavy in ('exudyn', 'xarray', 'matplotlib', 'distributed', 'dask'):\n"
+            "    assert heavy not in sys.modules, heavy + ' imported at start'")
     subprocess.run([sys.executable, "-c", code], check=True, timeout=60)
 
 

@@ -185,7 +185,7 @@ def test_linear_comparison_on_a_profile():
     nonlinearities stay idle (RMS within 1 %); a class D road lifts the tyre off and hits the
     stoppers, and the pelvis RMS departs from linear theory (measured +31 % at 60 km/h, 600 m)."""
     from exudyn_models.linearization import linearized
-    from exudyn_models.road_profile import linear_comparison
+    from exudyn_models.profile_run import linear_comparison
 
     v0 = 60 / 3.6
     for level, low, high in ((4e-6, 0.99, 1.01), (256e-6, 1.1, 2.0)):

@@ -62,8 +62,8 @@ def test_seat_map_best_point_is_the_lightest_feasible_one(tmp_path):
     ds = xr.open_dataset(tmp_path / "seat_map.nc")
     ok = (ds.hic15 <= 0.11) & (ds.peak_load_pelvis_N <= 620.0)
     np.testing.assert_array_equal(ds.feasible.values, ok.values)
-    assert report["feasible_points"] == int(ok.sum())
-    best = report["best"]
+    assert int(report.feasible.sum()) == int(ok.sum()) == report.as_dict()["feasible_points"]
+    best = report.best
     assert best["peak_load_pelvis_N"] == pytest.approx(float(ds.peak_load_pelvis_N.where(ok).min()))
     assert best["hic15"] <= 0.11 and (tmp_path / "seat_map.png").stat().st_size > 0
 

@@ -18,7 +18,7 @@ def test_linear_orbit_multipliers_are_exp_lambda_T():
     from exudyn_models.statics import static_equilibrium
 
     x0 = static_equilibrium(model).x
-    s, mu, _ = shoot(lin, 0.01, 3.0, np.concatenate([x0, np.zeros(2)]))
+    mu = shoot(lin, 0.01, 3.0, np.concatenate([x0, np.zeros(2)])).multipliers
     expected = np.exp(damped_eigenvalues(tangent_matrices(model)) / 3.0)
     np.testing.assert_allclose(np.sort(np.abs(mu)), np.sort(np.abs(expected)), rtol=2e-3)
     # angles: generalized-alpha lengthens the 9.5 Hz wheel period by (omega h)^2 / 12 = 3e-4 at
@@ -28,10 +28,10 @@ def test_linear_orbit_multipliers_are_exp_lambda_T():
 
 def test_nonlinear_orbit_agrees_with_long_integration():
     model = coupled_model()
-    _, state = steady_state(model, HarmonicRoad(0.02, 5.0))
-    s0 = np.concatenate(state)
-    s, mu, iterations = shoot(model, 0.02, 5.0, s0)
-    assert iterations <= 5 and np.max(np.abs(mu)) < 1.0      # a stable orbit, found in a few steps
+    s0 = steady_state(model, HarmonicRoad(0.02, 5.0)).state
+    orbit = shoot(model, 0.02, 5.0, s0)
+    s = orbit.state
+    assert orbit.iterations <= 5 and orbit.stable             # a stable orbit, found in a few steps
     assert np.max(np.abs(stroboscopic_map(model, 0.02, 5.0, s) - s)) < 1e-10
     # the long integration settled to 1e-4 of the motion's range; the orbits agree to that
     assert np.max(np.abs(s - s0)) < 1e-5
@@ -53,12 +53,12 @@ def test_orbit_with_tyre_liftoff_agrees_with_long_integration():
     # 20 mm at 14 Hz: the period-1 orbit lifts the tyre off once per period, so the map and its
     # finite-difference monodromy pass through contact switches
     model = coupled_model()
-    point, state = steady_state(model, HarmonicRoad(0.02, 14.0))
-    assert point["period"] == 1 and point["contact_loss"]["tyre_liftoff"]
-    s0 = np.concatenate(state)
-    s, mu, _ = shoot(model, 0.02, 14.0, s0)
+    steady = steady_state(model, HarmonicRoad(0.02, 14.0))
+    assert steady.period == 1 and steady.contact_loss["tyre_liftoff"]
+    orbit = shoot(model, 0.02, 14.0, steady.state)
+    s = orbit.state
     assert np.max(np.abs(stroboscopic_map(model, 0.02, 14.0, s) - s)) < 1e-9
-    assert np.max(np.abs(s - s0)) < 1e-5 and np.max(np.abs(mu)) < 1.0
+    assert np.max(np.abs(s - steady.state)) < 1e-5 and orbit.stable
 
 
 def test_half_car_orbit_with_axle_delay_agrees_with_long_integration():
@@ -68,11 +68,12 @@ def test_half_car_orbit_with_axle_delay_agrees_with_long_integration():
     from exudyn_models.models import half_car_model
 
     model, v0 = half_car_model(), 40 / 3.6
-    point, state = steady_state(model, HarmonicRoad(0.02, 11.0, speed_m_s=v0))
-    assert point["period"] == 1 and point["contact_loss"]["front_tyre_liftoff"] and point["contact_loss"]["rear_tyre_liftoff"]
-    s0 = np.concatenate(state)
-    s, mu, _ = shoot(model, 0.02, 11.0, s0, speed_m_s=v0)
-    assert np.max(np.abs(mu)) < 1.0
+    steady = steady_state(model, HarmonicRoad(0.02, 11.0, speed_m_s=v0))
+    assert steady.period == 1 and steady.contact_loss["front_tyre_liftoff"] and steady.contact_loss["rear_tyre_liftoff"]
+    s0 = steady.state
+    orbit = shoot(model, 0.02, 11.0, s0, speed_m_s=v0)
+    s = orbit.state
+    assert orbit.stable
     assert np.max(np.abs(stroboscopic_map(model, 0.02, 11.0, s, speed_m_s=v0) - s)) < 1e-9
     # the integration stopped at a 1e-4 mismatch relative to the range (measured 3.1e-6 m, m/s)
     assert np.max(np.abs(s - s0)) < 1e-5

@@ -1,0 +1,113 @@
+"""Typed cases: one frozen dataclass per analysis, serialising to the case specs (and so the case
+ids) the study store already holds.
+
+The reference ids in ``tests/data/shipped_case_ids.json`` were written by the loader before the
+typed cases existed (commit e4569a1), so they do not come from the code under test.
+"""
+from __future__ import annotations
+
+import json
+from dataclasses import FrozenInstanceError
+from pathlib import Path
+
+import pytest
+
+from exudyn_models.cases import (HarmonicSweepCase, RandomRoadCase, TransientCase, case_from_dict, ensemble_cases,
+                                 run_case, transient_case)
+from exudyn_models.parameters import ParameterError
+from exudyn_models.study_file import load_study
+
+ROOT = Path(__file__).resolve().parent.parent
+SHIPPED = json.loads((ROOT / "tests" / "data" / "shipped_case_ids.json").read_text())["case_ids"]
+
+
+@pytest.mark.parametrize("name", sorted(SHIPPED))
+def test_the_shipped_studies_keep_their_case_ids(name):
+    study = load_study(ROOT / "studies" / name)
+    assert [c.case_id for c in study.cases] == SHIPPED[name]
+
+
+@pytest.mark.parametrize("name", sorted(SHIPPED))
+def test_every_shipped_case_round_trips_through_its_type(name):
+    for case in load_study(ROOT / "studies" / name).cases:
+        typed = case_from_dict(case.spec)
+        assert typed.to_dict() == case.spec
+        assert type(typed).from_dict(typed.to_dict()) == typed
+        assert typed.study_case(case.coordinates) == case
+
+
+def test_a_typed_case_is_frozen_and_refuses_unknown_keys():
+    case = TransientCase(parameters={"k3": 2e5})
+    with pytest.raises(FrozenInstanceError):
+        case.duration_s = 1.0
+    spec = case.to_dict()
+    spec["run"]["duraton_s"] = 1.0
+    with pytest.raises(ParameterError, match=r"run\.duraton_s: unknown key"):
+        TransientCase.from_dict(spec)
+    with pytest.raises(ParameterError, match=r"analysis = 'modal' is unknown"):
+        case_from_dict({**spec, "analysis": "modal"})
+    sweep = HarmonicSweepCase(0.01, 3.0, 4.0, 0.5).to_dict()
+    sweep["sweep"]["f_min"] = 1.0
+    with pytest.raises(ParameterError, match=r"sweep\.f_min: unknown key"):
+        HarmonicSweepCase.from_dict(sweep)
+
+
+def test_the_case_id_follows_what_decides_the_result_not_how_it_is_written():
+    written = TransientCase(parameters={"k3": 200000})
+    resolved = TransientCase(parameters={"k3": 2e5})
+    assert written.study_case().case_id == resolved.study_case().case_id
+    assert TransientCase().study_case().case_id == transient_case(TransientCase().to_dict()).case_id
+    # the paper's default k3 written out is the default case (the key resolves every parameter)
+    from exudyn_models.parameters import PAPER_DEFAULTS
+    assert TransientCase(parameters={"k3": PAPER_DEFAULTS.k3}).key() == TransientCase().key()
+    assert TransientCase(duration_s=2.0).key() != TransientCase().key()
+    one = HarmonicSweepCase(0.01, 3.0, 4.0, 0.5, "up")
+    assert one.study_case().case_id != HarmonicSweepCase(0.01, 3.0, 4.0, 0.5, "down").study_case().case_id
+
+
+def test_ensemble_members_differ_only_in_their_seed():
+    road = {"road_class": "B", "speed_kmh": 60.0, "length_m": 400.0, "f_max_hz": 20.0}
+    members = [RandomRoadCase.from_dict(c.spec) for c in ensemble_cases("quarter-car", road, 3, seed=7)]
+    assert [m.sample_index for m in members] == [0, 1, 2]
+    assert len({m.seed for m in members}) == 3
+    assert {(m.model_name, json.dumps(m.road, sort_keys=True)) for m in members} == \
+        {("quarter-car", json.dumps(road, sort_keys=True))}
+
+
+def test_run_is_the_engine_runner_of_the_dict_form():
+    case = TransientCase(model_name="biodynamic", duration_s=0.5,
+                         road={"type": "bump", "amplitude_m": 0.02, "frequency_hz": 10.0})
+    direct, engine = case.run(), run_case(case.to_dict())
+    assert direct["scalars"] == engine["scalars"] and direct["scalars"]["hic15"] > 0
+
+
+def test_a_profile_case_carries_its_points(tmp_path):
+    profile = tmp_path / "road.txt"
+    profile.write_text("".join(f"{0.1 * i:.1f} {0.001 * (i % 7):.4f}\n" for i in range(400)))
+    case = TransientCase.over_profile(profile, speed_kmh=36.0)
+    assert case.road["type"] == "profile" and len(case.road["distance_m"]) == 400 and case.duration_s is None
+    assert TransientCase.from_dict(case.to_dict()) == case
+
+
+def test_one_loader_expands_the_sweeps_of_every_analysis(tmp_path):
+    """The same [sweep.parameters] list gives one grid point per value in all three analyses."""
+    sweep = "[sweep.parameters]\nzeta3 = [0.2, 0.4]\n"
+    files = {
+        "transient": '[study]\nanalysis = "transient"\n[run]\nduration_s = 1.0\n',
+        "harmonic-sweep": ('[study]\nanalysis = "harmonic-sweep"\n[road]\namplitude_m = 0.01\n'
+                           '[frequencies]\nfmin_hz = 3.0\nfmax_hz = 4.0\ndf_hz = 0.5\n'),
+        "random-road": ('[study]\nanalysis = "random-road"\n[ensemble]\nsamples = 3\n'
+                        '[road]\nroad_class = "A"\nspeed_kmh = 60.0\nlength_m = 400.0\nf_max_hz = 20.0\n'),
+    }
+    per_point = {"transient": 1, "harmonic-sweep": 2, "random-road": 3}
+    for analysis, text in files.items():
+        path = tmp_path / f"{analysis}.toml"
+        path.write_text(text + sweep)
+        study = load_study(path)
+        assert len(study.cases) == 2 * per_point[analysis]
+        assert [c.coordinates["zeta3"] for c in study.cases] == [0.2] * per_point[analysis] + [0.4] * per_point[analysis]
+        assert {type(case_from_dict(c.spec)).analysis for c in study.cases} == {analysis}
+        assert study.grid_axes[0] == "zeta3"
+        path.write_text(text + "[sweep.parameters]\nzeta3 = [0.2, -0.4]\n")
+        with pytest.raises(ValueError, match=r"sweep\.parameters\.zeta3\[1\]: zeta3 = -0.4 is out of range"):
+            load_study(path)
