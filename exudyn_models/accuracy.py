@@ -6,7 +6,7 @@ import numpy as np
 from .transient import TransientResult, default_step_s, run_transient
 
 HALVING_FACTOR = 2.0
-"""Error of the run at step h estimated as this factor times |result(h) - result(h/2)|. For a
+"""Error of the run at step h estimated as this factor times abs(result(h) - result(h/2)). For a
 method of order p the factor is 2^p / (2^p - 1): 4/3 for generalized-alpha (p = 2) away from
 switches, 2 for first-order behaviour at contact switches. It is an estimate, not a bound: on
 the 20 cases of scripts/step_convergence.py at 1 ms it fell below the actual error in 3 of 60
@@ -18,7 +18,7 @@ def _peak(result: TransientResult, name: str) -> float:
 
 
 def interval_time_error_s(intervals, reference) -> float:
-    """Largest |difference| [s] of the start and end times of matching contact-loss intervals.
+    """Largest abs(difference) [s] of the start and end times of matching contact-loss intervals.
 
     Intervals are matched in order; an interval present in only one list counts with its length.
     """

@@ -166,5 +166,5 @@ def follow_branch(out: Path | None, amplitude_m: float, f_start_hz: float, f_sto
     ds.to_netcdf(out / "branch.nc", engine="scipy")
     at = "" if speed_kmh is None else f", {speed_kmh:g} km/h"
     return replace(branch, files=(out / "branch.nc", plot_branch(
-        ds, out / "branch.png", f"{model} model{at}, {1e3 * amplitude_m:g} mm, period {period} T_E, {damper} damper",
+        ds, out / "branch.png", f"{model} model{at}, x_g = {1e3 * amplitude_m:g} mm, period {period} T_E, {damper} damper",
         panels=response_panels(built)[1] or BRANCH_PANELS)))

@@ -24,7 +24,7 @@ from .models import MODELS, build_model
 from .parameters import (HALF_CAR_DEFAULTS, PAPER_DEFAULTS, HalfCarParameters, ParameterError, check_positive,
                          seat_stiffness_from_kappa3, vehicle_parameters)
 from .road import IsolatedIrregularity
-from .road_profile import RAMP_S, profile_road, read_profile
+from .road_profile import RAMP_S, elevation_in_metres, profile_road, read_profile
 from .transient import default_step_s
 
 VARIANTS = {"nonlinear": None, "linearized": "all", "biodynamic-linearized": {4, 5, 6, 7}}
@@ -38,7 +38,8 @@ SCHEMA = {
     "analysis": ("transient", "harmonic-sweep", "random-road"),
     "model": {"name": tuple(MODELS), "variant": tuple(VARIANTS), "calibration": CALIBRATIONS},
     "road": {"type": ROAD_TYPES, "amplitude_m": float, "frequency_hz": float, "phase_rad": float,
-             "speed_kmh": float, "length_m": float, "file": str, "detrend": ("linear", "none")},
+             "speed_kmh": float, "length_m": float, "file": str, "detrend": ("linear", "none"),
+             "elevation_scale": float},
     "run": {"duration_s": float, "step_s": float, "user_functions": ("symbolic", "python"), "check_accuracy": bool,
             "max_steps": float, "max_cases": float, "case_timeout_s": float},
     "output": {"histories": bool, "quantities": list},
@@ -75,7 +76,7 @@ def build_road(road: dict):
     phase = {"bump": 0.0, "pothole": math.pi}.get(kind, road.get("phase_rad", 0.0))
     if kind != "irregularity" and "phase_rad" in road:
         raise ParameterError(f"road.phase_rad is only allowed with road.type = 'irregularity', not {kind!r}")
-    unused = sorted(set(road) & {"file", "detrend", "distance_m", "elevation_m"})
+    unused = sorted(set(road) & {"file", "detrend", "elevation_scale", "distance_m", "elevation_m"})
     if unused:
         raise ParameterError(f"road.{unused[0]} is only used by road.type = 'profile', not {kind!r}")
     if "amplitude_m" not in road:
@@ -93,11 +94,17 @@ def build_road(road: dict):
 def with_profile_points(road: dict, base_dir: Path) -> dict:
     """A profile ``[road]`` table with the points of its ``file`` (read relative to ``base_dir``)
     as ``distance_m``, ``elevation_m`` [m], so that a case carries its road to any worker;
-    ValueError naming ``road.file`` if it cannot be read."""
+    ``elevation_scale`` (if given: 0.001 for a file in mm) multiplies the elevations as read.
+    ValueError naming ``road.file`` if it cannot be read or its elevations are evidently not
+    metres (:func:`~exudyn_models.road_profile.elevation_in_metres`)."""
     if "file" not in road:
         raise ParameterError("road.file: missing (a profile road reads distance and elevation [m] from a two-column file)")
+    if "elevation_scale" in road:
+        check_positive("road.elevation_scale", road["elevation_scale"])
     try:
-        z, e = read_profile(Path(base_dir) / road["file"])
+        path = Path(base_dir) / road["file"]
+        z, e = read_profile(path)
+        e = elevation_in_metres(z, e, road.get("elevation_scale"), f"profile file {path}")
     except ValueError as err:
         raise ParameterError(f"road.file: {err}") from None
     return {**road, "distance_m": z.tolist(), "elevation_m": e.tolist()}

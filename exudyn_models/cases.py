@@ -30,6 +30,7 @@ from .harmonic import sweep_frequencies, sweep_record
 from .limits import MAX_CASES, check_count
 from .parameters import ParameterError
 from .profile_run import profile_comfort
+from .progress_files import progress_writer
 from .random_ensemble import check_random_road, check_sample_step, run_sample, sample_record, sample_seeds
 from .study import Case, make_case
 from .transient import MAX_STEPS, run_transient
@@ -203,10 +204,12 @@ class HarmonicSweepCase(_TypedCase):
                    spec.get("run", {}).get("user_functions", "symbolic"))
 
     def run(self) -> dict:
-        """Run the sweep (:func:`exudyn_models.harmonic.sweep_record`)."""
+        """Run the sweep (:func:`exudyn_models.harmonic.sweep_record`); each frequency done is
+        counted in the case's progress file if the client asked for them
+        (:mod:`exudyn_models.progress_files`)."""
         frequencies = sweep_frequencies(self.fmin_hz, self.fmax_hz, self.df_hz, self.direction)
         return sweep_record(self.model(), self.amplitude_m, frequencies, self.direction, self.user_functions,
-                            self.speed_kmh)
+                            self.speed_kmh, progress_writer(self.study_case().case_id, len(frequencies)))
 
 
 @dataclass(frozen=True)

@@ -142,7 +142,7 @@ class CompliantElement:
     has_stoppers = False
     """True for a suspension with bump stops (eq. (3)); its ``clearances_m`` are where they engage."""
     clearances_m = None
-    """(d2c, d2e) [m]: the stopper clearances of a suspension, or of the suspension a tangent
+    """The stopper clearances (d2c, d2e) [m] of a suspension, or of the suspension a tangent
     element linearizes; None for other elements."""
 
     @property

@@ -149,7 +149,7 @@ def exudyn_natural_frequencies_hz(model: ChainModel, x) -> np.ndarray:
 
 
 def exudyn_damped_eigenvalues(model: ChainModel, x) -> np.ndarray:
-    """Complex eigenvalues [1/s] including damping, from Exudyn, one per pair (Im >= 0), by |lambda|."""
+    """Complex eigenvalues [1/s] including damping, from Exudyn, one per pair (Im >= 0), by abs(lambda)."""
     with build_exudyn_system(model, x) as system:
         lam, _ = system.mbs.ComputeODE2Eigenvalues(simulationSettings=_eigen_settings(), computeComplexEigenvalues=True,
                                                    useAbsoluteValues=False,

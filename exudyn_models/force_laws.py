@@ -1,6 +1,6 @@
 """The element force laws of the paper, each written once (eqs. (3)-(7) and the two contacts).
 
-Sign convention (DESIGN.md): deformation d = x_lower - x_upper is positive in compression and
+Sign convention: deformation d = x_lower - x_upper is positive in compression and
 the returned force F is positive when the element pushes its two masses apart. Every law takes
 an ``ops`` back end (:mod:`exudyn_models.mathops`) so the same expression runs on numpy arrays,
 Python floats and Exudyn symbolic expressions.

@@ -3,8 +3,8 @@
 With the road x_g = X_g e^{i omega t} reaching road contact e a delay Delta_e later (the rear
 axle of a half car: wheelbase / v0), (K - omega^2 M + i omega C) X = sum_e (k_b,e + i omega c_b,e)
 e^{-i omega Delta_e} X_g. The absolute acceleration amplitude of coordinate j is
-omega^2 |X_j| |X_g| and its RMS that over sqrt(2); the seat transmissibility of a body part
-(Section 3.2) is |X_part| / |X_seat| of its passenger. On a random road (eq. (10)) the same
+omega^2 abs(X_j / X_g) and its RMS that over sqrt(2); the seat transmissibility of a body part
+(Section 3.2) is abs(X_part) / abs(X_seat) of its passenger. On a random road (eq. (10)) the same
 receptance gives the acceleration PSDs of eq. (11) (:func:`response_psd`).
 """
 from __future__ import annotations
@@ -43,7 +43,7 @@ def linear_harmonic_response(model: ChainModel, amplitude_m: float, frequencies_
 
 def response_psd(model, frequencies_hz, sg_ref: float, speed_m_s: float, calibration: str = "tangent") -> dict:
     """Eq. (11) for one road input (reaching a rear axle wheelbase / v0 later): one-sided PSD [(m/s^2)^2/Hz] of the absolute accelerations of the
-    linearized model, S_aa(f) = (2 pi f)^4 |H(f)|^2 S_xg(f) with S_xg(f) = 2 pi S_g(2 pi f / v0) / v0."""
+    linearized model, S_aa(f) = (2 pi f)^4 abs(H(f))^2 S_xg(f) with S_xg(f) = 2 pi S_g(2 pi f / v0) / v0."""
     f = np.asarray(frequencies_hz, dtype=float)
     omega = 2 * np.pi * f
     s_xg = 2 * np.pi * spectral_density(omega / speed_m_s, sg_ref) / speed_m_s        # per Hz

@@ -207,7 +207,7 @@ def sweep_frequencies(fmin_hz: float, fmax_hz: float, df_hz: float, direction: s
         raise ValueError(f"fmax_hz = {fmax_hz} is out of range: allowed >= fmin_hz = {fmin_hz}")
     if direction not in ("up", "down"):
         raise ValueError(f"direction = {direction!r} is unknown: allowed up, down")
-    if fmax_hz > fmin_hz and df_hz > fmax_hz - fmin_hz:
+    if fmax_hz > fmin_hz and df_hz > (fmax_hz - fmin_hz) * (1 + 1e-9):     # 4.1 - 4 is 0.0999...: not refused
         raise ValueError(f"df_hz = {df_hz:g} is out of range: allowed <= fmax_hz - fmin_hz = {fmax_hz - fmin_hz:g} "
                          "(a larger step never reaches fmax_hz; for one frequency give fmin_hz = fmax_hz)")
     check_count("frequencies", (fmax_hz - fmin_hz) / df_hz + 1, MAX_SWEEP_FREQUENCIES,
@@ -250,13 +250,14 @@ def sweep_dataset(points: list[dict], attributes: dict):
 
 
 def sweep_record(model, amplitude_m: float, frequencies_hz, direction: str, user_functions: str = "symbolic",
-                 speed_kmh: float | None = None) -> dict:
+                 speed_kmh: float | None = None, progress=None) -> dict:
     """One sweep by sequential continuation, as the study engine stores it: {"scalars": the
     number of periodic, quasi-periodic and chaotic points and the forcing periods integrated,
     "dataset": :func:`sweep_dataset`}. Road amplitude x_g [m], frequencies [Hz] in sweep order;
-    ``speed_kmh`` (v0) for the half car's rear-axle delay."""
+    ``speed_kmh`` (v0) for the half car's rear-axle delay; ``progress`` gets each point
+    (:func:`frequency_sweep`)."""
     speed = None if speed_kmh is None else speed_kmh / 3.6
-    points = frequency_sweep(model, amplitude_m, frequencies_hz, user_functions, speed_m_s=speed)
+    points = frequency_sweep(model, amplitude_m, frequencies_hz, user_functions, progress, speed_m_s=speed)
     ds = sweep_dataset(points, {"model": model.name, "damper": model.parameters.damper, "amplitude_m": amplitude_m,
                                 "direction": direction, "method": "sequential continuation",
                                 "speed_kmh": speed_kmh or "none", "strobe_coordinate": strobe_coordinate(model),

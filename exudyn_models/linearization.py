@@ -6,11 +6,13 @@ The damper of eq. (4) has no derivative at d_dot = 0; we take the compression-si
 (d_dot -> 0+), which is c2c = 475 N s/m, the paper's c2 for its linear comparisons.
 
 Calibrations of the linear model (the nonlinear model is never changed):
+
 - ``tangent`` (default): every element at its static tangent. The seat-pelvis pair then has
   k4_t = 28.6 kN/m, which puts the pelvis mode near 4 Hz.
 - ``paper``: the seat-pelvis stiffness set to :data:`PAPER_SEAT_PELVIS_STIFFNESS_N_M`, the
   value that reproduces the paper's natural-frequency table; its damping follows eq. (7),
-  c4 = zeta4 sqrt(m4 k4). No reading of eqs. (5)-(7) gives this stiffness: see README.
+  c4 = zeta4 sqrt(m4 k4). No reading of eqs. (5)-(7) gives this stiffness (the model page
+  of the documentation says why).
 """
 from __future__ import annotations
 

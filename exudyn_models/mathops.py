@@ -1,10 +1,12 @@
 """Arithmetic back ends that let each force law be written once.
 
 A force law is a function of (deformation, deformation rate, ..., ops). The same code then runs
+
 - on numpy arrays (statics, linearization, post-processing, tests): :data:`NUMPY`,
 - on Python floats inside an Exudyn Python user function: :data:`SCALAR`,
 - on ``exudyn.symbolic.Real`` expressions, recorded once and compiled by Exudyn into a
   symbolic user function: :data:`SYMBOLIC`.
+
 Only the operations listed in :class:`MathOps` may be used inside a force law.
 
 ``SYMBOLIC`` (and ``USER_FUNCTION_OPS``, which holds it) is built on first use

@@ -3,6 +3,7 @@
 - :func:`coupled_model`: the 7-DOF passenger-seat-quarter-car model (Fig. 1), base = road.
 - :func:`biodynamic_model`: the 5-DOF seat + biodynamic model excited at its base (Fig. 11).
 - :func:`quarter_car_model`: the 2-DOF quarter car (Fig. 1a).
+
 Linearized variants come from :func:`exudyn_models.linearization.linearized`.
 """
 from __future__ import annotations
@@ -106,7 +107,7 @@ class ChainModel:
 
     def transmissibilities(self, amplitudes: dict) -> dict:
         """Seat transmissibility (Section 3.2) of each passenger's pelvis, torso, viscera and head:
-        its amplitude (RMS or |X|, one value or an array per coordinate name in ``amplitudes``)
+        its amplitude (RMS or abs(X), one value or an array per coordinate name in ``amplitudes``)
         over that of its own seat, keyed by coordinate name ("pelvis", "driver_pelvis", ...)."""
         out = {}
         for name in self.passenger_names():

@@ -20,7 +20,7 @@ from postprocess.datasets import ACCELERATION_UNITS, describe, scalar_attributes
 from postprocess.summary import transient_summary
 
 from .linearization import linearized
-from .road_profile import RAMP_S, profile_road, profile_warnings, read_profile, roughness
+from .road_profile import RAMP_S, elevation_in_metres, profile_road, profile_warnings, read_profile, roughness
 from .transient import MAX_STEPS, TransientResult, check_run_grid, default_step_s, run_transient
 from .transient_scalars import transient_scalars
 
@@ -28,7 +28,8 @@ from .transient_scalars import transient_scalars
 @dataclass(frozen=True)
 class ProfilePlan:
     """A checked run over a profile: the profile's points [m], the road the model crosses at
-    ``speed_kmh`` [km/h], the time step [s] and the step limit. ``file`` is None for arrays."""
+    ``speed_kmh`` [km/h], the time step [s] and the step limit. ``file`` is None for arrays;
+    ``elevation_scale`` is the factor the elevations were read with (None: read as metres)."""
     model: object
     distance_m: np.ndarray
     elevation_m: np.ndarray
@@ -38,6 +39,7 @@ class ProfilePlan:
     road: object
     step_s: float
     max_steps: int
+    elevation_scale: float | None = None
 
     @property
     def duration_s(self) -> float:
@@ -50,11 +52,13 @@ class ProfilePlan:
 
 
 def plan_profile_run(profile, speed_kmh: float, model, detrend: str = "linear", step_s: float | None = None,
-                     max_steps: int = MAX_STEPS) -> ProfilePlan:
+                     max_steps: int = MAX_STEPS, elevation_scale: float | None = None) -> ProfilePlan:
     """Read ``profile`` (a file of distance [m], elevation [m], or a (distance, elevation) pair of
     arrays), build the road at v0 = ``speed_kmh`` [km/h] and check the time grid (``step_s`` [s],
     None: :func:`exudyn_models.transient.default_step_s`) for the road, the model's highest mode
-    and the ISO 2631-1 Wk band, at most ``max_steps`` steps."""
+    and the ISO 2631-1 Wk band, at most ``max_steps`` steps. The elevations are multiplied by
+    ``elevation_scale`` (0.001 for mm); without one, elevations evidently not in metres are
+    refused (:func:`exudyn_models.road_profile.elevation_in_metres`)."""
     if isinstance(profile, (str, Path)):
         file = Path(profile)
         distance, elevation = read_profile(file)
@@ -62,11 +66,13 @@ def plan_profile_run(profile, speed_kmh: float, model, detrend: str = "linear", 
     else:
         file, description = None, "measured profile"
         distance, elevation = (np.asarray(a, dtype=float) for a in profile)
+    elevation = elevation_in_metres(distance, elevation, elevation_scale,
+                                    f"profile file {file}" if file is not None else "profile")
     road = profile_road(distance, elevation, speed_kmh / 3.6, detrend, description)
     step = default_step_s(road, model) if step_s is None else step_s
     delays = model.base_delays_s(road.speed_m_s)
     check_run_grid(road, float(road.t_s[-1]), step, float(max(delays)), model=model, comfort=True, max_steps=max_steps)
-    return ProfilePlan(model, distance, elevation, file, speed_kmh, detrend, road, step, max_steps)
+    return ProfilePlan(model, distance, elevation, file, speed_kmh, detrend, road, step, max_steps, elevation_scale)
 
 
 def linear_comparison(model, result, calibration: str = "tangent") -> dict:
@@ -152,6 +158,8 @@ def run_profile(plan: ProfilePlan) -> ProfileRun:
     summary["road"] = {"file": None if p.file is None else str(p.file), "points": len(p.distance_m),
                        "length_m": float(p.distance_m[-1] - p.distance_m[0]), "speed_kmh": p.speed_kmh,
                        "detrend": p.detrend, "ramp_s": RAMP_S}
+    if p.elevation_scale is not None:
+        summary["road"]["elevation_scale"] = p.elevation_scale
     summary["roughness"] = {k: v for k, v in rough.items() if not isinstance(v, np.ndarray)}
     summary["warnings"] = profile_warnings(p.distance_m, p.elevation_m, p.road.speed_m_s, p.detrend) + \
         summary.get("warnings", [])

@@ -8,6 +8,7 @@ roads are (:func:`exudyn_models.random_road.ramp_in`), so that a run starting at
 equilibrium sees no step at t = 0.
 
 The profile's roughness is classified by two fits of its spectral density:
+
 - eq. (10) (n1 = 2, n2 = 1.5), giving S_g(Omega_ref) [m^2/(cycle/m)] in the paper's convention
   (classes A = 4e-6, x4 per class, bounds at the geometric midpoints);
 - ISO 8608's G_d(n) = G_d(n0) (n / n0)^-2, giving G_d(n0) at n0 = 0.1 cycle/m and ISO's classes
@@ -35,6 +36,13 @@ DETRENDS = ("linear", "none")
 ISO_8608_UPPER_GD = {c: 32e-6 * 4.0**i for i, c in enumerate("ABCDEFG")}
 """Upper bound of G_d(n0 = 0.1 cycle/m) [m^3] of ISO 8608's classes A..G (H above G's bound)."""
 ISO_N0_CYCLE_M = 0.1
+MAX_ELEVATION_RANGE_M = 0.5
+"""Elevation range after detrending [m] above which a profile's unit is in doubt: more than any
+road's roughness (ISO 8608 class H spans a few decimetres), though a long hilly road may span more."""
+MAX_MEDIAN_GRADE = 0.5
+"""Largest median grade abs(de/dz) between neighbouring points of a profile in metres (50 %): the
+steepest streets are about 35 %, and half of a road is never that steep. The same road in mm is
+1000 times steeper (a class A road: about 6)."""
 FIT_BAND_RAD_M = (2 * math.pi * 0.011, 2 * math.pi * 2.83)
 """ISO 8608's band of spatial frequencies (0.011-2.83 cycle/m) in rad/m: the fit uses the part
 of it that the profile resolves (longer than 4 wavelengths, at least 8 points per wavelength)."""
@@ -103,6 +111,34 @@ def read_profile(path) -> tuple[np.ndarray, np.ndarray]:
     return data[:, 0], data[:, 1]
 
 
+def elevation_in_metres(distance_m, elevation, elevation_scale: float | None = None,
+                        source: str = "profile") -> np.ndarray:
+    """The elevation [m] of a profile: ``elevation`` times ``elevation_scale`` if one is given
+    (0.001 for a file in mm, 1 to take the values as metres whatever they look like); without
+    one the values must be metres, and ValueError (naming ``source``) says when they evidently
+    are not: an elevation range above MAX_ELEVATION_RANGE_M after a linear detrend together with a
+    median grade above MAX_MEDIAN_GRADE (half of the road steeper than any street)."""
+    e = np.asarray(elevation, dtype=float)
+    if elevation_scale is not None:
+        check_positive("elevation_scale", elevation_scale)
+        return e * float(elevation_scale)
+    z = np.asarray(distance_m, dtype=float)
+    if z.shape != e.shape or z.ndim != 1 or len(z) < 2 or not (np.isfinite(z).all() and np.isfinite(e).all()):
+        return e                             # arrays not read from a file: profile_road refuses them
+    span = float(np.ptp(prepared_elevation(z, e)))
+    dz, de = np.diff(z), np.diff(e)
+    ahead = dz > 0
+    grade = float(np.median(np.abs(de[ahead] / dz[ahead]))) if ahead.any() else 0.0
+    if span > MAX_ELEVATION_RANGE_M and grade > MAX_MEDIAN_GRADE:
+        raise ValueError(
+            f"{source}: elevation range {span:.3g} m over {z[-1] - z[0]:.4g} m of road, median grade {grade:.3g} "
+            f"between neighbouring points: expected metres (allowed a range <= {MAX_ELEVATION_RANGE_M:g} m or a "
+            f"median grade <= {MAX_MEDIAN_GRADE:g}); the values look like millimetres: divide them by 1000 with "
+            "--elevation-scale 0.001 ([road] elevation_scale = 0.001 in a study file; 0.01 for cm), or give 1 to "
+            "read them as metres anyway")
+    return e
+
+
 def prepared_elevation(distance_m, elevation_m, detrend: str = "linear") -> np.ndarray:
     """The elevation the car sees [m]: relative to the first point, without its linear trend
     (``detrend = "linear"``, default) or as measured (``"none"``)."""
@@ -142,7 +178,7 @@ def profile_warnings(distance_m, elevation_m, speed_m_s: float | None = None, de
                    f"{speed_m_s / (2 * np.median(dz)):.3g} Hz at {speed_m_s * 3.6:g} km/h: wheel hop (about 10 Hz) "
                    "and the seat's modes may miss part of their input")
     span = float(np.ptp(prepared_elevation(z, elevation_m, detrend)))
-    if span > 0.5:
+    if span > MAX_ELEVATION_RANGE_M:
         out.append(f"the elevation spans {span:.3g} m after detrending: are the values in mm? they are read in m")
     if z[-1] - z[0] > 50e3:
         out.append(f"the profile is {(z[-1] - z[0]) / 1e3:.3g} km long: is the distance in mm? it is read in m")
@@ -171,6 +207,7 @@ def roughness(distance_m, elevation_m, detrend: str = "linear") -> dict:
 
     The Welch density is averaged in third-octave bands, and each band weighs the same in the
     log least squares (linearly spaced bins would let the short waves decide). Two fits are made:
+
     - eq. (10)'s shape, giving S_g(Omega_ref) per cycle/m and its class in the paper's
       convention;
     - ISO 8608's shape G_d(n) = G_d(n0) (n / n0)^-2, giving G_d(n0) and ISO's class.

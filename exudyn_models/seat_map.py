@@ -140,10 +140,11 @@ def seat_map(out: Path, amplitude_m=0.10, frequency_hz=10.0, kappa3=(0.1, 2.0, 2
 
     def limit(value, unit=""):
         return "none" if value is None else f"{value:g}{unit}"
-    title = (f"Seat map: bump {amplitude_m:g} m at {frequency_hz:g} Hz, {damper} damper; limits: HIC15 "
+    title = (f"Seat map: bump x_g = {amplitude_m:g} m at {frequency_hz:g} Hz, {damper} damper; limits: HIC15 "
              f"{limit(hic_limit)}, pelvis {limit(pelvis_load_limit_N, ' N')}, seat travel {limit(seat_travel_limit_m, ' m')}")
-    figure = plot_seat_map(k_values, z_values, hic, load, feasible,
-                           None if best is None else (best["kappa3"], best["zeta3"]), out / "seat_map.png", title)
+    figure = plot_seat_map(k_values, z_values, hic, load, travel, feasible,
+                           None if best is None else (best["kappa3"], best["zeta3"]), out / "seat_map.png", title,
+                           (hic_limit, pelvis_load_limit_N, seat_travel_limit_m), seat_stiffness_from_kappa3(1.0))
     result = SeatMap(amplitude_m, frequency_hz, damper, hic_limit, pelvis_load_limit_N, seat_travel_limit_m, ds,
                      feasible, best, summary.wall_time_s, summary.failed,
                      (figure, out / "seat_map.nc", out / "seat_map.json"))

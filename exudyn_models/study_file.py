@@ -8,8 +8,9 @@ Tables (all optional except what the analysis needs; see ``studies/*.toml``):
 - ``[parameters]``: changes to the paper's defaults, by symbol (``k3 = 2e5``, ``damper = "bilinear"``).
 - ``[road]``: ``type`` (bump, pothole, irregularity), ``amplitude_m``, and ``frequency_hz`` or
   ``speed_kmh`` with ``length_m``; ``phase_rad`` for an irregularity. Or ``type = "profile"``
-  with ``file`` (distance, elevation [m]; relative to the study file), ``speed_kmh`` and
-  ``detrend`` (linear, none).
+  with ``file`` (distance, elevation [m]; relative to the study file), ``speed_kmh``,
+  ``detrend`` (linear, none) and ``elevation_scale`` (a factor on the file's elevations: 0.001
+  for mm; without it, elevations evidently not in metres are refused).
 - ``[run]``: ``duration_s``, ``step_s``, ``user_functions`` (symbolic, python),
   ``check_accuracy`` (true: each case also runs at half the step and reports estimated errors).
 - ``[output]``: ``histories`` (true writes every case's histories), ``quantities`` (the scalars
@@ -141,7 +142,7 @@ def _validate_case(spec: dict) -> None:
 
 
 _ROAD_RANGES = {"amplitude_m": check_non_negative, "frequency_hz": check_positive, "speed_kmh": check_positive,
-                "length_m": check_positive}
+                "length_m": check_positive, "elevation_scale": check_positive}
 _RUN_RANGES = {"duration_s": check_positive, "step_s": check_positive, "max_steps": check_max_setting,
                "max_cases": check_max_setting, "case_timeout_s": check_positive}
 
@@ -253,7 +254,7 @@ class _Transient(_Analysis):
     def unsweepable(self, table, key, items):
         if table == "run" and key in RUN_LIMITS:
             return "cannot be swept (a limit of the whole study)"
-        if table == "road" and (key == "file" or (key == "type" and "profile" in items)):
+        if table == "road" and (key in ("file", "elevation_scale") or (key == "type" and "profile" in items)):
             return "cannot be swept (a profile file is read once per study: one study per file)"
         return super().unsweepable(table, key, items)
 

@@ -21,6 +21,7 @@ from .cases import HarmonicSweepCase, run_case, spec_model
 from .frequency_response import linear_harmonic_response
 from .harmonic import sweep_frequencies
 from .harmonic_results import Sweep, per_mass, response_descriptions, sweep_descriptions
+from .statics import static_equilibrium
 from .study import CasesFailed, StudySummary, run_study
 
 DIRECTIONS = ("up", "down")
@@ -100,13 +101,13 @@ def sweep_figures(out: Path, sweeps: dict, linear: dict, label: str, stem: str, 
 
     trans, rms = response_panels(model)
     colors = {a: f"C{i}" for i, a in enumerate(sorted({a for a, _ in sweeps}))}
-    curves = [(sw.to_dataset(), f"{1e3 * a:g} mm, {d}", colors[a], "-" if d == "up" else "--")
-              for (a, d), sw in sorted(sweeps.items())]
-    lin = [(ds, f"linear, {1e3 * a:g} mm, {cal}", colors[a]) for cal, per_amp in linear.items()
-           for a, ds in per_amp.items()]
+    curves = [(sw.to_dataset(), f"{1e3 * a:g} mm, sweep {d}", colors[a], "-" if d == "up" else "--")
+              for (a, d), sw in sorted(sweeps.items(), key=lambda item: (item[0][0], item[0][1] != "up"))]
+    lin = [(ds, f"linear, {1e3 * a:g} mm, {cal} calibration", colors[a], ":" if cal == "tangent" else "-.")
+           for cal, per_amp in linear.items() for a, ds in per_amp.items()]
     # a linear transmissibility does not depend on the amplitude: one curve per calibration
-    lin_t = [(next(iter(per_amp.values())), f"linear, {cal}", "k" if cal == "tangent" else "0.55")
-             for cal, per_amp in linear.items()]
+    lin_t = [(next(iter(per_amp.values())), f"linear, {cal} calibration", "k" if cal == "tangent" else "0.55",
+              ":" if cal == "tangent" else "-.") for cal, per_amp in linear.items()]
     files = [plot_sweep_response(curves, lin_t, "transmissibility", [m for m, _ in trans], [t for _, t in trans],
                                  ["transmissibility [-]"] * len(trans), out / f"{stem}_transmissibility.png",
                                  f"{label}: seat transmissibility")]
@@ -114,8 +115,10 @@ def sweep_figures(out: Path, sweeps: dict, linear: dict, label: str, stem: str, 
         files.append(plot_sweep_response(curves, lin, "rms_acceleration", [m for m, _ in rms], [t for _, t in rms],
                                          ["RMS acceleration [m/s$^2$]"] * len(rms),
                                          out / f"{stem}_rms_acceleration.png", f"{label}: RMS acceleration", log=True))
-    strobe = next(iter(sweeps.values())).strobe_coordinate.replace("_", " ")
-    files.append(plot_bifurcation(curves, out / f"{stem}_bifurcation.png", f"{label}: stroboscopic {strobe} displacement"))
+    strobe = next(iter(sweeps.values())).strobe_coordinate
+    static = float(static_equilibrium(model).x[model.mass_index(strobe)])
+    files.append(plot_bifurcation([ds for ds, *_ in curves], out / f"{stem}_bifurcation.png",
+                                  f"{label}: stroboscopic {strobe.replace('_', ' ')} displacement", static))
     return files
 
 

@@ -27,7 +27,7 @@ WK_BAND_EDGE_HZ = 20.0
 B profile of studies/data at 60 km/h, 0.2 % of the seat's Wk-weighted power of the coupled
 model lies above 20 Hz (Wk has fallen to 0.64 there and keeps falling as 1/f)."""
 WK_MAX_ERROR = 0.05
-"""Largest relative error of the digital filter's magnitude against the analog |Wk| over
+"""Largest relative error of the digital filter's magnitude against the analog abs(Wk) over
 0.5 Hz .. WK_BAND_EDGE_HZ."""
 WK_MIN_SAMPLING_HZ = 160.0
 """Lowest sampling rate [Hz] accepted by :func:`weighted`. Measured (tests/test_comfort.py):
@@ -55,7 +55,7 @@ def _wk_polynomials():
 
 
 def wk_weighting(frequency_hz) -> np.ndarray:
-    """|Wk(i 2 pi f)|, the ISO 2631-1 vertical weighting factor."""
+    """abs(Wk(i 2 pi f)), the ISO 2631-1 vertical weighting factor."""
     num, den = _wk_polynomials()
     s = 2j * np.pi * np.asarray(frequency_hz, dtype=float)
     return np.abs(np.polyval(num, s) / np.polyval(den, s))

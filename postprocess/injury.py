@@ -12,9 +12,9 @@ HIC_WINDOW_S = 0.015
 
 def head_injury_criterion(t: np.ndarray, acceleration_m_s2: np.ndarray, max_window_s: float = HIC_WINDOW_S,
                           g: float = G_M_S2) -> tuple[float, tuple[float, float]]:
-    """HIC = max over t1 < t2 <= t1 + max_window of (t2 - t1) [ (1/(t2 - t1)) int |a|/g dt ]^2.5 (eq. (9)).
+    """HIC = max over t1 < t2 <= t1 + max_window of (t2 - t1) [ (1/(t2 - t1)) int abs(a)/g dt ]^2.5 (eq. (9)).
 
-    ``t`` must be a uniform grid [s]. The integral is the trapezoidal rule of |a| (the
+    ``t`` must be a uniform grid [s]. The integral is the trapezoidal rule of abs(a) (the
     criterion is defined for the magnitude of the acceleration; eq. (9) writes the vertical
     head acceleration x7''). Every window between two samples up to ``max_window_s`` long is
     evaluated, one window length at a time over all start samples, so the cost is

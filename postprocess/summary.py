@@ -24,12 +24,12 @@ rubber bump stop (a few cm long) is crushed solid and the linear stopper of eq. 
 
 
 def peak_abs_accelerations(result) -> dict[str, float]:
-    """Peak |absolute acceleration| [m/s^2] of every mass."""
+    """Peak abs(absolute acceleration) [m/s^2] of every mass."""
     return {n: float(np.max(np.abs(result.a[:, i]))) for i, n in enumerate(result.mass_names)}
 
 
 def peak_loads(result) -> dict[str, float]:
-    """Peak load [N] = mass x peak |absolute acceleration| (paper, Section 3.1)."""
+    """Peak load [N] = mass x peak abs(absolute acceleration) (paper, Section 3.1)."""
     peaks = peak_abs_accelerations(result)
     masses = dict(zip(result.mass_names, result.model.mass_vector_kg))
     return {n: float(masses[n] * peaks[n]) for n in LOAD_MASSES if n in masses}

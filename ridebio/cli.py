@@ -78,10 +78,40 @@ def _plan(command: str, **items) -> dict:
     return {"command": command, "dry_run": True, **items}
 
 
+def _plan_text(plan: dict) -> str:
+    """A :func:`_plan` on one line, for ``--dry-run`` without ``--json`` (units in the keys' names)."""
+    def text(value):
+        if isinstance(value, float):
+            return f"{value:.4g}"
+        if isinstance(value, dict):
+            return "{" + ", ".join(f"{k} = {text(v)}" for k, v in value.items()) + "}"
+        if isinstance(value, (list, tuple)):
+            return "[" + ", ".join(text(v) for v in value) + "]"
+        return str(value)
+    items = ", ".join(f"{k} = {text(v)}" for k, v in plan.items() if k not in ("command", "dry_run"))
+    return f"{plan['command']}, dry run (nothing run): {items}"
+
+
 def _print_warnings(warnings: list) -> None:
     """A result's warnings (the model left its meaningful range, ...) on stderr, where they never mix with --json."""
     for w in warnings:
         print(f"warning: {w}", file=sys.stderr)
+
+
+def _plural(n: int, noun: str) -> str:
+    """``1 interval``, ``3 intervals``."""
+    return f"{n} {noun}{'' if n == 1 else 's'}"
+
+
+def _per_unit(title: str, values: dict, fmt: str = ".2f", quantity: str = "a") -> list[str]:
+    """Lines ``title [unit]: name value, ...``, one per unit of the coordinates in ``values``
+    (an acceleration in m/s^2, a pitch coordinate's in rad/s^2)."""
+    from postprocess.histories import coordinate_unit
+
+    groups = {}
+    for name, value in values.items():
+        groups.setdefault(coordinate_unit(quantity, name), []).append(f"{name} {value:{fmt}}")
+    return [f"{title} [{unit}]: " + ", ".join(items) for unit, items in groups.items()]
 
 
 def _cmd_modes(args) -> dict:
@@ -112,6 +142,7 @@ def _cmd_modes(args) -> dict:
     if not args.json:
         print(f"{args.model} model, {args.calibration} calibration, natural frequencies [Hz]")
         print(f"{'mode':>4} {'undamped':>9} {'Exudyn':>9} {'paper':>7} {'damped':>8} {'zeta':>6}  dominant")
+        print(f"{'':>4} {'[Hz]':>9} {'[Hz]':>9} {'[Hz]':>7} {'[Hz]':>8} {'[-]':>6}  mass")
         for i, f in enumerate(md.frequencies_hz):
             paper = PAPER_FREQUENCIES_HZ.get(args.model)
             print(f"{i + 1:>4} {f:9.3f} {exudyn_hz[i]:9.3f} {f'{paper[i]:7.2f}' if paper else '      -'} "
@@ -159,22 +190,28 @@ def _cmd_bump(args) -> dict:
         from postprocess.plots import plot_transient_histories
 
         files = write_histories(result, args.out)
-        label = f"{args.frequency:g} Hz, phi = {args.phase:.3g} rad"
+        # the case as the user gave it: the speed and length, or the frequency
+        shape = {0.0: "bump", math.pi: "pothole"}.get(args.phase, f"irregularity (phi = {args.phase:.3g} rad)")
+        crossing = (f", l = {args.length:g} m at {args.speed_kmh:g} km/h (omega / 2 pi = {road.frequency_hz:.3g} Hz)"
+                    if args.speed_kmh is not None else f" at {road.frequency_hz:.3g} Hz")
+        case = f"{shape} x_g = {args.amplitude:g} m{crossing}, {args.damper} damper"
         if any(model.passenger_names()):
             from postprocess.plots import plot_passenger_histories
 
             files.append(plot_passenger_histories([(result, "", {})], args.out / "histories.png",
-                                                  f"half car, x_g = {args.amplitude:g} m, {label}, {args.damper} damper"))
+                                                  f"half car: {case}", summaries=[summary]))
         else:
             files.append(plot_transient_histories(
-                [result], [label], args.out / "histories.png",
-                f"x_g = {args.amplitude:g} m, {args.damper} damper", t_over_tau_max=args.duration / road.tau_s))
+                [result], [f"{model.name} model"], args.out / "histories.png", f"{model.name} model: {case}",
+                t_max_s=args.duration, summaries=[summary]))
         (args.out / "summary.json").write_text(json_output.dumps(summary, indent=2))
         summary["files"] = [str(f) for f in files] + [str(args.out / "summary.json")]
     if not args.json:
-        p = summary["peak_abs_acceleration_m_s2"]
-        print(f"bump x_g = {args.amplitude} m at {args.frequency} Hz, phi = {args.phase} rad, {args.damper} damper")
-        print("peak |acceleration| [m/s^2]: " + ", ".join(f"{k} {v:.2f}" for k, v in p.items()))
+        kind = {0.0: "bump", math.pi: "pothole"}.get(args.phase, "irregularity")
+        print(f"{kind} x_g = {args.amplitude:g} m at {args.frequency:.4g} Hz, phi = {args.phase:.3g} rad, "
+              f"{args.damper} damper")
+        for line in _per_unit("peak |acceleration|", summary["peak_abs_acceleration_m_s2"]):
+            print(line)
         if summary["peak_load_N"]:                 # a half car reports them per passenger below
             print("peak load [N]: " + ", ".join(f"{k} {v:.0f}" for k, v in summary["peak_load_N"].items()))
         if "axles" in summary:                         # a half car, with or without passengers
@@ -190,9 +227,10 @@ def _cmd_bump(args) -> dict:
             print(f"d2 range [m]: {summary['d2_min_m']:.4f} .. {summary['d2_max_m']:.4f}")
             t1, t2 = summary["hic15_window_s"]
             print(f"HIC15: {summary['hic15']:.4g} over [{t1:.4f}, {t2:.4f}] s")
-            print(f"tyre lift-off: {summary['tyre_liftoff_s'] * 1e3:.1f} ms in {len(summary['tyre_liftoff_intervals'])} "
-                  f"intervals; seat separation: {summary['seat_separation_s'] * 1e3:.1f} ms in "
-                  f"{len(summary['seat_separation_intervals'])} intervals")
+            print(f"tyre lift-off: {summary['tyre_liftoff_s'] * 1e3:.1f} ms in "
+                  f"{_plural(len(summary['tyre_liftoff_intervals']), 'interval')}; seat separation: "
+                  f"{summary['seat_separation_s'] * 1e3:.1f} ms in "
+                  f"{_plural(len(summary['seat_separation_intervals']), 'interval')}")
         print(f"wall time {summary['settings']['wall_time_s']:.3f} s at step {summary['settings']['step_s'] * 1e3:g} ms")
         if args.check_accuracy:
             a = summary["accuracy"]
@@ -207,7 +245,11 @@ def _cmd_bump(args) -> dict:
 
 
 def _cmd_run(args) -> dict:
+    import contextlib
+
     from exudyn_models.cases import run_case
+    from exudyn_models.harmonic import sweep_frequencies
+    from exudyn_models.progress_files import ProgressFiles
     from exudyn_models.study import run_study
     from exudyn_models.study_file import load_study
 
@@ -217,14 +259,22 @@ def _cmd_run(args) -> dict:
         return _plan("run", study=study.name, cases=len(study.cases), grid_axes=study.grid_axes,
                      analysis=study.cases[0].spec["analysis"] if study.cases else None)
     (args.out / "study.toml").write_text(study.attributes["study_file"])
-    summary = run_study(study.cases, args.out, run_case, workers=args.workers, scheduler=args.scheduler,
-                        progress=not args.quiet, name=study.name, attributes=study.attributes,
-                        grid_axes=study.grid_axes,
-                        case_timeout_s=study.case_timeout_s if args.case_timeout is None else args.case_timeout)
+    sweeps = [c for c in study.cases if c.spec["analysis"] == "harmonic-sweep"]
+    per_frequency = bool(sweeps) and not (args.quiet or args.json)
+    # a sweep is one case: count its frequencies, as `ridebio sweep` does, not the sweeps
+    bar = ProgressFiles(args.out, {c.case_id: len(sweep_frequencies(**{k: c.spec["sweep"][k] for k in
+                                                                       ("fmin_hz", "fmax_hz", "df_hz", "direction")}))
+                                   for c in sweeps}, study.name, unit="frequency") if per_frequency \
+        else contextlib.nullcontext()
+    with bar:
+        summary = run_study(study.cases, args.out, run_case, workers=args.workers, scheduler=args.scheduler,
+                            progress=not (args.quiet or per_frequency), name=study.name, attributes=study.attributes,
+                            grid_axes=study.grid_axes,
+                            case_timeout_s=study.case_timeout_s if args.case_timeout is None else args.case_timeout)
     if summary.failed:
         args.exit_status = EXIT_CASES_FAILED
     if not args.json:
-        print(f"{study.name}: {summary.total} cases, {summary.skipped} already done, {summary.computed} computed, "
+        print(f"{study.name}: {_plural(summary.total, 'case')}, {summary.skipped} already done, {summary.computed} computed, "
               f"{len(summary.failed)} failed, {summary.wall_time_s:.1f} s ({summary.workers})")
         for f in summary.failed:
             print(f"  failed {f['case_id']} {f['coordinates']}: {f['error']}")
@@ -241,9 +291,17 @@ def _cmd_run(args) -> dict:
         from exudyn_models.sweeps import study_sweep_figures
 
         result["figures"] = [str(f) for f in study_sweep_figures(study, args.out)]
-        if not args.json:
-            for f in result["figures"]:
-                print(f"wrote {f}")
+    elif study.cases and study.cases[0].spec["analysis"] == "transient" and study.grid_axes and summary.results_file:
+        import xarray as xr
+
+        from postprocess.plots import plot_study_grid
+
+        with xr.open_dataset(summary.results_file) as ds:
+            figure = plot_study_grid(ds.load(), args.out / "results.png", study.cases[0].spec["output"].get("quantities"))
+        result["figures"] = [str(figure)] if figure else []
+    if not args.json:
+        for f in result.get("figures", []):
+            print(f"wrote {f}")
     return result
 
 
@@ -268,7 +326,7 @@ def _study_ensembles(study, out: Path, quiet: bool) -> list:
         if not quiet:
             rms, lin = summary["rms_acceleration_m_s2"], summary["linear_rms_acceleration_m_s2"]
             masses = [m for m in rms if m.endswith(("wheel", "pelvis"))]
-            print(f"{e['label']}: {summary['samples']} samples, {summary['large_amplitude_samples']} of large amplitude; "
+            print(f"{e['label']}: {_plural(summary['samples'], 'sample')}, {summary['large_amplitude_samples']} of large amplitude; "
                   + ", ".join(f"RMS {m} {rms[m]:.3f} (eq. (11) {lin[m]:.3f}) m/s^2" for m in masses))
             for f in files:
                 print(f"  wrote {f}")
@@ -287,15 +345,16 @@ def _cmd_seat_map(args) -> dict:
     if report["failed"]:
         args.exit_status = EXIT_CASES_FAILED
     if not args.json:
+        limits = [f"{name} <= {value:g}{unit}" for name, value, unit in (
+            ("HIC15", args.hic_limit, ""), ("pelvis peak load", args.pelvis_load_limit, " N"),
+            ("seat travel", args.seat_travel_limit, " m")) if value is not None]
         print(f"seat map: {report['feasible_points']} of {report['total_points']} grid points within the limits "
-              f"(HIC15 <= {args.hic_limit}, pelvis peak load <= {args.pelvis_load_limit} N, "
-              f"seat travel <= {args.seat_travel_limit} m), "
-              f"{report['wall_time_s']:.1f} s")
+              f"({', '.join(limits) or 'no limit given'}), {report['wall_time_s']:.1f} s")
         b = report["best"]
         if b is None:
             print("no grid point meets all the limits")
         else:
-            print(f"best point (smallest pelvis peak load): kappa3 = {b['kappa3']:.3g} (k3 = {b['k3_N_m']:.4g} N/m), "
+            print(f"best point (smallest pelvis peak load): kappa3 = {b['kappa3']:.3g} (k3 = {b['k3_N_m'] / 1e3:.4g} kN/m), "
                   f"zeta3 = {b['zeta3']:.3g}: pelvis {b['peak_load_pelvis_N']:.0f} N, HIC15 {b['hic15']:.3g}, "
                   f"seat travel {b['seat_travel_m'] * 1e3:.0f} mm")
             if b["on_grid_edge"]:
@@ -306,39 +365,59 @@ def _cmd_seat_map(args) -> dict:
 
 
 def _cmd_sweep(args):
+    import contextlib
     import tempfile
 
-    from exudyn_models.sweeps import harmonic_sweep
+    from exudyn_models.harmonic import sweep_frequencies
+    from exudyn_models.progress_files import ProgressFiles
+    from exudyn_models.sweeps import harmonic_sweep, sweep_cases
 
     directions = ("up", "down") if args.direction == "both" else (args.direction,)
+    cases = sweep_cases([args.amplitude], args.fmin, args.fmax, args.df, directions, args.model, args.damper,
+                        args.speed_kmh, _vehicle(args))
+    per_direction = len(sweep_frequencies(args.fmin, args.fmax, args.df, "up"))
     if args.dry_run:
-        from exudyn_models.harmonic import sweep_frequencies
-        from exudyn_models.sweeps import sweep_cases
-
-        cases = sweep_cases([args.amplitude], args.fmin, args.fmax, args.df, directions, args.model, args.damper,
-                            args.speed_kmh, _vehicle(args))
-        return _plan("sweep", cases=len(cases), frequencies_per_direction=len(
-            sweep_frequencies(args.fmin, args.fmax, args.df, "up")), directions=list(directions))
+        return _plan("sweep", cases=len(cases), frequencies_per_direction=per_direction, directions=list(directions))
     with tempfile.TemporaryDirectory() as tmp:
         out = args.out or Path(tmp)
-        run = harmonic_sweep(out, args.amplitude, args.fmin, args.fmax, args.df, directions, args.model,
-                             args.calibration, args.damper, args.workers, progress=not args.json,
-                             speed_kmh=args.speed_kmh, vehicle=_vehicle(args))
+        # one bar over every frequency of every sweep (a sweep is one case: the engine's bar would count sweeps)
+        bar = contextlib.nullcontext() if args.json else ProgressFiles(
+            out, {c.case_id: per_direction for c in cases}, f"sweeps {args.model}", unit="frequency")
+        with bar:
+            run = harmonic_sweep(out, args.amplitude, args.fmin, args.fmax, args.df, directions, args.model,
+                                 args.calibration, args.damper, args.workers, progress=False,
+                                 speed_kmh=args.speed_kmh, vehicle=_vehicle(args))
     points = run.points
     if not args.json:
-        for p in points:
-            kind = p["classification"] + (f" (n = {p['period']})" if p["period"] else f" (K = {p['zero_one_K']:.2f})")
-            pelvis = "  ".join(f"{m.replace('pelvis', 'pelvis T')} {v:6.3f}" for m, v in p["transmissibility"].items()
-                               if m.endswith("pelvis"))
-            wheels = "  ".join(f"RMS {m} {v:8.3f}" for m, v in p["rms_acceleration_m_s2"].items() if m.endswith("wheel"))
-            lost = [c.replace("_", " ") for c, lost in p["contact_loss"].items() if lost]
-            print(f"{p['direction']:>4} {p['frequency_hz']:7.3f} Hz  {kind:<26} {pelvis}  {wheels}  "
-                  f"contact loss: {', '.join(lost) or 'none'}")
-        print(f"{len(points)} points, {run.summary.wall_time_s:.1f} s ({run.summary.workers}); damper {args.damper}")
+        for line in _sweep_table(points):
+            print(line)
+        print(f"{_plural(len(points), 'point')}, {run.summary.wall_time_s:.1f} s ({run.summary.workers}); "
+              f"damper {args.damper}")
         if args.out:
             for f in run.files:
                 print(f"wrote {f}")
     return points
+
+
+def _sweep_table(points: list) -> list[str]:
+    """``ridebio sweep``'s table: a header with the units, then one row per (direction, frequency):
+    the motion (period n in forcing periods, or the 0-1 test's K), the pelvis transmissibilities,
+    the wheels' RMS accelerations and the contacts lost."""
+    if not points:
+        return []
+    trans = [m for m in points[0]["transmissibility"] if m.endswith("pelvis")]
+    wheels = [m for m in points[0]["rms_acceleration_m_s2"] if m.endswith("wheel")]
+    columns = [f"T {m} [-]" for m in trans] + [f"RMS {m} [m/s^2]" for m in wheels]
+    widths = [max(len(c), 8) for c in columns]
+    lines = [f"{'dir':>4} {'f [Hz]':>7}  {'motion':<26}" + "".join(f" {c:>{w}}" for c, w in zip(columns, widths))
+             + "  contact loss"]
+    for p in points:
+        kind = p["classification"] + (f" (n = {p['period']})" if p["period"] else f" (K = {p['zero_one_K']:.2f})")
+        values = [p["transmissibility"][m] for m in trans] + [p["rms_acceleration_m_s2"][m] for m in wheels]
+        lost = [c.replace("_", " ") for c, lost in p["contact_loss"].items() if lost]
+        lines.append(f"{p['direction']:>4} {p['frequency_hz']:7.3f}  {kind:<26}"
+                     + "".join(f" {v:>{w}.3f}" for v, w in zip(values, widths)) + f"  {', '.join(lost) or 'none'}")
+    return lines
 
 
 def _cmd_branch(args) -> dict:
@@ -353,7 +432,8 @@ def _cmd_branch(args) -> dict:
                            args.damper, progress=not args.json, speed_kmh=args.speed_kmh, vehicle=_vehicle(args))
     out = branch.as_dict()
     if not args.json:
-        print(f"{len(out['points'])} orbits in {branch.wall_time_s:.1f} s; bifurcations:")
+        print(f"{_plural(len(out['points']), 'orbit')} in {branch.wall_time_s:.1f} s; "
+              + ("bifurcations:" if branch.bifurcations else "no bifurcation"))
         for b in branch.bifurcations:
             mu = b["crossing_multiplier"]
             print(f"  {b['kind']:<16} at {b['frequency_hz']:.4f} Hz (multiplier {mu.real:+.4f}{mu.imag:+.4f}j, "
@@ -398,14 +478,16 @@ def _cmd_random(args) -> dict:
             summary["files"] = [str(f) for f in files]
             (out / "ensemble.json").write_text(json_output.dumps(summary, indent=1))
     if not args.json:
-        print(f"{summary['samples']} samples, {summary['large_amplitude_samples']} of large amplitude "
-              f"(indices {summary['large_amplitude_indices']}), {run.wall_time_s:.1f} s ({run.workers})")
+        large = summary["large_amplitude_indices"]
+        print(f"{_plural(summary['samples'], 'sample')}, {summary['large_amplitude_samples']} of large amplitude"
+              + (f" (indices {', '.join(map(str, large))})" if large else "") + f", {run.wall_time_s:.1f} s ({run.workers})")
         from postprocess.histories import coordinate_unit
 
         width = max(len(m) for m in summary["rms_acceleration_m_s2"])
         for m, v in summary["rms_acceleration_m_s2"].items():
-            print(f"  RMS {m:<{width}} {v:8.4f} {coordinate_unit('a', m):<7}  linear, eq. (11): "
-                  f"{summary['linear_rms_acceleration_m_s2'][m]:8.4f}")
+            unit = coordinate_unit("a", m)
+            print(f"  RMS {m:<{width}} {v:8.3f} {unit:<7}  linear, eq. (11): "
+                  f"{summary['linear_rms_acceleration_m_s2'][m]:8.3f} {unit}")
         iso = summary["iso2631"]
         for seat in [k.removesuffix("seat_weighted_rms_m_s2") for k in iso if k.endswith("seat_weighted_rms_m_s2")]:
             print(f"  ISO 2631-1 {seat.replace('_', ' ')}seat: weighted RMS {iso[seat + 'seat_weighted_rms_m_s2']:.3f} m/s^2, "
@@ -443,7 +525,9 @@ def _rerun_sample(args, road: dict) -> dict:
                                                            for k, v in result.contact_loss.items()},
            "files": [str(f) for f in files]}
     if not args.json:
-        print(f"sample {args.sample} (seed {out['seed']}): " + ", ".join(f"RMS {m} {v:.3f}" for m, v in rms.items()))
+        print(f"sample {args.sample} (seed {out['seed']})")
+        for line in _per_unit("RMS acceleration", rms, ".3f"):
+            print(line)
         for f in files:
             print(f"wrote {f}")
     return out
@@ -455,7 +539,8 @@ def _cmd_profile(args) -> dict:
     from exudyn_models.profile_run import plan_profile_run, run_profile
 
     model = _model(args)
-    plan = plan_profile_run(args.file, args.speed_kmh, model, args.detrend, args.step, args.max_steps)
+    plan = plan_profile_run(args.file, args.speed_kmh, model, args.detrend, args.step, args.max_steps,
+                            args.elevation_scale)
     if args.dry_run:
         return _plan("profile", model=model.name, file=str(args.file), points=len(plan.distance_m),
                      duration_s=plan.duration_s, step_s=plan.step_s, steps=plan.steps)
@@ -484,7 +569,7 @@ def _cmd_profile(args) -> dict:
                                                          summary["peak_abs_acceleration_m_s2"].items()
                                                          if k.endswith(("wheel", "pelvis", "head"))))
         nonlinear, linear = summary["linear"]["rms_acceleration_m_s2"], summary["linear"]["linear_rms_acceleration_m_s2"]
-        print("RMS acceleration, nonlinear / linearized model: " + ", ".join(
+        print("RMS acceleration [m/s^2], nonlinear / linearized model: " + ", ".join(
             f"{m} {nonlinear[m]:.3f} / {linear[m]:.3f}" for m in nonlinear if m.endswith(("wheel", "pelvis"))))
         for seat in [k.removesuffix("seat_weighted_rms_m_s2") for k in summary["iso2631"]
                      if k.endswith("seat_weighted_rms_m_s2")]:
@@ -497,12 +582,15 @@ def _cmd_profile(args) -> dict:
 
 
 def _cmd_reproduce(args) -> dict:
-    from .report import reproduce
+    from .report import reproduce, write_docs_page
 
     if args.dry_run:
         return _plan("reproduce", harmonic=not args.no_harmonic, random=not args.no_random)
-    return reproduce(args.out, progress=not args.json, workers=args.workers, harmonic=not args.no_harmonic,
+    done = reproduce(args.out, progress=not args.json, workers=args.workers, harmonic=not args.no_harmonic,
                      random=not args.no_random)
+    if args.docs_page:
+        done["docs_page"] = [str(f) for f in write_docs_page(args.out, args.docs_page)]
+    return done
 
 
 def _number(name: str, strict: bool):
@@ -563,7 +651,7 @@ def _add_limits(p, steps: bool = False, cases: bool = False, timeout: bool = Fal
                             f"else {MAX_CASES:,})")
     if timeout:
         p.add_argument("--case-timeout", type=_number("--case-timeout", strict=True), metavar="S",
-                       help="record a case still running after S seconds as failed (TimeoutError) and go on "
+                       help="record a case still running after S seconds [s] as failed (TimeoutError) and go on "
                             "(default: a study file's [run] case_timeout_s, else none)")
 
 
@@ -592,7 +680,9 @@ def _shared_options() -> tuple[argparse.ArgumentParser, ...]:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="ridebio", description="Nonlinear passenger-seat-quarter-car biodynamics (Exudyn).")
+    parser = _Parser(prog="ridebio", description="Nonlinear seated-passenger biodynamics on quarter and half cars "
+                     "(Exudyn): modes, bumps and potholes, harmonic sweeps and shooting, random roads, measured "
+                     "profiles, ISO 2631-1 comfort, and study files run by a resumable study engine.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     OUTPUT, VEHICLE, DAMPER, WORKERS = _shared_options()
 
@@ -607,12 +697,16 @@ def build_parser() -> argparse.ArgumentParser:
     m.set_defaults(run=_cmd_modes)
 
     b = sub.add_parser("bump", help="one transient bump or pothole run (eq. (8))",
-                       description="Run the coupled model over an isolated road irregularity, eq. (8).", parents=[OUTPUT, VEHICLE, DAMPER])
-    b.add_argument("--amplitude", type=_number("--amplitude", strict=False), required=True, help="x_g [m]")
+                       description="Run a model (the coupled quarter car, or the half car with its passengers) "
+                                   "over an isolated road irregularity, eq. (8): a bump, a pothole or a phase "
+                                   "between.", parents=[OUTPUT, VEHICLE, DAMPER])
+    b.add_argument("--amplitude", type=_number("--amplitude", strict=False), required=True,
+                   help="height of the irregularity x_g [m]")
     b.add_argument("--model", choices=["coupled", "half-car"], default="coupled",
                    help="coupled quarter car (default) or the half car with a driver and a rear passenger "
                         "(needs --speed-kmh and --length: the rear wheel meets the bump wheelbase / v0 later)")
-    b.add_argument("--frequency", type=_number("--frequency", strict=True), help="omega / 2 pi [Hz]")
+    b.add_argument("--frequency", type=_number("--frequency", strict=True),
+                   help="omega / 2 pi [Hz] of the irregularity (its duration tau = 1 / (2 f))")
     b.add_argument("--speed-kmh", type=_number("--speed-kmh", strict=True),
                    help="instead of --frequency: vehicle speed v0 [km/h], with --length")
     b.add_argument("--length", type=_number("--length", strict=True),
@@ -641,18 +735,24 @@ def build_parser() -> argparse.ArgumentParser:
     s.set_defaults(run=_cmd_run)
 
     r = sub.add_parser("reproduce", help="write every implemented figure of the paper and a report",
-                       description="Reproduce the implemented figures (Fig. 2, Figs. 3-9, the seat map) and write report.md.", parents=[OUTPUT])
+                       description="Reproduce the paper's figures (Fig. 2, Figs. 3-16) and the seat map, and write "
+                                   "report.md: each statement of Sections 3.1-3.3 beside our number and its verdict.",
+                       parents=[OUTPUT])
     r.add_argument("--out", type=_writable_folder, required=True, help="output folder")
     r.add_argument("--workers", type=_count("--workers"), help="workers of the sweeps (default: all cores)")
     r.add_argument("--no-harmonic", action="store_true",
                    help="skip Figs. 10-13 (the harmonic sweeps take about 5 minutes on 2 cores)")
     r.add_argument("--no-random", action="store_true",
                    help="skip Figs. 14-16 (the random-road ensembles take about 10 minutes on 2 cores)")
+    r.add_argument("--docs-page", type=Path, metavar="DIR",
+                   help="also copy report.md and the figures it shows into DIR (the documentation's page of "
+                        "the generated report: docs/report)")
 
     sw = sub.add_parser("sweep", help="harmonic road: steady state over a frequency range (sequential continuation)",
                         description="Steady-state response to a harmonic road, frequency by frequency, each starting "
                                     "from the previous one's final state (Section 3.2).", parents=[OUTPUT, VEHICLE, DAMPER, WORKERS])
-    sw.add_argument("--amplitude", type=_number("--amplitude", strict=True), required=True, help="x_g [m]")
+    sw.add_argument("--amplitude", type=_number("--amplitude", strict=True), required=True,
+                    help="amplitude of the sine road x_g [m]")
     sw.add_argument("--fmin", type=_number("--fmin", strict=True), required=True, help="lowest frequency [Hz]")
     sw.add_argument("--fmax", type=_number("--fmax", strict=True), required=True, help="highest frequency [Hz]")
     sw.add_argument("--df", type=_number("--df", strict=True), required=True, help="frequency step [Hz]")
@@ -669,12 +769,15 @@ def build_parser() -> argparse.ArgumentParser:
     br = sub.add_parser("branch", help="harmonic road: follow periodic orbits by shooting, with their stability",
                         description="Shooting (Newton on the stroboscopic map) and pseudo-arclength continuation of a "
                                     "period-n branch, with Floquet multipliers and bifurcations.", parents=[OUTPUT, VEHICLE, DAMPER])
-    br.add_argument("--amplitude", type=_number("--amplitude", strict=True), required=True, help="x_g [m]")
+    br.add_argument("--amplitude", type=_number("--amplitude", strict=True), required=True,
+                    help="amplitude of the sine road x_g [m]")
     br.add_argument("--fstart", type=_number("--fstart", strict=True), required=True,
                     help="frequency [Hz] of the first orbit (taken from a settled integration)")
     br.add_argument("--fstop", type=_number("--fstop", strict=True), required=True, help="frequency [Hz] to continue to")
     br.add_argument("--period", type=_count("--period"), default=1, help="orbit period in forcing periods (default 1)")
-    br.add_argument("--ds", type=_number("--ds", strict=True), default=0.05, help="continuation step (default 0.05)")
+    br.add_argument("--ds", type=_number("--ds", strict=True), default=0.05,
+                    help="pseudo-arclength step in scaled units [-]: the frequency in Hz, each coordinate by its "
+                         "range, so about the frequency step [Hz] where the branch is flat (default 0.05)")
     br.add_argument("--model", choices=HARMONIC_MODELS, default="coupled", help=HARMONIC_MODEL_HELP)
     br.add_argument("--speed-kmh", type=_number("--speed-kmh", strict=True),
                     help="v0 [km/h]: the road's wavelength is v0 / f; the half car needs it (rear axle delay)")
@@ -684,7 +787,8 @@ def build_parser() -> argparse.ArgumentParser:
     rd = sub.add_parser("random", help="random road: a Monte Carlo ensemble against linear theory (Section 3.3)",
                         description="Ensemble of random road samples (eqs. (10), (12)) through the study engine; "
                                     "acceleration PSDs against eq. (11), large-amplitude samples.", parents=[OUTPUT, VEHICLE, DAMPER, WORKERS])
-    rd.add_argument("--road-class", choices=list("ABCDEFGH"), help="road class (S_g(Omega_ref) = 4e-6 x 4^k)")
+    rd.add_argument("--road-class", choices=list("ABCDEFGH"),
+                    help="road class: S_g(Omega_ref) = 4e-6 x 4^k [m^2/(cycle/m)] for class k = 0 (A) .. 7 (H)")
     rd.add_argument("--sg-ref", type=_number("--sg-ref", strict=True), help="S_g(Omega_ref) [m^2/(cycle/m)] instead of a class")
     rd.add_argument("--sg-unit", choices=["cycle", "rad"], default="cycle",
                     help="read S_g(Omega_ref) (and the class values) per cycle/m, the paper's stated unit "
@@ -694,7 +798,8 @@ def build_parser() -> argparse.ArgumentParser:
     rd.add_argument("--seed", type=_count("--seed", low=0), default=0, help="ensemble seed (default 0)")
     rd.add_argument("--length", type=_number("--length", strict=True), default=2000.0,
                     help="road length L per sample [m] (default 2000)")
-    rd.add_argument("--fmax", type=_number("--fmax", strict=True), default=25.0, help="highest road frequency [Hz]")
+    rd.add_argument("--fmax", type=_number("--fmax", strict=True), default=25.0,
+                    help="highest road frequency [Hz] (default 25)")
     rd.add_argument("--model", choices=["coupled", "quarter-car", "half-car"], default="coupled",
                     help="coupled passenger on a quarter car (default), the quarter car alone, or the half car")
     rd.add_argument("--out", type=_writable_folder, help="folder for the samples, ensemble.nc, ensemble_psd.png")
@@ -714,19 +819,27 @@ def build_parser() -> argparse.ArgumentParser:
     pr.add_argument("--detrend", choices=["linear", "none"], default="linear",
                     help="remove the profile's linear trend (grade), default, or keep it")
     pr.add_argument("--step", type=_number("--step", strict=True), help="time step [s] (default 1 ms)")
+    pr.add_argument("--elevation-scale", type=_number("--elevation-scale", strict=True), metavar="FACTOR",
+                    help="factor from the file's elevation unit to metres [m per unit]: 0.001 for a file in mm, "
+                         "1 to read values that look like mm as metres (default: the file is in m, and one "
+                         "evidently in mm is refused)")
     pr.add_argument("--out", type=_writable_folder, help="folder for histories (.nc, .csv), profile_run.png, summary.json")
     pr.set_defaults(run=_cmd_profile)
 
     sm = sub.add_parser("seat-map", help="HIC15 and pelvis peak load over seat stiffness and damping",
                         description="Map HIC15 and the pelvis peak load over (kappa3, zeta3) for one bump, shade the "
                                     "region within the limits and report the best point (smallest pelvis load).", parents=[OUTPUT, DAMPER, WORKERS])
-    sm.add_argument("--amplitude", type=_number("--amplitude", strict=True), default=0.10, help="x_g [m] (default 0.10)")
-    sm.add_argument("--frequency", type=_number("--frequency", strict=True), default=10.0, help="[Hz] (default 10)")
+    sm.add_argument("--amplitude", type=_number("--amplitude", strict=True), default=0.10,
+                    help="height of the bump x_g [m] (default 0.10)")
+    sm.add_argument("--frequency", type=_number("--frequency", strict=True), default=10.0,
+                    help="omega / 2 pi of the bump [Hz] (default 10)")
     sm.add_argument("--kappa3", type=float, nargs=3, default=[0.1, 2.0, 20], metavar=("MIN", "MAX", "N"),
-                    help="kappa3 = sqrt(k3 / 500 kN/m) grid, linear (default 0.1 2.0 20)")
+                    help="grid of the normalised seat stiffness kappa3 = sqrt(k3 / 500 kN/m) [-], linear "
+                         "(default 0.1 2.0 20)")
     sm.add_argument("--zeta3", type=float, nargs=3, default=[0.05, 2.0, 12], metavar=("MIN", "MAX", "N"),
-                    help="zeta3 grid, logarithmic (default 0.05 2.0 12)")
-    sm.add_argument("--hic-limit", type=_number("--hic-limit", strict=True), help="largest acceptable HIC15")
+                    help="grid of the seat damping ratio zeta3 [-], logarithmic (default 0.05 2.0 12)")
+    sm.add_argument("--hic-limit", type=_number("--hic-limit", strict=True),
+                    help="largest acceptable HIC15 [-] (eq. (9), accelerations in g, time in s)")
     sm.add_argument("--pelvis-load-limit", type=_number("--pelvis-load-limit", strict=True),
                     help="largest acceptable pelvis peak load [N]")
     sm.add_argument("--seat-travel-limit", type=_number("--seat-travel-limit", strict=True),
@@ -771,6 +884,8 @@ def main(argv=None) -> int:
                 warnings.simplefilter("ignore", category)
             result = args.run(args)
         text = json_output.dumps(result) if args.json else None
+        if text is None and isinstance(result, dict) and result.get("dry_run"):
+            text = _plan_text(result)
         for message in dict.fromkeys(f"{w.category.__name__}: {w.message}" for w in caught):
             print(f"warning: {message}", file=sys.stderr)     # one line each, after a successful run
     except KeyboardInterrupt:

@@ -2,6 +2,8 @@
 :class:`~ridebio.paper.Reproduction`, with each section's statements of the paper beside our numbers."""
 from __future__ import annotations
 
+import fnmatch
+import shutil
 from pathlib import Path
 
 from .paper import Reproduction, log_progress, run_reproduction, section_31_statements
@@ -17,14 +19,55 @@ def reproduce(out: Path, progress: bool = True, workers: int | None = None, harm
     (:func:`~ridebio.paper.run_reproduction` computes, :func:`reproduction_report` writes)."""
     out = Path(out)
     run = run_reproduction(out, progress, workers, harmonic, random)
-    (out / "report.md").write_text(reproduction_report(run))
+    (out / "report.md").write_text(reproduction_report(run, out))
     files = run.files + [out / "report.md"]
     log_progress(progress, f"wrote {len(files)} files to {out} in {run.elapsed_s:.1f} s")
     return {"files": [str(f) for f in files], "elapsed_s": run.elapsed_s}
 
 
-def reproduction_report(run: Reproduction) -> str:
-    """report.md of a :class:`~ridebio.paper.Reproduction`: every statement of Sections 3.1-3.3 beside our numbers."""
+HEADLINE_FIGURES = {
+    "frequencies": ("fig02a_k3_tangent.png",),
+    "figs34": ("fig04_xg0.1_constant.png",),
+    "figs59": ("fig05_constant.png", "fig07_constant.png", "fig09_constant.png"),
+    "harmonic": ("fig10_coupled_constant_bifurcation.png", "fig11_biodynamic_constant_transmissibility.png",
+                 "fig12_branch_constant.png", "fig13a_constant.png"),
+    "random": ("fig14_*.png", "fig16_*.png"),
+    "seat_map": ("seat_map/seat_map.png",),
+}
+"""The figures shown in the report, by section (file names, or patterns, relative to the output
+folder; constant damper); the others are listed by name beside them."""
+
+
+def figures(run: Reproduction, out: Path, section: str) -> str:
+    """Markdown images of a section's :data:`HEADLINE_FIGURES` that the run wrote."""
+    names = sorted({Path(f).relative_to(out).as_posix() for f in run.files if Path(f).suffix == ".png"
+                    and Path(f).is_relative_to(out)})
+    shown = [n for pattern in HEADLINE_FIGURES[section] for n in names if fnmatch.fnmatch(n, pattern)]
+    return "\n\n".join(f"![{n}]({n})" for n in dict.fromkeys(shown))
+
+
+def write_docs_page(report_dir: Path, docs_dir: Path) -> list[Path]:
+    """Copy a run's ``report.md`` and the figures it shows into ``docs_dir`` (the documentation's
+    page of the generated report, ``docs/report``), replacing what was there."""
+    report_dir, docs_dir = Path(report_dir), Path(docs_dir)
+    text = (report_dir / "report.md").read_text()
+    shutil.rmtree(docs_dir, ignore_errors=True)
+    docs_dir.mkdir(parents=True)
+    written = [docs_dir / "report.md"]
+    for line in text.splitlines():
+        if line.startswith("![") and "](" in line:
+            name = line[line.index("](") + 2:-1]
+            target = docs_dir / name
+            target.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(report_dir / name, target)
+            written.append(target)
+    written[0].write_text(text)
+    return written
+
+
+def reproduction_report(run: Reproduction, out: Path) -> str:
+    """report.md of a :class:`~ridebio.paper.Reproduction` written into ``out``: every statement
+    of Sections 3.1-3.3 beside our numbers, and the headline figures of each section."""
     design = run.seat_map
     best = design.best
     return f"""# ridebio reproduction report
@@ -43,10 +86,14 @@ reading of eqs. (5)-(7) gives it; the static tangent is 28.6 kN/m).
 Fig. 2: `fig02a_k3_tangent.png`, `fig02a_k3_paper.png`, `fig02b_kc_tangent.png` (the paper
 calibration fixes the seat-pelvis stiffness, so it cannot respond to k_c).
 
+{figures(run, out, "frequencies")}
+
 ## Figs. 3 and 4: bump x_g = 0.02 m and 0.10 m at 1, 5, 10, 20 Hz
 
 The paper does not say which suspension damper Section 3.1 used; both are shown
 (`fig03_*_constant.png`, `fig03_*_bilinear.png`, and the same for Fig. 4).
+
+{figures(run, out, "figs34")}
 
 {section_31_statements(run.bump_summaries)}
 
@@ -65,15 +112,21 @@ The paper does not say which suspension damper Section 3.1 used; both are shown
 - The seat sweeps ({sum(v["cases"] for v in run.fig79.values())} runs, both dampers) took {run.seat_sweep_wall_s:.1f} s
   through the study engine.
 
+{figures(run, out, "figs59")}
+
 {statements_5_9(run.fig56, run.fig79)}
 
 ## Figs. 10-13: harmonic roads (Section 3.2)
 
 {harmonic_text(run.harmonic)}
 
+{figures(run, out, "harmonic")}
+
 ## Figs. 14-16: random roads (Section 3.3)
 
 {random_text(run.random)}
+
+{figures(run, out, "random")}
 
 ## Seat map (beyond the paper)
 
@@ -85,6 +138,8 @@ Best point (the smallest pelvis load within the limits): {"none" if best is None
 f"kappa3 = {best['kappa3']:.3g} (k3 = {best['k3_N_m']:.4g} N/m), zeta3 = {best['zeta3']:.3g}: pelvis {best['peak_load_pelvis_N']:.0f} N, HIC15 {best['hic15']:.3g}, seat travel {1e3 * best['seat_travel_m']:.0f} mm"}.
 {"The best point lies on the edge of the grid, so the optimum may lie beyond it." if best and best["on_grid_edge"] else ""}
 Try other limits with `ridebio seat-map --hic-limit H --pelvis-load-limit N --seat-travel-limit M --out DIR`.
+
+{figures(run, out, "seat_map")}
 
 """
 

@@ -68,7 +68,7 @@ def figures_7_8_9(out: Path, workers=None, progress=True, dampers=("constant", "
                       for z in ZETA3_CURVES}
             files.append(plot_seat_sweep(ds.kappa3.values, curves, out / f"{figure}_{damper}.png",
                                          r"$\kappa_3 = \sqrt{k_3/k_s}$ [-]",
-                                         f"Fig. {figure[-1]}: bump 0.10 m at {frequency:g} Hz, {damper} damper",
+                                         f"Fig. {figure[-1]}: bump x_g = 0.10 m at {frequency:g} Hz, {damper} damper",
                                          marker_x=1.0, marker_label=r"default seat, $\kappa_3$ = 1"))
             spreads = {q: spread_over(ds[q].values, axis=1) for q in SWEEP_QUANTITIES}
             numbers[f"{figure}_{damper}"] = {
@@ -87,8 +87,8 @@ def figures_7_8_9(out: Path, workers=None, progress=True, dampers=("constant", "
                   for k in KAPPA3_CURVES}
         files.append(plot_seat_sweep(ds.zeta3.values, curves, out / f"fig09_{damper}.png",
                                      r"seat damping ratio $\zeta_3$ [-]",
-                                     f"Fig. 9: bump 0.10 m at 10 Hz, {damper} damper", marker_x=0.5,
-                                     marker_label=r"default seat, $\zeta_3$ = 0.5"))
+                                     f"Fig. 9: bump x_g = 0.10 m at 10 Hz, {damper} damper", marker_x=0.5,
+                                     marker_label=r"default seat, $\zeta_3$ = 0.5", xscale="log"))
         spreads = {q: spread_over(ds[q].values, axis=1) for q in SWEEP_QUANTITIES}
         z = ds.zeta3.values
         low, high = z <= 0.2 + 1e-12, z >= 0.2 - 1e-12

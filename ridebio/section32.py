@@ -19,6 +19,7 @@ from exudyn_models.frequency_response import linear_harmonic_response
 from exudyn_models.harmonic import frequency_sweep, poincare_section, strobe_coordinate, sweep_frequencies
 from exudyn_models.harmonic_results import Sweep
 from exudyn_models.models import build_model
+from exudyn_models.statics import static_equilibrium
 from exudyn_models.sweeps import DIRECTIONS, linear_curves, run_sweeps, sweep_figures
 
 from .statements import Statement, render
@@ -62,14 +63,18 @@ def figures_10_13(out: Path, workers=None, progress=True, damper="constant"):
         source = down if f < 8.0 else up
         strobe = poincare_section(model, 0.02, f, source.final_state(f), samples=300)
         sections.append((f"{f:g} Hz", strobe.position(pelvis), strobe.velocity(pelvis)))
-    files.append(plot_poincare(sections[:5], out / f"fig13a_{damper}.png", "Fig. 13a: Poincare sections, 0.02 m"))
-    files.append(plot_poincare(sections[5:], out / f"fig13b_{damper}.png", "Fig. 13b: Poincare sections, 0.02 m"))
+    static = float(static_equilibrium(model).x[model.mass_index(pelvis)])
+    files.append(plot_poincare(sections[:5], out / f"fig13a_{damper}.png",
+                               f"Fig. 13a: Poincare sections, x_g = 0.02 m, {damper} damper", static))
+    files.append(plot_poincare(sections[5:], out / f"fig13b_{damper}.png",
+                               f"Fig. 13b: Poincare sections, x_g = 0.02 m, {damper} damper", static))
     branch = follow_branch(None, 0.02, 6.5, 8.0, 1, 0.05, "coupled", damper, progress=False)
     ds_branch = branch.to_dataset()
     ds_branch.to_netcdf(out / "data" / f"branch_0.02_{damper}.nc", engine="scipy")
     files.append(plot_branch(ds_branch, out / f"fig12_branch_{damper}.png",
-                             f"Period-1 branch by shooting, 0.02 m, {damper} damper",
-                             sweeps=[(up.to_dataset(), "sweep up", "C0"), (down.to_dataset(), "sweep down", "C1")]))
+                             f"Period-1 branch by shooting, x_g = 0.02 m, {damper} damper",
+                             sweeps=[(up.to_dataset(), "sequential sweep up", "C0"),
+                                     (down.to_dataset(), "sequential sweep down", "C1")]))
     numbers["branch"] = {"wall_time_s": branch.wall_time_s, "orbits": len(branch.frequency_hz),
                          "bifurcations": [{"frequency_hz": b["frequency_hz"], "kind": b["kind"],
                                            "multiplier": [b["crossing_multiplier"].real, b["crossing_multiplier"].imag]}

@@ -51,8 +51,8 @@ def write_ensemble(out: Path, cases, model, road: dict, label: str, title: str) 
     ds = ensemble.to_dataset()
     files = [out / f"{label}.nc", out / f"{label}.json"]
     ds.to_netcdf(files[0], engine="scipy")
-    masses = [m for m in model.mass_names if m.endswith("wheel")] + [m for m in model.mass_names if m.endswith("pelvis")]
-    files.append(plot_ensemble_psd(ds, masses, out / f"{label}_psd.png", title))
+    rows, seats = _psd_panels(model)
+    files.append(plot_ensemble_psd(ds, rows, out / f"{label}_psd.png", title, weighted=seats))
     step = cases[0].spec.get("run", {}).get("step_s")
     for index, seed in zip(ensemble.sample[ensemble.large_amplitude], ensemble.large_amplitude_seeds):
         folder = out / f"{label}_large_amplitude"
@@ -64,6 +64,18 @@ def write_ensemble(out: Path, cases, model, road: dict, label: str, title: str) 
         files.append(path)
     files[1].write_text(json_output.dumps(ensemble.as_dict(), indent=1))
     return ensemble, files
+
+
+def _psd_panels(model) -> tuple[list, list]:
+    """(rows of masses, seats) of an ensemble's PSD figure: per axle and passenger, the wheel,
+    the seat (also Wk-weighted) and the pelvis; the wheel and the body of a car without passengers."""
+    wheels = [m for m in model.mass_names if m.endswith("wheel")]
+    seats = [model.passenger_coordinate(p, "seat") for p in model.passenger_names()]
+    pelvises = [model.passenger_coordinate(p, "pelvis") for p in model.passenger_names()]
+    columns = [wheels, seats, pelvises] if seats else [wheels, [m for m in model.mass_names if m == "body"]]
+    columns = [c for c in columns if c]
+    rows = [[c[i] if i < len(c) else None for c in columns] for i in range(max(len(c) for c in columns))]
+    return rows, seats
 
 
 def _band_ratio(ds, mass):
@@ -103,13 +115,18 @@ def figures_14_16(out: Path, workers=None, progress=True, damper="constant", sg_
         }
         d300.to_netcdf(out / "data" / f"ensemble_{name}_{variant}.nc", engine="scipy")
     a = results["A_120"]
-    files.append(plot_psd_family([(f"m = {m}", ds) for m, (_, ds) in a.items()], ("wheel", "pelvis"),
-                                 out / f"fig14_{variant}.png", f"Fig. 14: class A, 120 km/h, {damper} damper"))
-    files.append(plot_cumulative_rms([(f"m = {m}", ds) for m, (_, ds) in a.items()], ("wheel", "pelvis"),
-                                     out / f"fig15_{variant}.png", "Fig. 15: cumulative RMS, class A, 120 km/h"))
-    files.append(plot_psd_family([(f"{v} km/h, m = {m}", results[f"BC_{v}"][m][1]) for v in (60, 120) for m in (10, 100, 300)],
+    unit = "" if sg_unit == "cycle" else f", S_g per {sg_unit}/m"
+    files.append(plot_psd_family([(f"mean of m = {m} samples", ds) for m, (_, ds) in a.items()], ("wheel", "pelvis"),
+                                 out / f"fig14_{variant}.png", f"Fig. 14: class A road, 120 km/h, {damper} damper{unit}"))
+    files.append(plot_cumulative_rms([(f"mean of m = {m} samples", ds) for m, (_, ds) in a.items()], ("wheel", "pelvis"),
+                                     out / f"fig15_{variant}.png",
+                                     f"Fig. 15: cumulative RMS, class A road, 120 km/h, {damper} damper{unit}"))
+    files.append(plot_psd_family([(f"{v} km/h, m = {m} samples", results[f"BC_{v}"][m][1],
+                                   {"color": color, "ls": ls, "lw": 1.0})
+                                  for v, color in ((60, "C0"), (120, "C3")) for m, ls in ((10, ":"), (100, "-."), (300, "-"))],
                                  ("wheel", "pelvis"), out / f"fig16_{variant}.png",
-                                 f"Fig. 16: class B-C (S_g = 32e-6), 60 and 120 km/h, {damper} damper"))
+                                 f"Fig. 16: class B-C road (S_g = 32e-6 m^2/({sg_unit}/m)), 60 and 120 km/h, "
+                                 f"{damper} damper"))
     (out / "data" / f"figs14_16_numbers_{variant}.json").write_text(json_output.dumps(numbers, indent=1))
     return files, numbers
 

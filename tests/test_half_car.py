@@ -1,4 +1,4 @@
-"""The pitch-plane half car (issue 7): equivalence with quarter cars, modes against a hand-built
+"""The pitch-plane half car: equivalence with quarter cars, modes against a hand-built
 eigenproblem, and the road delay between the axles, all through Exudyn's rigid body."""
 import math
 

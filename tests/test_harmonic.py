@@ -45,3 +45,12 @@ def test_sweep_dataset_holds_every_point(tmp_path):
     assert list(ds.frequency.values) == [3.2, 3.1, 3.0] and ds.strobe_x4.shape[0] == 3
     assert out["scalars"]["periodic_points"] == 3 and ds.attrs["damper"] == "constant"
     ds.to_netcdf(tmp_path / "s.nc", engine="scipy")
+
+
+def test_a_step_equal_to_the_range_gives_both_ends():
+    """4.1 - 4.0 is 0.0999... in floating point: df = 0.1 must not be refused as wider than the range."""
+    from exudyn_models.harmonic import sweep_frequencies
+
+    assert list(sweep_frequencies(4.0, 4.1, 0.1, "up")) == [4.0, 4.1]
+    with pytest.raises(ValueError, match="df_hz = 0.2 is out of range"):
+        sweep_frequencies(4.0, 4.1, 0.2, "up")

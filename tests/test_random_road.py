@@ -211,7 +211,7 @@ def test_half_car_on_a_class_a_road_follows_eq11_with_the_axle_delay():
 
 def test_a_sample_whose_length_is_no_whole_number_of_steps_runs():
     """21 km/h over 130 m lasts 22.2857 s: the table has round(T / dt) points, a spacing 2e-5
-    below the step; it used to be refused as "step_s > the road's point spacing" at the worker."""
+    below the step, which must not be refused as "step_s > the road's point spacing" at the worker."""
     from exudyn_models.cases import ensemble_cases, run_case
 
     road = {"road_class": "A", "speed_kmh": 21.0, "length_m": 130.0, "f_max_hz": 25.0}

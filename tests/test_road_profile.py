@@ -254,3 +254,24 @@ def test_a_profile_run_from_arrays_or_a_file_is_the_same_run(tmp_path):
     case = run_case(spec)
     assert case["scalars"]["iso2631_seat_weighted_rms_m_s2"] == pytest.approx(
         run.summary["iso2631"]["seat_weighted_rms_m_s2"], rel=1e-9)
+
+
+def test_elevations_evidently_not_in_metres_are_refused():
+    """A class B road in mm or cm is 1000 or 100 times steeper than any street: refused with the
+    factor to give; a long hilly road (30 m over 5 km) and short steep cobbles stay metres."""
+    from exudyn_models.road_profile import elevation_in_metres
+
+    z, e, _ = synthesise_profile(density_per_rad(16e-6), 1.0, 300.0, 5.0, 0.05, seed=3)
+    np.testing.assert_array_equal(elevation_in_metres(z, e), e)
+    for factor in (1e3, 1e2):
+        with pytest.raises(ValueError, match=r"^road\.csv: elevation range .* m over 299.9 m of road.*millimetres.*"
+                                             r"--elevation-scale 0\.001"):
+            elevation_in_metres(z, factor * e, source="road.csv")
+    np.testing.assert_allclose(elevation_in_metres(z, 1e3 * e, 0.001), e, rtol=1e-12)
+    np.testing.assert_array_equal(elevation_in_metres(z, 1e3 * e, 1), 1e3 * e)       # taken as metres anyway
+    hill = np.linspace(0.0, 5000.0, 5001)
+    assert elevation_in_metres(hill, 30.0 * np.sin(np.pi * hill / 5000.0) + e[0]).max() == pytest.approx(30.0 + e[0])
+    cobbles = np.arange(0.0, 20.0, 0.002)
+    elevation_in_metres(cobbles, 0.01 * np.abs(np.sin(np.pi * cobbles / 0.02)))
+    with pytest.raises(ValueError, match="elevation_scale = -1 is out of range"):
+        elevation_in_metres(z, e, -1)

@@ -1,7 +1,7 @@
 """Transient runs against an independent scipy reference of the 7-DOF equations of motion.
 
 The reference below is written from the paper (Section 2, eqs. (3)-(8); Section 3 parameter
-values) and the design notes' "Physics conventions" (DESIGN.md) only; it imports nothing from
+values) and the sign convention of :mod:`exudyn_models.force_laws` only; it imports nothing from
 ``exudyn_models`` except to run the project's transient for comparison. Its force laws are
 plain scalar Python, the seat-pelvis series split d4 = d4c + d4p is found numerically (brentq,
 not the closed-form cubic root), and static equilibrium is solved element by element.
@@ -240,7 +240,7 @@ def test_reference_static_equilibrium():
     y0, d = static_state()
     acc = np.array(accelerations(0.0, y0, flat_road, False))
     assert np.max(np.abs(acc)) < 1e-9, acc            # measured 2.5e-12 m/s^2
-    assert d[1] == pytest.approx(0.2917, abs=1e-4)    # DESIGN.md: static d2 about 0.29 m
+    assert d[1] == pytest.approx(0.2917, abs=1e-4)    # static d2 about 0.29 m
     assert d2e < d[1] < d2c
     # the project's transient starts from the same state (measured difference 6e-17 m)
     res = project_run("bump-constant")

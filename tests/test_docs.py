@@ -1,0 +1,97 @@
+"""Every code example of the documentation and the README runs.
+
+- ```python blocks: the blocks of one page run in order, in one fresh process, in an empty
+  folder (so a page may build on its earlier blocks);
+- ```bash blocks: every line starting with ``ridebio`` runs in a folder holding a copy of
+  ``studies/``, and must exit 0; a line whose comment starts with ``long:`` runs with
+  ``--dry-run`` (it is checked, not run: it takes minutes);
+- a block whose first line is ``# not run: <reason>`` needs what a test cannot have (a SLURM
+  cluster, a dask scheduler) and is skipped, the reason stated on the page.
+
+The command lines run in the slow set (``-m slow``; a sweep and a branch take a while); the
+gallery scripts (``examples/``) run when the documentation is built (``.ci/run``).
+"""
+from __future__ import annotations
+
+import os
+import re
+import shlex
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+PAGES = sorted((ROOT / "docs").glob("*.md")) + [ROOT / "README.md"]
+FENCE = re.compile(r"^```(\w+)\n(.*?)^```", re.S | re.M)
+
+
+def blocks(page: Path, language: str) -> list[str]:
+    found = [body for lang, body in FENCE.findall(page.read_text()) if lang == language]
+    return [b for b in found if not b.lstrip().startswith("# not run:")]
+
+
+def commands(page: Path) -> list[str]:
+    lines = []
+    for block in blocks(page, "bash"):
+        for line in block.splitlines():
+            line = line.strip()
+            if not line.startswith("ridebio "):
+                continue
+            command, _, comment = line.partition("#")
+            command = command.strip()
+            if comment.strip().startswith("long:"):
+                command += " --dry-run"
+            lines.append(command)
+    return lines
+
+
+def test_the_pages_hold_examples():
+    assert sum(len(blocks(p, "python")) for p in PAGES) >= 4
+    assert sum(len(commands(p)) for p in PAGES) >= 10
+
+
+@pytest.mark.parametrize("page", [p for p in PAGES if blocks(p, "python")], ids=lambda p: p.name)
+def test_python_examples_run(page, tmp_path):
+    code = "\n\n".join(blocks(page, "python"))
+    env = {**os.environ, "MPLBACKEND": "Agg", "PYTHONPATH": str(ROOT)}
+    p = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, timeout=240,
+                       env=env)
+    assert p.returncode == 0, f"{page.name}:\n{p.stderr[-3000:]}"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("page", [p for p in PAGES if commands(p)], ids=lambda p: p.name)
+def test_command_line_examples_run(page, tmp_path):
+    shutil.copytree(ROOT / "studies", tmp_path / "studies")
+    env = {**os.environ, "MPLBACKEND": "Agg", "PYTHONPATH": str(ROOT)}
+    for command in commands(page):
+        argv = [sys.executable, "-m", "ridebio.cli", *shlex.split(command)[1:]]
+        if "--workers" not in argv and argv[3] in ("run", "seat-map", "sweep", "random", "reproduce"):
+            argv += ["--workers", "1"]               # the examples are small: no cluster start-up
+        p = subprocess.run(argv, cwd=tmp_path, capture_output=True, text=True, timeout=600, env=env)
+        assert p.returncode == 0, f"{page.name}: {command}\n{p.stderr[-2000:]}"
+
+
+def test_the_report_shows_its_headline_figures_and_copies_them_into_the_docs(tmp_path):
+    from types import SimpleNamespace
+
+    from ridebio.report import figures, write_docs_page
+
+    out = tmp_path / "run"
+    (out / "seat_map").mkdir(parents=True)
+    made = [out / n for n in ("fig02a_k3_tangent.png", "fig02a_k3_paper.png", "fig14_constant.png",
+                              "seat_map/seat_map.png")]
+    for f in made:
+        f.write_bytes(b"\x89PNG fake")
+    run = SimpleNamespace(files=made)
+    assert figures(run, out, "frequencies") == "![fig02a_k3_tangent.png](fig02a_k3_tangent.png)"
+    assert figures(run, out, "random") == "![fig14_constant.png](fig14_constant.png)"
+    assert figures(run, out, "harmonic") == ""                     # not run: nothing shown
+    (out / "report.md").write_text("# report\n\n" + figures(run, out, "seat_map") + "\n")
+    written = write_docs_page(out, tmp_path / "docs" / "report")
+    assert [p.relative_to(tmp_path / "docs" / "report").as_posix() for p in written] == \
+        ["report.md", "seat_map/seat_map.png"]
+    assert (tmp_path / "docs" / "report" / "report.md").read_text() == (out / "report.md").read_text()

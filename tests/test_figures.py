@@ -1,0 +1,288 @@
+"""Figures on small synthetic data: each plot function writes a non-empty PNG, and the defects a
+reviewer found stay fixed (a seat map of three panels with the feasible region hatched and the
+best point unclipped; one legend entry per sweep direction; log-log ensemble spectra limited to
+the data; histories in seconds with contact-loss spans; a study grid drawn by ``ridebio run``).
+The figures are inspected as matplotlib objects, kept by wrapping ``plots._save``."""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+from types import SimpleNamespace
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+import xarray as xr  # noqa: E402
+from matplotlib.colors import to_rgba  # noqa: E402
+
+from postprocess import plots  # noqa: E402
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+@pytest.fixture
+def figures(monkeypatch):
+    """The Figure objects the plot functions save, in order."""
+    made = []
+    save = plots._save
+
+    def keep(fig, path, title=None):
+        made.append(fig)
+        return save(fig, path, title)
+    monkeypatch.setattr(plots, "_save", keep)
+    return made
+
+
+def _written(path: Path) -> bool:
+    return Path(path).exists() and Path(path).stat().st_size > 1000
+
+
+def _panels(fig):
+    """The data axes of a figure (not colour bars, secondary axes or empty places), in order."""
+    return [ax for ax in fig.axes if ax.get_title(loc="left") and ax.axison]
+
+
+def test_seat_map_has_three_panels_a_hatched_region_and_an_unclipped_star(tmp_path, figures):
+    kappa3, zeta3 = np.linspace(0.2, 2.0, 5), np.geomspace(0.05, 2.0, 4)
+    K, Z = np.meshgrid(kappa3, zeta3, indexing="ij")
+    hic, load, travel = 0.1 + 0.02 * K - 0.01 * Z, 500 + 50 * K - 40 * Z, 0.1 / K
+    feasible = (hic <= 0.12) & (travel <= 0.08)
+    path = plots.plot_seat_map(kappa3, zeta3, hic, load, travel, feasible, (2.0, 2.0), tmp_path / "seat_map.png",
+                               "seat map", limits=(0.12, None, 0.08))
+    assert _written(path)
+    fig = figures[-1]
+    panels = _panels(fig)
+    assert [ax.get_title(loc="left")[:3] for ax in panels] == ["(a)", "(b)", "(c)"]
+    colorbars = [ax.get_ylabel() for ax in fig.axes if ax.get_label() == "<colorbar>"]
+    assert colorbars[0] == "HIC15 [-]" and "[N]" in colorbars[1] and "[mm]" in colorbars[2]
+    for ax in panels:
+        stars = [line for line in ax.lines if line.get_marker() == "*"]
+        assert len(stars) == 1 and not stars[0].get_clip_on()
+        assert any("////" in (getattr(c, "hatches", None) or ()) for c in ax.collections)   # the feasible region
+        assert "k_s" in ax.get_xlabel() and "500 kN/m" in ax.get_xlabel()
+    secondary = [child for ax in panels for child in ax.child_axes]
+    assert len(secondary) == 3 and all("k_3" in s.get_xlabel() and "kN/m" in s.get_xlabel() for s in secondary)
+    assert any("within every limit" in t.get_text() for t in fig.legends[0].get_texts())
+
+
+def _sweep(direction, amplitude=0.02, static=-0.35):
+    f = np.array([6.0, 6.5, 7.0]) if direction == "up" else np.array([7.0, 6.5, 6.0])
+    samples = static + 0.01 * np.random.default_rng(1).standard_normal((3, 5))
+    return xr.Dataset({"strobe_position": (("frequency", "sample"), samples)},
+                      coords={"frequency": f, "sample": np.arange(5), "amplitude": amplitude, "direction": direction})
+
+
+def test_bifurcation_legend_tells_the_directions_apart_and_measures_from_statics(tmp_path, figures):
+    path = plots.plot_bifurcation([_sweep("up"), _sweep("down")], tmp_path / "bifurcation.png", "sweep",
+                                  static_m=-0.35)
+    assert _written(path)
+    fig = figures[-1]
+    (legend,) = fig.legends
+    labels = [t.get_text() for t in legend.get_texts()]
+    assert len(labels) == 2 and any("up" in x for x in labels) and any("down" in x for x in labels)
+    handles = legend.legend_handles
+    assert to_rgba(handles[0].get_color()) != to_rgba(handles[1].get_color())
+    assert handles[0].get_marker() != handles[1].get_marker()
+    (ax,) = _panels(fig)
+    assert "static" in ax.get_ylabel() and "mm" in ax.get_ylabel()
+    y = np.concatenate([line.get_ydata() for line in ax.lines])
+    assert np.all(np.abs(y) < 50)                 # millimetres about static equilibrium, not -350 mm
+
+
+def test_bifurcation_draws_one_panel_per_amplitude(tmp_path, figures):
+    sweeps = [_sweep(d, a) for a in (0.01, 0.02) for d in ("up", "down")]
+    plots.plot_bifurcation(sweeps, tmp_path / "bifurcation.png", "sweeps")
+    assert len(_panels(figures[-1])) == 2 and len(figures[-1].legends[0].get_texts()) == 2
+
+
+def _ensemble(masses=("wheel", "seat", "pelvis")):
+    f = np.arange(0, 60, 0.125)
+    band = (f > 0.2) & (f <= 25)
+    shape = np.where(f > 0, 1.0 / (1.0 + (f - 5.0) ** 2), 1e-20)
+    mean = np.array([shape * 10 ** k for k in range(len(masses))]) * np.where(f > 25, 1e-12, 1.0)
+    linear = np.where(band, mean, np.nan)
+    return xr.Dataset({"psd_mean": (("mass", "frequency"), mean),
+                       "psd_standard_error": (("mass", "frequency"), 0.1 * mean),
+                       "psd_linear": (("mass", "frequency"), linear)},
+                      coords={"mass": list(masses), "frequency": f}, attrs={"samples": 4})
+
+
+def test_ensemble_psd_is_log_log_limited_to_the_road_band_with_bands_and_wk(tmp_path, figures):
+    path = plots.plot_ensemble_psd(_ensemble(), [["wheel", "seat", "pelvis"]], tmp_path / "psd.png", "ensemble",
+                                   weighted=["seat"])
+    assert _written(path)
+    panels = _panels(figures[-1])
+    assert [ax.get_title(loc="left") for ax in panels] == ["wheel", "seat", "pelvis"]
+    for ax in panels:
+        assert ax.get_xscale() == "log" and ax.get_yscale() == "log"
+        low, high = ax.get_ylim()
+        assert high / low <= 10 ** (plots.PSD_DECADES + 1)        # not 1e-19 .. 1e3
+        assert ax.get_xlim()[1] <= 25.0 + 1e-9
+        assert ax.collections                                      # the +-2 standard error band
+    labels = [t.get_text() for t in figures[-1].legends[0].get_texts()]
+    assert any("Wk" in x for x in labels) and any("standard error" in x for x in labels)
+    assert sum("W_k" in (line.get_label() or "") for line in panels[1].lines) == 1
+    assert not any("W_k" in (line.get_label() or "") for line in panels[0].lines)
+
+
+def test_psd_family_and_cumulative_rms_write_pngs(tmp_path, figures):
+    ensembles = [("mean of 4 samples", _ensemble(("wheel", "pelvis"))), ("mean of 8", _ensemble(("wheel", "pelvis")))]
+    assert _written(plots.plot_psd_family(ensembles, ("wheel", "pelvis"), tmp_path / "family.png", "family"))
+    assert all(ax.get_yscale() == "log" and ax.get_xscale() == "log" for ax in _panels(figures[-1]))
+    assert _written(plots.plot_cumulative_rms(ensembles, ("wheel", "pelvis"), tmp_path / "rms.png", "rms"))
+
+
+class _Run(SimpleNamespace):
+    def of_mass(self, quantity, name):
+        return self.signals[name]
+
+    def of_element(self, quantity, number):
+        return self.signals[(quantity, number)]
+
+
+def _quarter_car_run(duration=3.0):
+    t = np.arange(0.0, duration, 1e-3)
+    wave = np.sin(2 * np.pi * 3 * t) * np.exp(-t)
+    signals = {m: wave for m in ("pelvis", "torso", "viscera", "head", "wheel")}
+    signals.update({("d", 2): 0.29 + 0.05 * wave, ("F", 1): 5e3 * (1 + wave), ("F", 4): 600 * (1 + wave)})
+    model = SimpleNamespace(parameters=SimpleNamespace(d2c=0.36))
+    return _Run(t=t, signals=signals, road=SimpleNamespace(tau_s=0.05), model=model)
+
+
+def test_histories_are_in_seconds_with_contact_loss_spans_and_the_hic_window(tmp_path, figures):
+    summary = {"tyre_liftoff_intervals": [[0.1, 0.15], [0.3, 0.32]], "seat_separation_intervals": [[0.2, 0.4]],
+               "hic15": 0.1, "hic15_window_s": [0.5, 0.515]}
+    path = plots.plot_transient_histories([_quarter_car_run()], ["coupled model"], tmp_path / "histories.png",
+                                          "coupled model: bump", t_max_s=3.0, summaries=[summary])
+    assert _written(path)
+    fig = figures[-1]
+    panels = _panels(fig)
+    head, seat_force = panels[6], panels[7]            # the bottom row: (d) head, (h) pelvis-seat force
+    assert all(ax.get_xlabel() == "time [s]" for ax in (head, seat_force))
+    assert panels[0].get_xlim()[1] == pytest.approx(3.0, rel=0.1)             # seconds, not t/tau = 60
+    labels = [t.get_text() for t in fig.legends[0].get_texts()]
+    for label in ("tyre lift-off", "pelvis-seat separation", "HIC15 window", "coupled model"):
+        assert label in labels
+    assert "HIC15 = 0.1" in head.get_title(loc="left")
+
+
+def test_histories_keep_the_papers_t_over_tau_without_t_max(tmp_path, figures):
+    plots.plot_transient_histories([_quarter_car_run()], ["10 Hz"], tmp_path / "fig03.png", "Fig. 3",
+                                   t_over_tau_max=10.0)
+    assert "t/\\tau" in _panels(figures[-1])[6].get_xlabel()
+
+
+def _half_car_run():
+    t = np.arange(0.0, 2.0, 1e-3)
+    wave = np.sin(2 * np.pi * 4 * t) * np.exp(-2 * t)
+    names = ("front_wheel", "rear_wheel", "body_pitch", "driver_pelvis", "driver_head", "rear_pelvis", "rear_head")
+    model = SimpleNamespace(passenger_names=lambda: ("driver", "rear"))
+    return _Run(t=t, signals={n: wave for n in names}, model=model)
+
+
+def test_passenger_histories_shade_liftoff_separation_and_hic(tmp_path, figures):
+    summary = {"axles": {"front": {"tyre_liftoff_intervals": [[0.05, 0.08]]},
+                         "rear": {"tyre_liftoff_intervals": [[0.55, 0.6]]}},
+               "passengers": {n: {"seat_separation_intervals": [[0.3, 0.35]], "hic15": 0.002,
+                                  "hic15_window_s": [0.1, 0.115]} for n in ("driver", "rear")}}
+    path = plots.plot_passenger_histories([(_half_car_run(), "", {})], tmp_path / "histories.png",
+                                          "half car: bump x_g = 0.05 m, l = 0.5 m at 20 km/h", summaries=[summary])
+    assert _written(path)
+    panels = _panels(figures[-1])
+    assert all(ax.get_xlabel() == "time [s]" for ax in panels[2:])
+    wheel_labels = [t.get_text() for t in panels[0].get_legend().get_texts()]
+    assert "front tyre lift-off" in wheel_labels and "rear tyre lift-off" in wheel_labels
+    assert any("HIC15" in t.get_text() for t in panels[3].get_legend().get_texts())
+
+
+def test_profile_run_windows_the_wheel_and_limits_the_spectrum(tmp_path, figures):
+    t = np.arange(0.0, 30.0, 1e-3)
+    rng = np.random.default_rng(0)
+    signals = {"wheel": rng.standard_normal(len(t)), "pelvis": 0.1 * rng.standard_normal(len(t))}
+    result = _Run(t=t, signals=signals, mass_names=("wheel", "body", "pelvis"), x_base=0.01 * np.sin(t))
+    w = np.geomspace(0.05, 30.0, 200)
+    g = 1.6e-5 / (2 * np.pi) * w ** -2.0
+    g_measured = np.where(w > 25, 1e-15, g)                    # beyond the profile's resolution
+    rough = {"omega_rad_m": np.concatenate([[0.0], w]), "density_m2_per_rad_m": np.concatenate([[0.0], g_measured]),
+             "fitted_m2_per_rad_m": np.concatenate([[0.0], g]), "fit_band_rad_m": [0.12, 7.9],
+             "sg_ref_m2_per_cycle_m": 1.6e-5, "paper_class": "B"}
+    path = plots.plot_profile_run(result, rough, tmp_path / "profile_run.png", "profile at 60 km/h")
+    assert _written(path)
+    fig = figures[-1]
+    panels = _panels(fig)
+    wheel = panels[1]
+    x = np.concatenate([line.get_xdata() for line in wheel.lines])
+    assert x.max() - x.min() <= plots.PROFILE_WINDOW_S + 1e-9 and "2 s" in wheel.get_title(loc="left")
+    spectrum = panels[3]
+    assert spectrum.get_ylim()[0] > 1e-12                       # not squashed by the 1e-15 tail
+    labels = {t.get_text() for t in spectrum.texts}
+    assert {"A", "B", "C"} <= labels
+    assert any("fit band" in t.get_text() for t in fig.legends[0].get_texts())
+
+
+def _grid(dims, values):
+    coords = {name: values[name] for name in dims}
+    shape = tuple(len(values[name]) for name in dims)
+    base = np.arange(np.prod(shape), dtype=float).reshape(shape) + 1
+    ds = xr.Dataset({"hic15": (dims, 0.01 * base), "peak_load_pelvis_N": (dims, 100 * base),
+                     "seat_travel_m": (dims, 0.001 * base), "status": (dims, np.full(shape, "done", dtype=object))},
+                    coords=coords)
+    units = {"hic15": ("1", "head injury criterion HIC15, eq. (9)"),
+             "peak_load_pelvis_N": ("N", "peak load, mass x peak absolute acceleration: pelvis"),
+             "seat_travel_m": ("m", "seat suspension travel, max d3 - min d3"),
+             "k3": ("N/m", "seat suspension stiffness"), "zeta3": ("1", "seat suspension damping ratio"),
+             "damper": (None, "suspension damper law")}
+    for name, (unit, long_name) in units.items():
+        if name in ds.variables:
+            ds[name].attrs.update({"long_name": long_name, **({"units": unit} if unit else {})})
+    ds.attrs.update(study_name="grid", base_case=json.dumps({"road": {"type": "bump", "amplitude_m": 0.1,
+                                                                      "frequency_hz": 10.0}, "model": {"name": "coupled"}}))
+    return ds
+
+
+GRID_VALUES = {"k3": [5e3, 5e4, 5e5, 5e6], "zeta3": [0.1, 0.5, 1.0], "damper": ["constant", "bilinear"]}
+
+
+def test_study_grid_draws_lines_over_one_axis(tmp_path, figures):
+    path = plots.plot_study_grid(_grid(("k3",), GRID_VALUES), tmp_path / "results.png")
+    assert _written(path)
+    panels = _panels(figures[-1])
+    assert len(panels) == 3 and all(ax.get_xscale() == "log" and "[N/m]" in ax.get_xlabel() for ax in panels)
+    assert "bump x_g = 0.1 m at 10 Hz" in figures[-1]._suptitle.get_text()
+
+
+def test_study_grid_draws_a_map_over_two_axes(tmp_path, figures):
+    plots.plot_study_grid(_grid(("k3", "zeta3"), GRID_VALUES), tmp_path / "results.png", ["hic15", "seat_travel_m"])
+    panels = _panels(figures[-1])
+    assert len(panels) == 2 and all(any(type(c).__name__ == "QuadMesh" for c in ax.collections) for ax in panels)
+    assert "[-]" in panels[0].get_ylabel() and "[N/m]" in panels[0].get_xlabel()
+
+
+def test_study_grid_over_three_axes_says_which_slice(tmp_path, figures):
+    plots.plot_study_grid(_grid(("k3", "zeta3", "damper"), GRID_VALUES), tmp_path / "results.png")
+    title = figures[-1]._suptitle.get_text()
+    assert "damper = constant" in title and "first of 2" in title
+    assert len(figures[-1].legends[0].get_texts()) == 3          # one line per zeta3
+
+
+def test_study_grid_without_values_draws_nothing(tmp_path):
+    ds = _grid(("k3",), GRID_VALUES)
+    for name in ("hic15", "peak_load_pelvis_N", "seat_travel_m"):
+        ds[name][:] = np.nan
+    assert plots.plot_study_grid(ds, tmp_path / "results.png") is None and not (tmp_path / "results.png").exists()
+
+
+def test_run_of_a_transient_grid_writes_its_figure(tmp_path):
+    study = tmp_path / "study.toml"
+    study.write_text('[study]\nname = "tiny"\n\n[road]\ntype = "bump"\namplitude_m = 0.02\nfrequency_hz = 10.0\n\n'
+                     '[run]\nduration_s = 0.5\n\n[sweep.parameters]\nzeta3 = [0.2, 0.8]\n')
+    p = subprocess.run([sys.executable, "-m", "ridebio.cli", "run", str(study), "--out", str(tmp_path / "out"),
+                        "--workers", "1", "--quiet", "--json"], capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert p.returncode == 0, p.stderr
+    figures = json.loads(p.stdout)["figures"]
+    assert figures == [str(tmp_path / "out" / "results.png")] and _written(figures[0])
