@@ -33,6 +33,7 @@ for mass, colour in (("wheel", "tab:red"), ("body", "tab:blue")):
     ax.fill_between(f, (mean - se).clip(min=1e-12), mean + se, color=colour, alpha=0.2, lw=0)
     ax.loglog(f, ds.psd_linear.sel(mass=mass)[band], "k--", lw=0.8)
 ax.plot([], [], "k--", lw=0.8, label="eq. (11), linearized")
+ax.set_xticks([0.5, 1, 2, 5, 10, 20], labels=["0.5", "1", "2", "5", "10", "20"])
 ax.set_xlabel("frequency f [Hz]")
 ax.set_ylabel("acceleration PSD [(m/s$^2$)$^2$/Hz]")
 ax.set_title("Quarter car, class B road at 60 km/h (band: one standard error)")

@@ -454,7 +454,7 @@ def plot_ensemble_psd(ds, panels, path: Path, title: str, weighted=()) -> Path:
     (Figs. 14, 16), log-log over the road's band v0 / L .. f_max.
 
     ``panels``: mass names, or rows of them (None: an empty place), one panel each; a mass in
-    ``weighted`` (a seat) also gets its Wk-weighted mean PSD |Wk(f)|^2 PSD (ISO 2631-1), the
+    ``weighted`` (a seat) also gets its Wk-weighted mean PSD abs(Wk(f))^2 PSD (ISO 2631-1), the
     spectrum whose integral is the weighted RMS of the comfort measures.
     """
     rows = [list(panels)] if panels and isinstance(panels[0], str) else [list(r) for r in panels]
