@@ -8,6 +8,7 @@ the project's constant c2 by default, and every output names the damper.
 """
 from __future__ import annotations
 
+import contextlib
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -21,6 +22,7 @@ from .cases import HarmonicSweepCase, run_case, spec_model
 from .frequency_response import linear_harmonic_response
 from .harmonic import sweep_frequencies
 from .harmonic_results import Sweep, per_mass, response_descriptions, sweep_descriptions
+from .progress_files import ProgressFiles
 from .statics import static_equilibrium
 from .study import CasesFailed, StudySummary, run_study
 
@@ -42,9 +44,14 @@ def sweep_cases(amplitudes, fmin_hz, fmax_hz, df_hz, directions=DIRECTIONS, mode
 
 def run_sweeps(out: Path, amplitudes, fmin_hz, fmax_hz, df_hz, directions=DIRECTIONS, model="coupled",
                damper="constant", workers=None, progress=True, speed_kmh=None, vehicle=None):
-    """Run (or resume) the sweeps in ``out``; return ({(amplitude, direction): Dataset}, engine summary)."""
+    """Run (or resume) the sweeps in ``out``; return ({(amplitude, direction): Dataset}, engine summary).
+    ``progress`` shows one bar over every frequency of every sweep (a sweep is one engine case)."""
     cases = sweep_cases(amplitudes, fmin_hz, fmax_hz, df_hz, directions, model, damper, speed_kmh, vehicle)
-    summary = run_study(cases, out, run_case, workers=workers, progress=progress, name=f"sweeps {model}")
+    per_sweep = len(sweep_frequencies(fmin_hz, fmax_hz, df_hz, "up"))
+    bar = ProgressFiles(out, {c.case_id: per_sweep for c in cases}, f"sweeps {model}", unit="frequency") \
+        if progress else contextlib.nullcontext()
+    with bar:
+        summary = run_study(cases, out, run_case, workers=workers, progress=False, name=f"sweeps {model}")
     if summary.failed:
         raise CasesFailed(f"{len(summary.failed)} sweeps failed, first: {summary.failed[0]['error']} "
                           f"(records in {Path(out) / 'failures'})")

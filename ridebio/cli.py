@@ -365,11 +365,9 @@ def _cmd_seat_map(args) -> dict:
 
 
 def _cmd_sweep(args):
-    import contextlib
     import tempfile
 
     from exudyn_models.harmonic import sweep_frequencies
-    from exudyn_models.progress_files import ProgressFiles
     from exudyn_models.sweeps import harmonic_sweep, sweep_cases
 
     directions = ("up", "down") if args.direction == "both" else (args.direction,)
@@ -380,13 +378,9 @@ def _cmd_sweep(args):
         return _plan("sweep", cases=len(cases), frequencies_per_direction=per_direction, directions=list(directions))
     with tempfile.TemporaryDirectory() as tmp:
         out = args.out or Path(tmp)
-        # one bar over every frequency of every sweep (a sweep is one case: the engine's bar would count sweeps)
-        bar = contextlib.nullcontext() if args.json else ProgressFiles(
-            out, {c.case_id: per_direction for c in cases}, f"sweeps {args.model}", unit="frequency")
-        with bar:
-            run = harmonic_sweep(out, args.amplitude, args.fmin, args.fmax, args.df, directions, args.model,
-                                 args.calibration, args.damper, args.workers, progress=False,
-                                 speed_kmh=args.speed_kmh, vehicle=_vehicle(args))
+        run = harmonic_sweep(out, args.amplitude, args.fmin, args.fmax, args.df, directions, args.model,
+                             args.calibration, args.damper, args.workers, progress=not args.json,
+                             speed_kmh=args.speed_kmh, vehicle=_vehicle(args))
     points = run.points
     if not args.json:
         for line in _sweep_table(points):
