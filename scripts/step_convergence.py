@@ -3,8 +3,9 @@
 For the bump cases of Figs. 3-5 (x_g = 0.02 and 0.10 m at 1, 5, 10, 20 Hz; x_g = 0.14 m at
 10 Hz, bump and pothole), both suspension dampers, runs Exudyn at several fixed steps and
 compares with a tight reference (scipy LSODA, rtol 1e-10, the same force laws): the relative
-error of the peak pelvis acceleration and the largest error of the tyre lift-off and
-pelvis-seat separation times. Writes step_convergence.csv, .json and .png to --out.
+error of the peak pelvis acceleration, the worst relative peak error of any mass, and the
+largest error of the tyre lift-off and pelvis-seat separation times. Writes
+step_convergence.csv, .json and .png to --out.
 
     python scripts/step_convergence.py --out results/step_convergence
 """
@@ -49,19 +50,25 @@ def main(out: Path) -> None:
             res = run_transient(model, road, DURATION_S, h)
             wall = time.perf_counter() - start
             err = errors_against(res, ref)
+            peaks = {k.removeprefix("peak_").removesuffix("_rel"): v for k, v in err.items() if k.startswith("peak_")}
+            worst = max(peaks, key=peaks.get)
             rows.append({"damper": damper, "amplitude_m": xg, "frequency_hz": f, "phase_rad": phi, "step_s": h,
                          "wall_time_s": wall, "peak_pelvis_rel": err["peak_pelvis_rel"],
+                         "peak_any_rel": peaks[worst], "peak_any_mass": worst,
                          "tyre_liftoff_time_s": err["tyre_liftoff_time_s"],
                          "seat_separation_time_s": err["seat_separation_time_s"]})
     (out / "step_convergence.json").write_text(json.dumps(rows, indent=1))
-    keys = list(rows[0])
+    keys = [k for k in rows[0] if k != "peak_any_mass"]
     np.savetxt(out / "step_convergence.csv", np.array([[r[k] if not isinstance(r[k], str) else float(r[k] == "bilinear")
                                                         for k in keys] for r in rows]),
                delimiter=",", header=",".join(keys).replace("damper", "bilinear_damper"), comments="", fmt="%.6g")
-    print(f"{'step [ms]':>9} {'worst peak pelvis err':>22} {'worst lift-off time err':>24} {'worst separation time err':>26} {'mean wall [ms]':>15}")
+    print(f"{'step [ms]':>9} {'worst peak pelvis err':>22} {'worst peak err, any mass':>34} "
+          f"{'worst lift-off time err':>24} {'worst separation time err':>26} {'mean wall [ms]':>15}")
     for h in STEPS_S:
         sel = [r for r in rows if r["step_s"] == h]
+        any_mass = max(sel, key=lambda r: r["peak_any_rel"])
         print(f"{h * 1e3:9.3g} {max(r['peak_pelvis_rel'] for r in sel) * 100:21.3f}% "
+              f"{any_mass['peak_any_rel'] * 100:10.3f}% ({any_mass['peak_any_mass']}, x_g {any_mass['amplitude_m']:g}) "
               f"{max(r['tyre_liftoff_time_s'] for r in sel) * 1e3:21.3f} ms {max(r['seat_separation_time_s'] for r in sel) * 1e3:23.3f} ms "
               f"{np.mean([r['wall_time_s'] for r in sel]) * 1e3:15.1f}")
     fig, axes = plt.subplots(1, 3, figsize=(10, 3.4))
