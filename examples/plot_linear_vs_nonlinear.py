@@ -3,8 +3,10 @@ Nonlinear against linearized: where linear theory breaks (Fig. 5)
 =================================================================
 
 The 14 cm bump of Fig. 5 at 10 Hz, on the nonlinear model and on its tangent linearization at
-static equilibrium (eq. (1), contacts bilateral). The nonlinear tyre lifts off and the pelvis
-leaves the seat; the linear model cannot, and pulls the passenger down instead.
+static equilibrium (eq. (1), contacts bilateral). The nonlinear tyre lifts off, the pelvis
+leaves the seat and lands again, and the suspension hits its compression stopper; the linear
+suspension passes the stopper's clearance unchecked, and its pelvis peak is a fraction of the
+nonlinear one.
 """
 import matplotlib.pyplot as plt
 

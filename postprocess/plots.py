@@ -449,6 +449,16 @@ def _road_band(ds) -> np.ndarray:
     return np.isfinite(ds.psd_linear.values).any(axis=0) & (ds.frequency.values > 0)
 
 
+def _finish_psd_axis(ax, mass: str, curves, f_low_hz: float, f_high_hz: float) -> None:
+    """Limits, labels and title of a log-log acceleration PSD panel of ``mass``."""
+    _log_limits(ax, curves)
+    ax.set_xlim(f_low_hz, f_high_hz)
+    _plain_log_labels(ax, "x")
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel(f"acceleration PSD [{_psd_unit(mass)}]")
+    ax.set_title(mass.replace("_", " "), loc="left")
+
+
 def plot_ensemble_psd(ds, panels, path: Path, title: str, weighted=()) -> Path:
     """Ensemble-mean acceleration PSD with its band of +-2 standard errors against eq. (11)
     (Figs. 14, 16), log-log over the road's band v0 / L .. f_max.
@@ -480,12 +490,7 @@ def plot_ensemble_psd(ds, panels, path: Path, title: str, weighted=()) -> Path:
                     w = wk_weighting(fb) ** 2 * mean
                     ax.loglog(fb, w, "C2-", lw=1.1, label=r"nonlinear, Wk-weighted $|W_k(f)|^2$ PSD (ISO 2631-1)")
                     curves.append(w)
-                _log_limits(ax, curves)
-                ax.set_xlim(fb[0], fb[-1])
-                _plain_log_labels(ax, "x")
-                ax.set_xlabel("frequency [Hz]")
-                ax.set_ylabel(f"acceleration PSD [{_psd_unit(m)}]")
-                ax.set_title(m.replace("_", " "), loc="left")
+                _finish_psd_axis(ax, m, curves, fb[0], fb[-1])
         _legend_below(fig, axes, ncol=2)
         return _save(fig, path, title)
 
@@ -514,12 +519,7 @@ def plot_psd_family(ensembles, masses, path: Path, title: str) -> Path:
                 ax.loglog(ds.frequency.values[band], ds.psd_linear.sel(mass=m).values[band], "--", lw=0.9,
                           color=("k", "0.45", "0.7")[k % 3],
                           label="linear, eq. (11)" + (f", {speed:g} km/h" if speed is not None else ""))
-            _log_limits(ax, curves)
-            ax.set_xlim(min(lows), max(highs))
-            _plain_log_labels(ax, "x")
-            ax.set_xlabel("frequency [Hz]")
-            ax.set_ylabel(f"acceleration PSD [{_psd_unit(m)}]")
-            ax.set_title(m.replace("_", " "), loc="left")
+            _finish_psd_axis(ax, m, curves, min(lows), max(highs))
         _legend_below(fig, axes, ncol=4)
         return _save(fig, path, title)
 

@@ -578,6 +578,9 @@ def _cmd_profile(args) -> dict:
 def _cmd_reproduce(args) -> dict:
     from .report import reproduce, write_docs_page
 
+    if args.docs_page and args.docs_page.resolve() == args.out.resolve():
+        raise ParameterError(f"--docs-page {args.docs_page} is the --out folder: allowed another folder "
+                             "(the documentation's page, e.g. docs/report)")
     if args.dry_run:
         return _plan("reproduce", harmonic=not args.no_harmonic, random=not args.no_random)
     done = reproduce(args.out, progress=not args.json, workers=args.workers, harmonic=not args.no_harmonic,
@@ -738,7 +741,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="skip Figs. 10-13 (the harmonic sweeps take about 5 minutes on 2 cores)")
     r.add_argument("--no-random", action="store_true",
                    help="skip Figs. 14-16 (the random-road ensembles take about 10 minutes on 2 cores)")
-    r.add_argument("--docs-page", type=Path, metavar="DIR",
+    r.add_argument("--docs-page", type=_writable_folder, metavar="DIR",
                    help="also copy report.md and the figures it shows into DIR (the documentation's page of "
                         "the generated report: docs/report)")
 

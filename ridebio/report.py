@@ -46,22 +46,31 @@ def figures(run: Reproduction, out: Path, section: str) -> str:
     return "\n\n".join(f"![{n}]({n})" for n in dict.fromkeys(shown))
 
 
+def _shown_figures(report: str) -> list[str]:
+    """The file names of the images a report shows (``![name](name)`` lines)."""
+    return [line[line.index("](") + 2:-1] for line in report.splitlines() if line.startswith("![") and "](" in line]
+
+
 def write_docs_page(report_dir: Path, docs_dir: Path) -> list[Path]:
     """Copy a run's ``report.md`` and the figures it shows into ``docs_dir`` (the documentation's
-    page of the generated report, ``docs/report``), replacing what was there."""
+    page of the generated report, ``docs/report``). The figures an earlier page there showed are
+    removed first; nothing else in ``docs_dir`` is touched."""
     report_dir, docs_dir = Path(report_dir), Path(docs_dir)
+    if report_dir.resolve() == docs_dir.resolve():
+        raise ValueError(f"docs page folder {docs_dir} is the run's own folder: allowed another folder")
     text = (report_dir / "report.md").read_text()
-    shutil.rmtree(docs_dir, ignore_errors=True)
-    docs_dir.mkdir(parents=True)
-    written = [docs_dir / "report.md"]
-    for line in text.splitlines():
-        if line.startswith("![") and "](" in line:
-            name = line[line.index("](") + 2:-1]
-            target = docs_dir / name
-            target.parent.mkdir(parents=True, exist_ok=True)
-            shutil.copyfile(report_dir / name, target)
-            written.append(target)
-    written[0].write_text(text)
+    earlier = docs_dir / "report.md"
+    if earlier.is_file():
+        for name in _shown_figures(earlier.read_text()):
+            (docs_dir / name).unlink(missing_ok=True)
+    docs_dir.mkdir(parents=True, exist_ok=True)
+    written = [earlier]
+    for name in _shown_figures(text):
+        target = docs_dir / name
+        target.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(report_dir / name, target)
+        written.append(target)
+    earlier.write_text(text)
     return written
 
 

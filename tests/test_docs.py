@@ -95,3 +95,27 @@ def test_the_report_shows_its_headline_figures_and_copies_them_into_the_docs(tmp
     assert [p.relative_to(tmp_path / "docs" / "report").as_posix() for p in written] == \
         ["report.md", "seat_map/seat_map.png"]
     assert (tmp_path / "docs" / "report" / "report.md").read_text() == (out / "report.md").read_text()
+
+
+def test_the_docs_page_replaces_only_what_an_earlier_page_showed(tmp_path):
+    from ridebio.report import write_docs_page
+
+    run, docs = tmp_path / "run", tmp_path / "docs"
+    run.mkdir()
+    docs.mkdir()
+    (run / "new.png").write_bytes(b"png")
+    (run / "report.md").write_text("# report\n\n![new.png](new.png)\n")
+    (docs / "old.png").write_bytes(b"png")
+    (docs / "report.md").write_text("![old.png](old.png)\n")
+    (docs / "notes.txt").write_text("the user's own file")
+    write_docs_page(run, docs)
+    assert sorted(p.name for p in docs.iterdir()) == ["new.png", "notes.txt", "report.md"]
+    with pytest.raises(ValueError, match="is the run's own folder"):
+        write_docs_page(run, run)
+
+
+def test_reproduce_refuses_a_docs_page_in_its_own_folder_before_running(tmp_path):
+    p = subprocess.run([sys.executable, "-m", "ridebio.cli", "reproduce", "--out", str(tmp_path),
+                        "--docs-page", str(tmp_path), "--dry-run"], capture_output=True, text=True, timeout=60,
+                       cwd=ROOT)
+    assert p.returncode == 2 and "--docs-page" in p.stderr and len(p.stderr.strip().splitlines()) == 1
