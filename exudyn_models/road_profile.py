@@ -39,6 +39,9 @@ ISO_N0_CYCLE_M = 0.1
 MAX_ELEVATION_RANGE_M = 0.5
 """Elevation range after detrending [m] above which a profile's unit is in doubt: more than any
 road's roughness (ISO 8608 class H spans a few decimetres), though a long hilly road may span more."""
+MAX_ELEVATION_M = 1e4
+"""Largest elevation of a scaled profile [m] (higher than any road on Earth): a larger one means
+the scale given is wrong."""
 MAX_MEDIAN_GRADE = 0.5
 """Largest median grade abs(de/dz) between neighbouring points of a profile in metres (50 %): the
 steepest streets are about 35 %, and half of a road is never that steep. The same road in mm is
@@ -121,7 +124,13 @@ def elevation_in_metres(distance_m, elevation, elevation_scale: float | None = N
     e = np.asarray(elevation, dtype=float)
     if elevation_scale is not None:
         check_positive("elevation_scale", elevation_scale)
-        return e * float(elevation_scale)
+        with np.errstate(over="ignore"):
+            scaled = e * float(elevation_scale)
+        largest = float(np.max(np.abs(scaled))) if scaled.size else 0.0
+        if not largest <= MAX_ELEVATION_M:
+            raise ValueError(f"{source}: elevation_scale = {elevation_scale} makes elevations up to {largest:.3g} m: "
+                             f"allowed a scale that keeps them within +-{MAX_ELEVATION_M:g} m (0.001 for mm, 1 for m)")
+        return scaled
     z = np.asarray(distance_m, dtype=float)
     if z.shape != e.shape or z.ndim != 1 or len(z) < 2 or not (np.isfinite(z).all() and np.isfinite(e).all()):
         return e                             # arrays not read from a file: profile_road refuses them

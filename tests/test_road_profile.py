@@ -275,3 +275,17 @@ def test_elevations_evidently_not_in_metres_are_refused():
     elevation_in_metres(cobbles, 0.01 * np.abs(np.sin(np.pi * cobbles / 0.02)))
     with pytest.raises(ValueError, match="elevation_scale = -1 is out of range"):
         elevation_in_metres(z, e, -1)
+
+
+def test_a_scale_that_makes_elevations_impossible_is_refused():
+    """--elevation-scale 1e308 overflowed to inf elevations and ran on; 1e6 made a 7500-km road."""
+    import numpy as np
+
+    from exudyn_models.road_profile import MAX_ELEVATION_M, elevation_in_metres
+
+    z = np.arange(0.0, 100.0, 0.1)
+    e = 0.01 * np.sin(z)
+    for scale in (1e308, 1e7):
+        with pytest.raises(ValueError, match=r"elevation_scale = .* makes elevations up to .*allowed a scale"):
+            elevation_in_metres(z, e, scale)
+    assert np.max(np.abs(elevation_in_metres(z, 1e3 * e, 0.001))) < MAX_ELEVATION_M
