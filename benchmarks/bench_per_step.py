@@ -10,14 +10,22 @@ functions unless stated:
 Per model: the coupled quarter car, the half car (two contacts, the rear delayed) and the full
 car (four contacts on two tracks). Target (issue 16): random / bump <= 1.3.
 
+Then a harmonic sweep of the coupled model (Section 3.2's sequential continuation, x_g = 10 mm,
+2.5-12 Hz in 0.5 Hz steps, up, from the settled 2 Hz orbit): its time per integrated step (the
+stroboscopic monitor, the period checks, the jumps and each frequency's system build included;
+steps = periods integrated x steps per period) against the bump run's, and the forcing periods
+per frequency.
+
     python benchmarks/bench_per_step.py [--repeats 3]
 """
 import argparse
 import time
 
+from exudyn_models.harmonic import steady_state, sweep_frequencies
+from exudyn_models.integration import steps_per_period
 from exudyn_models.models import coupled_model, full_car_model, half_car_model
 from exudyn_models.random_ensemble import sample_road_input
-from exudyn_models.road import IsolatedIrregularity, TwoTrackRoad
+from exudyn_models.road import HarmonicRoad, IsolatedIrregularity, TwoTrackRoad
 from exudyn_models.transient import run_transient
 
 STEP_S = 1e-3
@@ -57,6 +65,33 @@ def main(repeats: int) -> None:
         for name, wall in rows.items():
             print(f"{model.name:<10} {name:<46} {wall / steps * 1e6:8.2f} {wall / floor:7.2f}x")
     print("target (issue 16): random road, sampled input <= 1.3x the bump run")
+    harmonic(repeats)
+
+
+def harmonic(repeats: int) -> None:
+    """The harmonic sweep's time per integrated step against a bump run of the same model."""
+    model = coupled_model()
+    frequencies = sweep_frequencies(2.0, 12.0, 0.5, "up")
+    start = steady_state(model, HarmonicRoad(0.01, frequencies[0]))      # the sweep's start, not timed
+    sweeps = []
+
+    def sweep():                # frequency_sweep's continuation, from the settled first frequency
+        settled, points = start, []
+        for f in frequencies[1:]:
+            settled = steady_state(model, HarmonicRoad(0.01, float(f)), (settled.position, settled.velocity))
+            points.append(settled)
+        sweeps.append(points)
+
+    bump = IsolatedIrregularity.from_speed(0.10, 10.0, 0.5)
+    rows = best_times({"sweep": sweep, "bump run, 30 s": lambda: run_transient(model, bump, 30.0, STEP_S)}, repeats)
+    sweep = sweeps[-1]
+    steps = sum(p.periods_integrated * steps_per_period(p.frequency_hz) for p in sweep)
+    periods = sum(p.periods_integrated for p in sweep)
+    per_step, floor = rows["sweep"] / steps * 1e6, rows["bump run, 30 s"] / round(30.0 / STEP_S) * 1e6
+    print(f"\nharmonic sweep, coupled, 10 mm, 2.5-12 Hz / 0.5 Hz: {periods} forcing periods over {len(sweep)} "
+          f"frequencies ({periods / len(sweep):.1f} per frequency), {steps} steps")
+    print(f"{'coupled':<10} {'harmonic sweep (monitor, checks, builds)':<46} {per_step:8.2f} {per_step / floor:7.2f}x")
+    print(f"{'coupled':<10} {'bump run, compiled closed form':<46} {floor:8.2f} {1:7.2f}x")
 
 
 if __name__ == "__main__":

@@ -1,13 +1,20 @@
 """Steady state under a harmonic road by sequential continuation (Section 3.2, the paper's method).
 
-For each forcing frequency the model is integrated, in one Exudyn run, over whole forcing
-periods T_E from the previous frequency's final state, until the stroboscopic samples (the state
-once per period, at phase 0) repeat with some period n T_E (n <= 30), or until MAX_PERIODS.
-The motion is then classified as periodic (with n), or from the 0-1 test on the stroboscopic
-pelvis displacement as quasi-periodic or chaotic; the run goes on over a final window (n periods,
-or WINDOW_PERIODS) whose histories give the response quantities. A pre-step user function
-samples the state and stops the run, so the integrator is never restarted mid-frequency (a
-restart disturbs the state at the 1e-4 level and would fake periodicity).
+For each forcing frequency the model is integrated over whole forcing periods T_E from the
+previous frequency's final state, until the stroboscopic samples (the state once per period, at
+phase 0) repeat with some period n T_E (n <= 30), or until MAX_PERIODS. The motion is then
+classified as periodic (with n), or from the 0-1 test on the stroboscopic pelvis displacement as
+quasi-periodic or chaotic; the run goes on over a final window (n periods, or WINDOW_PERIODS)
+whose histories give the response quantities. A pre-step user function samples the state and
+stops the run, so the integrator is not restarted mid-frequency (a restart disturbs the state: by
+up to 1e-3 of the viscera's small range at 12 Hz, settling with the body mode over some ten
+periods) but at a jump. The transient onto a stable period-1 orbit decays with the slowest Floquet
+multipliers (0.96 per period at 12 Hz: the body mode), so it takes some hundred periods to settle
+to the tolerance; once the samples settle geometrically, their limit is extrapolated (minimal
+polynomial extrapolation, :func:`~postprocess.dynamics.extrapolate_fixed_point`), and when two
+successive extrapolations agree and every estimated multiplier lies well inside the unit circle,
+the run stops and a new one starts from that limit. Periodicity is checked on the new run's own
+samples as before; a period 1 found there takes the period just integrated as the final window.
 """
 from __future__ import annotations
 
@@ -17,7 +24,7 @@ from dataclasses import replace
 import numpy as np
 import xarray as xr
 
-from postprocess.dynamics import MAX_PERIOD, detect_period, zero_one_test
+from postprocess.dynamics import MAX_PERIOD, detect_period, extrapolate_fixed_point, zero_one_test
 
 from .exudyn_system import build_exudyn_system
 from .harmonic_results import PoincareSection, SteadyState, coordinate_units
@@ -32,7 +39,8 @@ from .transient import TransientResult
 MAX_PERIODS = 400
 """Periods after which a motion that has not repeated counts as non-periodic."""
 SETTLE_PERIODS = 10
-"""Periods always integrated at each frequency before periodicity is checked."""
+"""Periods always integrated at each frequency before periodicity is checked (after a jump it is
+checked at once, on the samples since the jump)."""
 PERIOD_TOLERANCE = 1e-4
 """Largest mismatch of the stroboscopic samples, relative to each coordinate's peak-to-peak
 range over the last period, for a period n T_E to be accepted."""
@@ -46,42 +54,129 @@ ZERO_ONE_SAMPLES = 300
 """Stroboscopic samples (the last ones before MAX_PERIODS) fed to the 0-1 test."""
 KEEP_SAMPLES = 64
 """Stroboscopic samples kept per frequency (Poincare sections, bifurcation diagrams)."""
+EXTRAPOLATION_ORDER = 8
+"""Order m of the extrapolation of the stroboscopic samples (at most the state's dimension): the
+decaying components of the transient it removes, e.g. the slow body-mode pair and the next three
+pairs at 12 Hz."""
+JUMP_TOLERANCE = 1e-5
+"""Largest change of the extrapolated limit from one stroboscopic sample to the next, relative to
+each coordinate's range over the last period, for a jump to it (a tenth of PERIOD_TOLERANCE: its
+samples are then periodic at once)."""
+JUMP_MULTIPLIER = 0.99
+"""Largest modulus of the multipliers estimated by the extrapolation for a jump: a slower transient
+(beside a bifurcation) is left to the integration."""
+ROUNDOFF_RANGE = 1e-6
+"""A coordinate whose range over the last period is below this fraction of the largest one (of the
+positions, or of the velocities) moves at the level of roundoff, as the roll of a symmetric full
+car on one track (1e-10 rad): a restart would disturb it at its own level, so there is no jump."""
 
 
 class _Monitor:
-    """Pre-step user function: stroboscopic samples, the period check, the final window, the stop."""
+    """Pre-step user function: stroboscopic samples, the period check, the jump, the final window, the stop.
 
-    def __init__(self, period_s, spp):
-        self.T, self.spp = period_s, spp
+    One monitor follows a frequency through its runs (:meth:`start`): the first from the given
+    state, then one from each jump, which replaces the sample it jumped from, so that the samples
+    and the periods integrated count on. After a jump, the period just integrated is kept, to be
+    the final window of a period-1 motion found at its end.
+
+    Per step it only copies Exudyn's coordinates and velocities (and, in the final window or
+    after a jump, accelerations) into a buffer of the current period, row 0 its start: the range
+    of each coordinate over the period is the period check's scale. The stroboscopic samples, the
+    checks and the window's periods (copies of the buffer) come once per period, from the step
+    count (the step is fixed)."""
+
+    def __init__(self, period_s, spp, order):
+        self.T, self.spp, self.order = period_s, spp, order
         self.system = None
-        self.strobe, self.lo, self.hi = [], None, None
-        self.range = None
+        self.strobe, self.range = [], None
         self.period, self.mismatch, self.decided_at, self.stop_at = None, math.inf, None, None
         self.window = []
+        self.first, self.limit, self.jump, self.target = 0, None, None, None
+
+    def start(self, system):
+        """Follow a new run on ``system``, from the initial state or from :attr:`jump`."""
+        self.system, self.first, self.step, self.buffer = system, len(self.strobe), 0, None
+        self.after_jump, self.limit, self.jump = self.jump is not None, None, None
+        self.collecting = self.after_jump
 
     def __call__(self, mbs, t):
-        t = t - self.T / self.spp        # Exudyn calls this before the step ending at t: the state is at t - h
-        state = self.system.state_vector()
-        self.lo = state if self.lo is None else np.minimum(self.lo, state)
-        self.hi = state if self.hi is None else np.maximum(self.hi, state)
-        k = int(round(t / self.T))
-        at_strobe = abs(t - k * self.T) < 0.5 * self.T / self.spp
-        if self.decided_at is not None and t >= self.decided_at * self.T - 0.5 * self.T / self.spp:
-            self.window.append((t, state, self.system.model_state(accelerations=True)[2]))
-        if at_strobe and k == len(self.strobe):
-            self.strobe.append(state)
-            if k > 0:
-                self.range, self.lo, self.hi = self.hi - self.lo, state, state
-            if self.decided_at is None and k >= SETTLE_PERIODS:
-                period, mismatch = detect_period(np.array(self.strobe[-3 * MAX_PERIOD:]), MAX_PERIOD,
-                                                 PERIOD_TOLERANCE, scale=self.range)
-                self.mismatch = mismatch
-                if period is not None or k >= MAX_PERIODS:
-                    self.period, self.decided_at = period, k
-                    self.stop_at = k + (period or WINDOW_PERIODS)
-            if self.stop_at is not None and k >= self.stop_at:
-                return False
-        return True
+        # Exudyn calls this before each step: step `step` of this run starts at step * h
+        step = self.step
+        self.step = step + 1
+        phase = step % self.spp
+        if phase:                      # every step but the stroboscopic ones: copies only
+            row, c = self.buffer[phase], self.count
+            row[:c] = self.read()
+            row[c:2 * c] = self.read_t()
+            if self.collecting:
+                row[2 * c:] = self.read_tt()
+            return True
+        return self._strobe(mbs, step)
+
+    def _strobe(self, mbs, step):
+        """A stroboscopic step: the sample, the range over the period, the checks, the window."""
+        if self.buffer is None:
+            data = mbs.systemData
+            self.read, self.read_t, self.read_tt = (data.GetODE2Coordinates, data.GetODE2Coordinates_t,
+                                                     data.GetODE2Coordinates_tt)
+            self.indices = np.array(self.system.ode2_indices())
+            self.count = c = len(self.read())
+            self.columns = np.concatenate((self.indices, c + self.indices))
+            self.buffer = np.empty((self.spp + 1, 3 * self.count))
+        c, row = self.count, self.buffer[self.spp if step else 0]
+        row[:c], row[c:2 * c], row[2 * c:] = self.read(), self.read_t(), self.read_tt()
+        k = self.first + step // self.spp
+        self.strobe.append(np.concatenate((row[self.indices] + self.system.offsets, row[c + self.indices])))
+        if step:
+            self.range = np.ptp(self.buffer[:, self.columns], axis=0)
+            if self.decided_at is not None:
+                self.window.append(self.buffer[1:].copy())
+        if self.decided_at is None:
+            self._decide(k)
+        if step:
+            self.buffer[0] = row
+        self.collecting = self.after_jump or self.decided_at is not None
+        return not (self.stop_at is not None and k >= self.stop_at or self.jump is not None)
+
+    def window_history(self):
+        """(t, x, x', x'') over the final window: the model's coordinates at every step after the
+        sample the motion was decided at, up to the last one."""
+        rows = np.concatenate(self.window)
+        c = self.count
+        t = (self.decided_at + np.arange(1, len(rows) + 1) / self.spp) * self.T
+        return t, rows[:, self.indices] + self.system.offsets, rows[:, c + self.indices], rows[:, 2 * c + self.indices]
+
+    def _decide(self, k):
+        """At sample k: a period, the end of the search (MAX_PERIODS), a jump, or nothing yet."""
+        since, period = self.strobe[max(self.first, k + 1 - 3 * MAX_PERIOD):], None
+        if self.first > 0 or k >= SETTLE_PERIODS:
+            period, self.mismatch = detect_period(np.array(since), MAX_PERIOD, PERIOD_TOLERANCE, scale=self.range)
+        if period == 1 and self.after_jump:           # after a jump: the period just integrated
+            self.period, self.decided_at, self.stop_at = 1, k - 1, k
+            self.window.append(self.buffer[1:].copy())
+        elif period is not None or k >= MAX_PERIODS:
+            self.period, self.decided_at = period, k
+            self.stop_at = k + (period or WINDOW_PERIODS)
+        elif k + ZERO_ONE_SAMPLES <= MAX_PERIODS and len(since) >= self.order + 2:
+            # no jump after sample MAX_PERIODS - ZERO_ONE_SAMPLES: the 0-1 test's samples are one run's
+            self._extrapolate(np.array(since[-self.order - 2:]))
+
+    def _extrapolate(self, samples):
+        """Jump to the samples' limit if no coordinate moves at the level of roundoff
+        (ROUNDOFF_RANGE), the limit is that of the previous sample's extrapolation too, within
+        JUMP_TOLERANCE, every estimated multiplier is below JUMP_MULTIPLIER, and it is not
+        the last jump's limit again (within PERIOD_TOLERANCE): the samples after a jump settle
+        from the restart's own disturbance, which another restart would only renew."""
+        if any(np.any(r < ROUNDOFF_RANGE * r.max()) for r in np.split(self.range, 2)):
+            return
+        scale = np.maximum(self.range, 1e-9 * np.maximum(np.abs(samples).max(axis=0), 1e-12))
+        limit, multipliers = extrapolate_fixed_point(samples / scale)
+        previous, self.limit = self.limit, None if limit is None else limit * scale
+        if (previous is not None and self.limit is not None and np.max(np.abs(multipliers)) < JUMP_MULTIPLIER
+                and np.max(np.abs(self.limit - previous) / scale) < JUMP_TOLERANCE
+                and (self.target is None or np.max(np.abs(self.limit - self.target) / scale) > PERIOD_TOLERANCE)):
+            self.jump = self.target = self.limit
+            self.strobe.pop()
 
 
 def strobe_coordinate(model) -> str:
@@ -90,20 +185,29 @@ def strobe_coordinate(model) -> str:
     return model.passenger_coordinate(model.passenger_names()[0], "pelvis")
 
 
-def _settle_by_shooting(model, road, state, period_range):
-    """A stable period-1 orbit near ``state`` by shooting, or None.
+def _settle_by_shooting(model, road, samples, period_range):
+    """A stable period-1 orbit near the last of the stroboscopic ``samples`` by shooting, or None.
 
     Beside a Neimark-Sacker point the slowest multiplier is close to 1 (0.985 near 7.25 Hz at
     20 mm), and 400 periods leave a transient above the 1e-4 tolerance. Shooting from the final
-    state finds the orbit; it is accepted if stable and within 1 % of the period's range."""
+    state finds the orbit; it is accepted if stable and within 1 % of the period's range. It is
+    tried only if the samples' extrapolated limit (:func:`~postprocess.dynamics.extrapolate_fixed_point`)
+    lies that close too: the samples of a slow transient settle onto it, while on a torus or a
+    chaotic attractor wider than that the limit is roughly its centre (where Newton's method
+    would find the unstable orbit) or none, and the up to 8 x (2 dofs + 1) periods of shooting
+    are spared."""
 
+    state, close_to = samples[-1], 1e-2 * np.maximum(period_range, 1e-12)
+    limit, _ = extrapolate_fixed_point(samples / close_to)
+    if limit is None or np.any(np.abs(limit * close_to - state) > close_to):
+        return None
     forcing, phase = harmonic_forcing(road)
     try:
         orbit = shoot(model, forcing.amplitude_m, forcing.frequency_hz, state, max_iterations=8,
                       speed_m_s=forcing.speed_m_s, left_right_phase_rad=phase)
     except (RuntimeError, np.linalg.LinAlgError):
         return None
-    close = np.all(np.abs(orbit.state - state) <= 1e-2 * np.maximum(period_range, 1e-12))
+    close = np.all(np.abs(orbit.state - state) <= close_to)
     return orbit if close and orbit.stable else None
 
 
@@ -138,23 +242,22 @@ def _steady_state(model, road, state, user_functions, max_step_s):
     forcing, phase = harmonic_forcing(road)
     state = (static_equilibrium(model).x, np.zeros(n)) if state is None else state
     spp = steps_per_period(forcing.frequency_hz, max_step_s)
-    monitor = _Monitor(forcing.period_s, spp)
-    with build_exudyn_system(model, state[0], state[1], base_motion=road, user_functions=user_functions) as system:
-        mbs = system.mbs
-        monitor.system = system
-        system.add_pre_step(monitor)
-        mbs.Assemble()
-        periods = MAX_PERIODS + WINDOW_PERIODS + MAX_PERIOD + 2
-        # the monitor relies on a fixed step (t - h, phase-0 samples): no adaptive step
-        solve(mbs, periods * forcing.period_s, periods * spp, context=case_context(model, road))
-    t = np.array([w[0] for w in monitor.window])
-    states = np.array([w[1] for w in monitor.window])
-    window = TransientResult.from_states(model, road, t, states[:, :n], states[:, n:],
-                                         np.array([w[2] for w in monitor.window]), {})
+    monitor = _Monitor(forcing.period_s, spp, min(EXTRAPOLATION_ORDER, 2 * n))
+    x, v = state
+    while x is not None:
+        with build_exudyn_system(model, x, v, base_motion=road, user_functions=user_functions) as system:
+            monitor.start(system)
+            system.add_pre_step(monitor)
+            system.mbs.Assemble()
+            periods = MAX_PERIODS + WINDOW_PERIODS + MAX_PERIOD + 2 - monitor.first
+            # the monitor relies on a fixed step (t - h, phase-0 samples): no adaptive step
+            solve(system.mbs, periods * forcing.period_s, periods * spp, context=case_context(model, road))
+        x, v = (None, None) if monitor.jump is None else (monitor.jump[:n], monitor.jump[n:])
+    window = TransientResult.from_states(model, road, *monitor.window_history(), {})
     strobe = np.array(monitor.strobe)
     k = None
     if monitor.period is None:
-        orbit = _settle_by_shooting(model, road, strobe[-1], monitor.range)
+        orbit = _settle_by_shooting(model, road, strobe[-monitor.order - 2:], monitor.range)
         if orbit is not None:      # a stable orbit the integration was still creeping towards
             settled = steady_state(model, road, (orbit.position, orbit.velocity), user_functions, max_step_s)
             return replace(settled, settled_by="shooting",

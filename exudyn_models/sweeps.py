@@ -57,7 +57,10 @@ def run_sweeps(out: Path, amplitudes, fmin_hz, fmax_hz, df_hz, directions=DIRECT
     bar = ProgressFiles(out, {c.case_id: per_sweep for c in cases}, f"sweeps {model}", unit="frequency") \
         if progress else contextlib.nullcontext()
     with bar:
-        summary = run_study(cases, out, run_case, workers=workers, progress=False, name=f"sweeps {model}")
+        # the largest amplitude first: its sweeps cost the most (the 20 mm up sweep of the coupled
+        # model half the six), so the workers end together instead of one waiting on it
+        largest_first = sorted(cases, key=lambda c: -c.coordinates["amplitude_m"])
+        summary = run_study(largest_first, out, run_case, workers=workers, progress=False, name=f"sweeps {model}")
     if summary.failed:
         raise CasesFailed(f"{len(summary.failed)} sweeps failed, first: {summary.failed[0]['error']} "
                           f"(records in {Path(out) / 'failures'})")

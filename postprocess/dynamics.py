@@ -1,5 +1,8 @@
-"""Classifying a stroboscopic sequence: period detection and the 0-1 test for chaos."""
+"""Classifying a stroboscopic sequence: period detection and the 0-1 test for chaos; the limit
+of a sequence settling onto a fixed point, by extrapolation."""
 from __future__ import annotations
+
+import functools
 
 import numpy as np
 
@@ -25,16 +28,51 @@ def detect_period(samples: np.ndarray, max_period: int = MAX_PERIOD, tolerance: 
         s = s[:, None]
     scale = s.max(axis=0) - s.min(axis=0) if scale is None else np.asarray(scale, dtype=float)
     scale = np.maximum(scale, 1e-9 * np.maximum(np.abs(s).max(axis=0), 1e-12))
+    periods = min(max_period, len(s) // 3)
+    if periods == 0:
+        return None, np.inf
     z = s / scale
-    best = np.inf
-    for n in range(1, max_period + 1):
-        if len(z) < 3 * n:
-            break
-        mismatch = float(np.max(np.abs(z[-2 * n:] - z[-3 * n:-n])))
-        if mismatch < tolerance:
-            return (None if best < AMBIGUITY * tolerance else n), mismatch
-        best = min(best, mismatch)
-    return None, best
+    later, earlier, starts = _pairs(len(z), periods)
+    # every n at once: the largest |z_i - z_(i-n)| over the last 2 n samples, per n
+    mismatch = np.maximum.reduceat(np.max(np.abs(z[later] - z[earlier]), axis=1), starts)
+    below = np.flatnonzero(mismatch < tolerance)
+    if not below.size:
+        return None, float(mismatch.min())
+    n = int(below[0])
+    best = float(mismatch[:n].min()) if n else np.inf
+    return (None if best < AMBIGUITY * tolerance else n + 1), float(mismatch[n])
+
+
+@functools.lru_cache(maxsize=256)
+def _pairs(count: int, periods: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Index pairs (i, i - n) over the last 2 n of ``count`` samples for n = 1..periods, in
+    order of n, and where each n's pairs start."""
+    later = np.concatenate([np.arange(count - 2 * n, count) for n in range(1, periods + 1)])
+    earlier = np.concatenate([np.arange(count - 3 * n, count - n) for n in range(1, periods + 1)])
+    starts = np.concatenate(([0], np.cumsum([2 * n for n in range(1, periods)]))).astype(int)
+    return later, earlier, starts
+
+
+def extrapolate_fixed_point(samples: np.ndarray) -> tuple[np.ndarray | None, np.ndarray]:
+    """The limit of ``samples`` (m + 2, dim) settling onto a fixed point, by minimal polynomial
+    extrapolation of order m, and the m multipliers of the transient it removed.
+
+    Near a fixed point s* of the stroboscopic map, s_{k+1} - s* = M (s_k - s*) with M the
+    monodromy matrix; once the transient lies in an m-dimensional invariant subspace of M, the
+    differences d_k = s_{k+1} - s_k satisfy sum_j c_j d_{k+j} = 0 (j = 0..m, c_m = 1), the
+    minimal polynomial of M on that subspace, whose roots are the subspace's Floquet
+    multipliers, and s* = sum_j c_j s_j / sum_j c_j (Skelboe's extrapolation of a periodic
+    steady state). The c_j are fitted by least squares. The harmonic sweeps of Section 3.2 jump
+    to s* (:mod:`exudyn_models.harmonic`). Returns (None, multipliers) when the polynomial
+    vanishes at 1 (a multiplier 1: no limit).
+    """
+    s = np.asarray(samples, dtype=float)
+    d = np.diff(s, axis=0)
+    c = np.append(np.linalg.lstsq(d[:-1].T, -d[-1], rcond=None)[0], 1.0)
+    multipliers = np.roots(c[::-1])
+    if abs(c.sum()) <= 1e-12 * np.abs(c).sum():
+        return None, multipliers
+    return c @ s[:-1] / c.sum(), multipliers
 
 
 def zero_one_test(observable: np.ndarray, count: int = 100, seed: int = 0) -> float:

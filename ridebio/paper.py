@@ -9,6 +9,9 @@ what our model gives.
 """
 from __future__ import annotations
 
+import contextlib
+import os
+import resource
 import sys
 import time
 from dataclasses import dataclass, field
@@ -221,6 +224,27 @@ class Reproduction:
     files: list = field(default_factory=list)
     elapsed_s: float = 0.0
     road_start: dict | None = None
+    sections: dict = field(default_factory=dict)
+    """Per part of the run, in order: {"wall_s", "cpu_s", "busy_fraction"} (:func:`section_clock`)."""
+
+
+def _cpu_s() -> float:
+    """CPU time [s] of this process and of its ended child processes (a study's workers are
+    ended, and so counted, when the study returns)."""
+    own, children = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
+
+
+@contextlib.contextmanager
+def section_clock(sections: dict, name: str):
+    """Time the block as ``sections[name]``: wall time [s], CPU time [s] of the process and its
+    workers, and the cores' busy fraction, CPU / (wall x cores): 1 when every core worked all along."""
+    wall, cpu = time.perf_counter(), _cpu_s()
+    try:
+        yield
+    finally:
+        wall, cpu = time.perf_counter() - wall, _cpu_s() - cpu
+        sections[name] = {"wall_s": wall, "cpu_s": cpu, "busy_fraction": cpu / (wall * (os.cpu_count() or 1))}
 
 
 def run_reproduction(out: Path, progress: bool = True, workers: int | None = None, harmonic: bool = True,
@@ -233,37 +257,44 @@ def run_reproduction(out: Path, progress: bool = True, workers: int | None = Non
     reproduction resumes where it stopped."""
     out = Path(out)
     (out / "data").mkdir(parents=True, exist_ok=True)
-    start = time.perf_counter()
-    table, freq_data = natural_frequency_table()
-    (out / "data" / "natural_frequencies.json").write_text(json_output.dumps(freq_data, indent=1))
-    files = figure_2(out, progress)
-    bump_files, summaries = figures_3_4(out, progress)
-    files += bump_files
-    log_progress(progress, "Figs. 5-6: x_g = 0.14 m at 10 Hz, nonlinear against linearized models")
-    fig56_files, fig56 = figures_5_6(out)
-    sweep_start = time.perf_counter()
-    fig79_files, fig79 = figures_7_8_9(out, workers=workers, progress=progress)
-    sweep_wall = time.perf_counter() - sweep_start
-    log_progress(progress, "seat map: HIC15 and pelvis peak load over (kappa3, zeta3)")
-    design = seat_map(out / "seat_map", hic_limit=0.10, pelvis_load_limit_N=550.0, seat_travel_limit_m=0.10,
-                      workers=workers, progress=progress)
+    start, sections = time.perf_counter(), {}
+    with section_clock(sections, "Fig. 2"):
+        table, freq_data = natural_frequency_table()
+        (out / "data" / "natural_frequencies.json").write_text(json_output.dumps(freq_data, indent=1))
+        files = figure_2(out, progress)
+    with section_clock(sections, "Figs. 3-4"):
+        bump_files, summaries = figures_3_4(out, progress)
+        files += bump_files
+    with section_clock(sections, "Figs. 5-6"):
+        log_progress(progress, "Figs. 5-6: x_g = 0.14 m at 10 Hz, nonlinear against linearized models")
+        fig56_files, fig56 = figures_5_6(out)
+    with section_clock(sections, "Figs. 7-9"):
+        fig79_files, fig79 = figures_7_8_9(out, workers=workers, progress=progress)
+    with section_clock(sections, "seat map"):
+        log_progress(progress, "seat map: HIC15 and pelvis peak load over (kappa3, zeta3)")
+        design = seat_map(out / "seat_map", hic_limit=0.10, pelvis_load_limit_N=550.0, seat_travel_limit_m=0.10,
+                          workers=workers, progress=progress)
     files += fig56_files + fig79_files + [Path(f) for f in design.files]
     h = r = None
     if harmonic:
-        log_progress(progress, "Figs. 10-13: harmonic sweeps (0.5-15 Hz, 0.05 Hz, both directions), shooting, Poincare sections")
-        harmonic_files, h = figures_10_13(out, workers=workers, progress=progress)
-        files += harmonic_files
+        with section_clock(sections, "Figs. 10-13"):
+            log_progress(progress, "Figs. 10-13: harmonic sweeps (0.5-15 Hz, 0.05 Hz, both directions), shooting, "
+                                   "Poincare sections")
+            harmonic_files, h = figures_10_13(out, workers=workers, progress=progress)
+            files += harmonic_files
     if random:
-        log_progress(progress, "Figs. 14-16: random-road ensembles (300 samples each)")
-        random_files, r = figures_14_16(out, workers=workers, progress=progress)
-        files += random_files
+        with section_clock(sections, "Figs. 14-16"):
+            log_progress(progress, "Figs. 14-16: random-road ensembles (300 samples each)")
+            random_files, r = figures_14_16(out, workers=workers, progress=progress)
+            files += random_files
     starts = None
     if road_start:
         from .road_start import run_road_start  # the study and its figures load only when asked for
 
-        log_progress(progress, "Section 3.3: the road-start study (abrupt start against the fade-in, 300 samples each)")
-        starts = run_road_start(out / "road_start", dampers=("constant",), workers=workers, progress=progress)
-        files += sorted((out / "road_start").glob("road_start*.*"))
-    return Reproduction(table, summaries, fig56, fig79, sweep_wall, design, h, r, files,
-                        time.perf_counter() - start, starts)
+        with section_clock(sections, "road-start study"):
+            log_progress(progress, "Section 3.3: the road-start study (abrupt start against the fade-in, 300 samples each)")
+            starts = run_road_start(out / "road_start", dampers=("constant",), workers=workers, progress=progress)
+            files += sorted((out / "road_start").glob("road_start*.*"))
+    return Reproduction(table, summaries, fig56, fig79, sections["Figs. 7-9"]["wall_s"], design, h, r, files,
+                        time.perf_counter() - start, starts, sections)
 

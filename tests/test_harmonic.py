@@ -1,4 +1,6 @@
-"""Harmonic steady state against the linear frequency response, and weak nonlinearity."""
+"""Harmonic steady state against the linear frequency response, weak nonlinearity, and the jump
+that cuts a slow transient short."""
+import numpy as np
 import pytest
 
 from exudyn_models.frequency_response import linear_harmonic_response
@@ -6,6 +8,7 @@ from exudyn_models.harmonic import frequency_sweep, steady_state
 from exudyn_models.linearization import linearized
 from exudyn_models.models import biodynamic_model, coupled_model
 from exudyn_models.road import HarmonicRoad
+from exudyn_models.shooting import orbit_response, shoot
 
 
 @pytest.mark.parametrize("builder, f", [(coupled_model, 3.0), (coupled_model, 9.0), (biodynamic_model, 4.5)])
@@ -54,3 +57,19 @@ def test_a_step_equal_to_the_range_gives_both_ends():
     assert list(sweep_frequencies(4.0, 4.1, 0.1, "up")) == [4.0, 4.1]
     with pytest.raises(ValueError, match="df_hz = 0.2 is out of range"):
         sweep_frequencies(4.0, 4.1, 0.2, "up")
+
+
+def test_a_slow_transient_is_cut_short_by_the_jump_to_its_extrapolated_limit():
+    """12 Hz from the 11.75 Hz steady state (10 mm): the body mode's multiplier is 0.96 per
+    period, and the integration alone took 267 periods to settle to the tolerance; the jump to
+    the samples' extrapolated limit (then some ten periods for the restart's own disturbance to
+    settle) takes 46, and lands on the orbit that shooting finds, its RMS accelerations too."""
+    model = coupled_model()
+    start = steady_state(model, HarmonicRoad(0.01, 11.75))
+    steady = steady_state(model, HarmonicRoad(0.01, 12.0), (start.position, start.velocity))
+    assert steady.classification == "periodic" and steady.period == 1 and steady.periods_integrated < 60
+    orbit = shoot(model, 0.01, 12.0, steady.state)
+    assert np.max(np.abs(steady.state - orbit.state)) < 1e-5
+    response = orbit_response(model, 0.01, 12.0, orbit.state)["rms_acceleration_m_s2"]
+    for mass, rms in steady.rms_acceleration.items():       # measured 2.7e-5
+        assert rms == pytest.approx(response[mass], rel=1e-4)
