@@ -16,7 +16,7 @@ stroboscopic monitor, the period checks, the jumps and each frequency's system b
 steps = periods integrated x steps per period) against the bump run's, and the forcing periods
 per frequency.
 
-    python benchmarks/bench_per_step.py [--repeats 3]
+    python benchmarks/bench_per_step.py [--repeats 3] [--part all|random|harmonic]
 """
 import argparse
 import time
@@ -45,7 +45,15 @@ def best_times(runs: dict, repeats: int) -> dict:
     return {name: min(t) for name, t in times.items()}
 
 
-def main(repeats: int) -> None:
+def main(repeats: int, part: str = "all") -> None:
+    if part in ("all", "random"):
+        random_roads(repeats)
+    if part in ("all", "harmonic"):
+        harmonic(repeats)
+
+
+def random_roads(repeats: int) -> None:
+    """Random-road samples against the bump run, per model."""
     print(f"{'model':<10} {'path':<46} {'us/step':>8} {'vs bump':>8}")
     for build in (coupled_model, half_car_model, full_car_model):
         model = build()
@@ -65,7 +73,6 @@ def main(repeats: int) -> None:
         for name, wall in rows.items():
             print(f"{model.name:<10} {name:<46} {wall / steps * 1e6:8.2f} {wall / floor:7.2f}x")
     print("target (issue 16): random road, sampled input <= 1.3x the bump run")
-    harmonic(repeats)
 
 
 def harmonic(repeats: int) -> None:
@@ -97,4 +104,6 @@ def harmonic(repeats: int) -> None:
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--repeats", type=int, default=3)
-    main(parser.parse_args().repeats)
+    parser.add_argument("--part", choices=("all", "random", "harmonic"), default="all")
+    args = parser.parse_args()
+    main(args.repeats, args.part)

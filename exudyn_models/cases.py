@@ -184,7 +184,10 @@ class HarmonicSweepCase(_TypedCase):
     fmin..fmax [Hz] in steps df [Hz], ``direction`` "up" or "down"; ``speed_kmh`` (v0) for the
     half and full cars' rear-axle delay; ``left_right_phase_rad``: the full car's right track
     that far ahead of the left (0 in phase, pi antiphase; None, the default, one track and left
-    out of the dict form, so the case ids of before stay)."""
+    out of the dict form, so the case ids of before stay); ``settling``: how each frequency's
+    transient is settled (:data:`~exudyn_models.limits.SETTLING`), in the dict form's ``run``
+    always, so that no sweep stored before the extrapolation (whose spec lacks it) passes for
+    one settled either way."""
 
     analysis: ClassVar[str] = "harmonic-sweep"
     amplitude_m: float
@@ -198,6 +201,7 @@ class HarmonicSweepCase(_TypedCase):
     speed_kmh: float | None = None
     user_functions: str = "symbolic"
     left_right_phase_rad: float | None = None
+    settling: str = "extrapolated"
 
     def to_dict(self) -> dict:
         sweep = {"amplitude_m": float(self.amplitude_m), "fmin_hz": float(self.fmin_hz),
@@ -207,7 +211,7 @@ class HarmonicSweepCase(_TypedCase):
         if self.left_right_phase_rad is not None:
             sweep["left_right_phase_rad"] = float(self.left_right_phase_rad)
         spec = {"analysis": self.analysis, "model": {"name": self.model_name}, "parameters": dict(self.parameters),
-                "run": {"user_functions": self.user_functions}, "sweep": sweep}
+                "run": {"user_functions": self.user_functions, "settling": self.settling}, "sweep": sweep}
         if self.vehicle:
             spec["vehicle"] = dict(self.vehicle)
         return spec
@@ -221,7 +225,8 @@ class HarmonicSweepCase(_TypedCase):
         return cls(sweep["amplitude_m"], sweep["fmin_hz"], sweep["fmax_hz"], sweep["df_hz"], sweep["direction"],
                    spec.get("model", {}).get("name", "coupled"), dict(spec.get("parameters", {})),
                    dict(spec.get("vehicle", {})), sweep.get("speed_kmh"),
-                   spec.get("run", {}).get("user_functions", "symbolic"), sweep.get("left_right_phase_rad"))
+                   spec.get("run", {}).get("user_functions", "symbolic"), sweep.get("left_right_phase_rad"),
+                   spec.get("run", {}).get("settling", "extrapolated"))
 
     def run(self) -> dict:
         """Run the sweep (:func:`exudyn_models.harmonic.sweep_record`); each frequency done is
@@ -230,7 +235,7 @@ class HarmonicSweepCase(_TypedCase):
         frequencies = sweep_frequencies(self.fmin_hz, self.fmax_hz, self.df_hz, self.direction)
         return sweep_record(self.model(), self.amplitude_m, frequencies, self.direction, self.user_functions,
                             self.speed_kmh, progress_writer(self.study_case().case_id, len(frequencies)),
-                            left_right_phase_rad=self.left_right_phase_rad)
+                            left_right_phase_rad=self.left_right_phase_rad, settling=self.settling)
 
 
 @dataclass(frozen=True)

@@ -15,6 +15,8 @@ polynomial extrapolation, :func:`~postprocess.dynamics.extrapolate_fixed_point`)
 successive extrapolations agree and every estimated multiplier lies well inside the unit circle,
 the run stops and a new one starts from that limit. Periodicity is checked on the new run's own
 samples as before; a period 1 found there takes the period just integrated as the final window.
+This is the ``extrapolated`` settling (the default); ``integrated`` never jumps, the paper's
+method (:data:`~exudyn_models.limits.SETTLING`; docs/harmonic.md compares the two).
 """
 from __future__ import annotations
 
@@ -29,8 +31,8 @@ from postprocess.dynamics import MAX_PERIOD, detect_period, extrapolate_fixed_po
 from .exudyn_system import build_exudyn_system
 from .harmonic_results import PoincareSection, SteadyState, coordinate_units
 from .integration import DEFAULT_STEP_S, SolverFailed, case_context, solve, steps_per_period
-from .limits import MAX_SWEEP_FREQUENCIES, check_count, check_forcing_frequency
-from .parameters import check_positive
+from .limits import MAX_SWEEP_FREQUENCIES, SETTLING, check_count, check_forcing_frequency
+from .parameters import ParameterError, check_positive
 from .road import HarmonicRoad, TwoTrackRoad
 from .shooting import harmonic_forcing, harmonic_road, shoot
 from .statics import static_equilibrium
@@ -157,7 +159,7 @@ class _Monitor:
         elif period is not None or k >= MAX_PERIODS:
             self.period, self.decided_at = period, k
             self.stop_at = k + (period or WINDOW_PERIODS)
-        elif k + ZERO_ONE_SAMPLES <= MAX_PERIODS and len(since) >= self.order + 2:
+        elif self.order and k + ZERO_ONE_SAMPLES <= MAX_PERIODS and len(since) >= self.order + 2:
             # no jump after sample MAX_PERIODS - ZERO_ONE_SAMPLES: the 0-1 test's samples are one run's
             self._extrapolate(np.array(since[-self.order - 2:]))
 
@@ -185,7 +187,7 @@ def strobe_coordinate(model) -> str:
     return model.passenger_coordinate(model.passenger_names()[0], "pelvis")
 
 
-def _settle_by_shooting(model, road, samples, period_range):
+def _settle_by_shooting(model, road, samples, period_range, precheck=True):
     """A stable period-1 orbit near the last of the stroboscopic ``samples`` by shooting, or None.
 
     Beside a Neimark-Sacker point the slowest multiplier is close to 1 (0.985 near 7.25 Hz at
@@ -195,12 +197,13 @@ def _settle_by_shooting(model, road, samples, period_range):
     lies that close too: the samples of a slow transient settle onto it, while on a torus or a
     chaotic attractor wider than that the limit is roughly its centre (where Newton's method
     would find the unstable orbit) or none, and the up to 8 x (2 dofs + 1) periods of shooting
-    are spared."""
+    are spared. Without ``precheck`` (the paper's integrated settling) shooting is always tried."""
 
     state, close_to = samples[-1], 1e-2 * np.maximum(period_range, 1e-12)
-    limit, _ = extrapolate_fixed_point(samples / close_to)
-    if limit is None or np.any(np.abs(limit * close_to - state) > close_to):
-        return None
+    if precheck:
+        limit, _ = extrapolate_fixed_point(samples / close_to)
+        if limit is None or np.any(np.abs(limit * close_to - state) > close_to):
+            return None
     forcing, phase = harmonic_forcing(road)
     try:
         orbit = shoot(model, forcing.amplitude_m, forcing.frequency_hz, state, max_iterations=8,
@@ -212,14 +215,15 @@ def _settle_by_shooting(model, road, samples, period_range):
 
 
 def steady_state(model, road: HarmonicRoad | TwoTrackRoad, state=None, user_functions="symbolic",
-                 max_step_s: float = DEFAULT_STEP_S) -> SteadyState:
+                 max_step_s: float = DEFAULT_STEP_S, settling: str = "extrapolated") -> SteadyState:
     """Steady response to one harmonic road from ``state`` = (x, v) at phase 0 (static equilibrium if None).
 
     ``road``: a :class:`~exudyn_models.road.HarmonicRoad`, or on a full car the two tracks of
     :func:`~exudyn_models.shooting.harmonic_road` (phase 0 and the period are the left track's).
 
     The step is fixed (the monitor needs it); if Newton fails at a hard contact switch, the
-    frequency is run again with half the step, up to STEP_RETRIES times.
+    frequency is run again with half the step, up to STEP_RETRIES times. ``settling``: one of
+    :data:`~exudyn_models.limits.SETTLING`.
 
     Returns the :class:`~exudyn_models.harmonic_results.SteadyState`: the classification, the
     period n (or None), the convergence mismatch, the periods integrated, the 0-1 test K
@@ -229,20 +233,28 @@ def steady_state(model, road: HarmonicRoad | TwoTrackRoad, state=None, user_func
     :meth:`~exudyn_models.models.ChainModel.contact_elements`), the last KEEP_SAMPLES
     stroboscopic samples of every coordinate, and the final state at phase 0.
     """
+    check_settling(settling)
     for attempt in range(STEP_RETRIES + 1):
         try:
-            return _steady_state(model, road, state, user_functions, max_step_s / 2**attempt)
+            return _steady_state(model, road, state, user_functions, max_step_s / 2**attempt, settling)
         except SolverFailed:
             if attempt == STEP_RETRIES:
                 raise
 
 
-def _steady_state(model, road, state, user_functions, max_step_s):
+def check_settling(settling: str) -> None:
+    """ParameterError unless ``settling`` is one of :data:`~exudyn_models.limits.SETTLING`."""
+    if settling not in SETTLING:
+        raise ParameterError(f"settling = {settling!r} is unknown: allowed {', '.join(SETTLING)}")
+
+
+def _steady_state(model, road, state, user_functions, max_step_s, settling):
     n = model.dofs
     forcing, phase = harmonic_forcing(road)
     state = (static_equilibrium(model).x, np.zeros(n)) if state is None else state
     spp = steps_per_period(forcing.frequency_hz, max_step_s)
-    monitor = _Monitor(forcing.period_s, spp, min(EXTRAPOLATION_ORDER, 2 * n))
+    extrapolated = settling == "extrapolated"
+    monitor = _Monitor(forcing.period_s, spp, min(EXTRAPOLATION_ORDER, 2 * n) if extrapolated else 0)
     x, v = state
     while x is not None:
         with build_exudyn_system(model, x, v, base_motion=road, user_functions=user_functions) as system:
@@ -257,9 +269,11 @@ def _steady_state(model, road, state, user_functions, max_step_s):
     strobe = np.array(monitor.strobe)
     k = None
     if monitor.period is None:
-        orbit = _settle_by_shooting(model, road, strobe[-monitor.order - 2:], monitor.range)
+        orbit = _settle_by_shooting(model, road, strobe[-min(EXTRAPOLATION_ORDER, 2 * n) - 2:], monitor.range,
+                                    extrapolated)
         if orbit is not None:      # a stable orbit the integration was still creeping towards
-            settled = steady_state(model, road, (orbit.position, orbit.velocity), user_functions, max_step_s)
+            settled = steady_state(model, road, (orbit.position, orbit.velocity), user_functions, max_step_s,
+                                   settling)
             return replace(settled, settled_by="shooting",
                            periods_integrated=settled.periods_integrated + len(strobe) - 1)
         k = zero_one_test(strobe[MAX_PERIODS + 1 - ZERO_ONE_SAMPLES:MAX_PERIODS + 1, model.mass_index(strobe_coordinate(model))])
@@ -282,8 +296,9 @@ def _steady_state(model, road, state, user_functions, max_step_s):
 
 def frequency_sweep(model, amplitude_m: float, frequencies_hz, user_functions="symbolic", progress=None,
                     max_step_s: float = DEFAULT_STEP_S, speed_m_s: float | None = None,
-                    left_right_phase_rad: float | None = None) -> list[dict]:
-    """Sequential continuation over ``frequencies_hz`` in the order given (up or down).
+                    left_right_phase_rad: float | None = None, settling: str = "extrapolated") -> list[dict]:
+    """Sequential continuation over ``frequencies_hz`` in the order given (up or down), each
+    frequency settled as ``settling`` says (:data:`~exudyn_models.limits.SETTLING`).
 
     ``speed_m_s`` is the vehicle speed v0, needed by a model with several road contacts (the
     half and full cars): the road is then a sine of wavelength v0 / f that reaches the rear axle
@@ -297,12 +312,14 @@ def frequency_sweep(model, amplitude_m: float, frequencies_hz, user_functions="s
     Returns the points as a sweep stores them (:meth:`~exudyn_models.harmonic_results.SteadyState.as_point`,
     the input of :func:`sweep_dataset`); ``progress`` gets each point.
     """
+    check_settling(settling)
     points = []
     for i, f in enumerate(frequencies_hz):
         road = harmonic_road(model, amplitude_m, float(f), speed_m_s, left_right_phase_rad)
         if i == 0:
-            settled = steady_state(model, road, None, user_functions, max_step_s)
-        settled = steady_state(model, road, (settled.position, settled.velocity), user_functions, max_step_s)
+            settled = steady_state(model, road, None, user_functions, max_step_s, settling)
+        settled = steady_state(model, road, (settled.position, settled.velocity), user_functions, max_step_s,
+                               settling)
         points.append(settled.as_point())
         if progress:
             progress(points[-1])
@@ -370,19 +387,20 @@ def track_attributes(model, left_right_phase_rad: float | None) -> dict:
 
 
 def sweep_record(model, amplitude_m: float, frequencies_hz, direction: str, user_functions: str = "symbolic",
-                 speed_kmh: float | None = None, progress=None, left_right_phase_rad: float | None = None) -> dict:
+                 speed_kmh: float | None = None, progress=None, left_right_phase_rad: float | None = None,
+                 settling: str = "extrapolated") -> dict:
     """One sweep by sequential continuation, as the study engine stores it: {"scalars": the
     number of periodic, quasi-periodic and chaotic points and the forcing periods integrated,
     "dataset": :func:`sweep_dataset`}. Road amplitude x_g [m], frequencies [Hz] in sweep order;
     ``speed_kmh`` (v0) for the rear axles' delay (half and full car); ``left_right_phase_rad``
     the right track's phase lead on a full car (:func:`~exudyn_models.shooting.harmonic_road`,
     stored as the attribute of :func:`track_attributes`); ``progress`` gets each point
-    (:func:`frequency_sweep`)."""
+    (:func:`frequency_sweep`); ``settling`` (:data:`~exudyn_models.limits.SETTLING`) is stored as an attribute."""
     speed = None if speed_kmh is None else speed_kmh / 3.6
     points = frequency_sweep(model, amplitude_m, frequencies_hz, user_functions, progress, speed_m_s=speed,
-                             left_right_phase_rad=left_right_phase_rad)
+                             left_right_phase_rad=left_right_phase_rad, settling=settling)
     ds = sweep_dataset(points, {"model": model.name, "damper": model.parameters.damper, "amplitude_m": amplitude_m,
-                                "direction": direction, "method": "sequential continuation",
+                                "direction": direction, "method": "sequential continuation", "settling": settling,
                                 "speed_kmh": speed_kmh or "none", "strobe_coordinate": strobe_coordinate(model),
                                 "model_notes": "; ".join(model.notes),
                                 **track_attributes(model, left_right_phase_rad)})

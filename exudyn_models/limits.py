@@ -53,3 +53,10 @@ def check_forcing_frequency(name: str, frequency_hz: float) -> None:
         raise ParameterError(f"{name} = {frequency_hz:g} is out of range: allowed >= {MIN_SWEEP_FREQUENCY_HZ:g} Hz "
                              f"(one forcing period lasts {1 / frequency_hz:.3g} s, and a steady state takes up to "
                              "several hundred periods)")
+
+
+SETTLING = ("extrapolated", "integrated")
+"""How a harmonic sweep settles each frequency's transient (:mod:`exudyn_models.harmonic`):
+"extrapolated" (the default) jumps to the limit its stroboscopic samples extrapolate to,
+"integrated" integrates until they repeat, as the paper did (docs/harmonic.md gives both counts
+and the frequencies they classify differently)."""

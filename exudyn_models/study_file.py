@@ -19,7 +19,8 @@ Tables (all optional except what the analysis needs; see ``studies/*.toml``):
   ``detrend`` (linear, none) and ``elevation_scale`` (a factor on the file's elevations: 0.001
   for mm; without it, elevations evidently not in metres are refused).
 - ``[run]``: ``duration_s``, ``step_s``, ``user_functions`` (symbolic, python),
-  ``check_accuracy`` (true: each case also runs at half the step and reports estimated errors).
+  ``check_accuracy`` (true: each case also runs at half the step and reports estimated errors);
+  for a harmonic sweep ``settling`` (extrapolated, the default; integrated, the paper's method).
 - ``[output]``: ``histories`` (true writes every case's histories), ``quantities`` (the scalars
   to keep, default all: see :func:`exudyn_models.cases.scalar_names`).
 - ``[sweep.<table>]``: lists of values for keys of ``parameters``, ``road``, ``run`` or
@@ -43,7 +44,7 @@ from pathlib import Path
 from .case_spec import VEHICLE_TABLES, named_model, profile_elevation, with_profile_points
 from .cases import (DEFAULT_SPEC, RUN_LIMITS, SCALARS, SCHEMA, HarmonicSweepCase, RandomRoadCase, TransientCase,
                     build_case_model, build_road, case_duration_s, case_parameters, ensemble_cases, scalar_names)
-from .harmonic import sweep_frequencies
+from .harmonic import SETTLING, sweep_frequencies
 from .journey import JOURNEY_MODELS, ExposurePattern, check_daily_time, journey_segments
 from .limits import MAX_CASES, check_count, check_max_setting
 from .models import MODELS, build_model
@@ -353,14 +354,15 @@ class _HarmonicSweep(_Analysis):
     """``analysis = "harmonic-sweep"``: ``[road] amplitude_m`` (and ``speed_kmh``, v0, which the
     half and full cars need for their rear axles' delay; ``left_right_phase_rad``, the full car's
     right track ahead of the left: 0 in phase, pi antiphase), ``[frequencies] fmin_hz, fmax_hz,
-    df_hz, direction``; one :class:`~exudyn_models.cases.HarmonicSweepCase` per direction and
-    grid point."""
+    df_hz, direction``, ``[run] settling`` (:data:`~exudyn_models.limits.SETTLING`); one
+    :class:`~exudyn_models.cases.HarmonicSweepCase` per direction and grid point."""
 
     _ROAD = {"amplitude_m": float, "speed_kmh": float, "left_right_phase_rad": float}
     tables = {"model": {"name": ("coupled", "biodynamic", "half-car", "full-car")}, "parameters": _PARAMETER_TYPES,
               "vehicle": _VEHICLE_TYPES, "road": {"type": ("harmonic",), **_ROAD},
               "frequencies": {"fmin_hz": float, "fmax_hz": float, "df_hz": float, "direction": ("up", "down", "both")},
-              "run": {"user_functions": ("symbolic", "python"), "max_cases": float, "case_timeout_s": float}}
+              "run": {"user_functions": ("symbolic", "python"), "settling": SETTLING, "max_cases": float,
+                      "case_timeout_s": float}}
     sweepable = {"parameters": _PARAMETER_TYPES, "vehicle": _VEHICLE_TYPES, "road": _ROAD}
     extra_axes = ("direction",)
 
@@ -400,7 +402,7 @@ class _HarmonicSweep(_Analysis):
                                  _table(self.doc, "model").get("name", "coupled"), tables["parameters"],
                                  tables["vehicle"], road.get("speed_kmh"),
                                  _table(self.doc, "run").get("user_functions", "symbolic"),
-                                 road.get("left_right_phase_rad"))
+                                 road.get("left_right_phase_rad"), _table(self.doc, "run").get("settling", "extrapolated"))
 
     def validate(self, tables):
         speed = tables["road"].get("speed_kmh")

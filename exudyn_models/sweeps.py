@@ -20,7 +20,7 @@ from postprocess.datasets import describe
 from . import json_output
 from .cases import HarmonicSweepCase, run_case, spec_model
 from .frequency_response import linear_harmonic_response
-from .harmonic import sweep_frequencies
+from .harmonic import check_settling, sweep_frequencies
 from .harmonic_results import Sweep, per_mass, response_descriptions, sweep_descriptions
 from .progress_files import ProgressFiles
 from .shooting import check_left_right_phase
@@ -31,15 +31,17 @@ DIRECTIONS = ("up", "down")
 
 
 def sweep_cases(amplitudes, fmin_hz, fmax_hz, df_hz, directions=DIRECTIONS, model="coupled", damper="constant",
-                speed_kmh=None, vehicle=None, left_right_phase_rad=None):
+                speed_kmh=None, vehicle=None, left_right_phase_rad=None, settling="extrapolated"):
     """Study cases, one :class:`~exudyn_models.cases.HarmonicSweepCase` per (amplitude [m],
     direction); frequencies [Hz]; ``speed_kmh`` (v0) is needed by the half and full cars,
     ``vehicle`` changes their ``[vehicle]`` values, ``left_right_phase_rad`` puts the full car's
     right track ahead of the left (:func:`~exudyn_models.shooting.harmonic_road`; None: one track,
-    and the cases, their ids too, are those of before)."""
+    and the cases, their ids too, are those of before); ``settling``: how each frequency's
+    transient is settled (:data:`~exudyn_models.limits.SETTLING`)."""
     phase = {} if left_right_phase_rad is None else {"left_right_phase_rad": float(left_right_phase_rad)}
     sweeps = [HarmonicSweepCase(float(a), fmin_hz, fmax_hz, df_hz, d, model, {"damper": damper}, dict(vehicle or {}),
-                                speed_kmh, **phase) for a in amplitudes for d in directions]
+                                speed_kmh, settling=settling, **phase) for a in amplitudes for d in directions]
+    check_settling(settling)
     built = HarmonicSweepCase(0.0, fmin_hz, fmax_hz, df_hz, "up", model, {}, dict(vehicle or {})).model()
     built.base_delays_s(None if speed_kmh is None else speed_kmh / 3.6)                # a missing speed fails here
     check_left_right_phase(built, left_right_phase_rad)                               # so does a phase on one track
@@ -48,11 +50,12 @@ def sweep_cases(amplitudes, fmin_hz, fmax_hz, df_hz, directions=DIRECTIONS, mode
 
 
 def run_sweeps(out: Path, amplitudes, fmin_hz, fmax_hz, df_hz, directions=DIRECTIONS, model="coupled",
-               damper="constant", workers=None, progress=True, speed_kmh=None, vehicle=None, left_right_phase_rad=None):
+               damper="constant", workers=None, progress=True, speed_kmh=None, vehicle=None, left_right_phase_rad=None,
+               settling="extrapolated"):
     """Run (or resume) the sweeps in ``out``; return ({(amplitude, direction): Dataset}, engine summary).
     ``progress`` shows one bar over every frequency of every sweep (a sweep is one engine case)."""
     cases = sweep_cases(amplitudes, fmin_hz, fmax_hz, df_hz, directions, model, damper, speed_kmh, vehicle,
-                        left_right_phase_rad)
+                        left_right_phase_rad, settling)
     per_sweep = len(sweep_frequencies(fmin_hz, fmax_hz, df_hz, "up"))
     bar = ProgressFiles(out, {c.case_id: per_sweep for c in cases}, f"sweeps {model}", unit="frequency") \
         if progress else contextlib.nullcontext()
@@ -201,15 +204,15 @@ def harmonic_sweep(out: Path, amplitude_m: float, fmin_hz: float, fmax_hz: float
                    directions=DIRECTIONS, model: str = "coupled", calibration: str = "tangent",
                    damper: str = "constant", workers: int | None = None, progress: bool = True,
                    speed_kmh: float | None = None, vehicle: dict | None = None,
-                   left_right_phase_rad: float | None = None) -> HarmonicSweep:
+                   left_right_phase_rad: float | None = None, settling: str = "extrapolated") -> HarmonicSweep:
     """Sweep one road amplitude x_g [m] over fmin..fmax [Hz] in steps df [Hz] in each direction,
     and write into ``out``: ``sweep_<direction>.nc`` (:meth:`Sweep.to_dataset`), the figures
     against the ``calibration`` linearization (eq. (11)) and ``sweep_points.json``. ``speed_kmh``
     (v0) is needed by the half and full cars; ``left_right_phase_rad`` is the full car's right
-    track's phase lead (:func:`~exudyn_models.shooting.harmonic_road`)."""
+    track's phase lead (:func:`~exudyn_models.shooting.harmonic_road`); ``settling`` as in :func:`sweep_cases`."""
     out = Path(out)
     stored, summary = run_sweeps(out, [amplitude_m], fmin_hz, fmax_hz, df_hz, directions, model, damper, workers,
-                                 progress, speed_kmh, vehicle, left_right_phase_rad)
+                                 progress, speed_kmh, vehicle, left_right_phase_rad, settling)
     sweeps = {key: Sweep.from_stored(ds) for key, ds in stored.items()}
     files = []
     for (_, direction), sweep in sweeps.items():

@@ -17,7 +17,7 @@ from pathlib import Path
 
 from exudyn_models import json_output
 from exudyn_models.case_spec import named_model
-from exudyn_models.limits import MAX_CASES
+from exudyn_models.limits import MAX_CASES, SETTLING
 from exudyn_models.linearization import CALIBRATIONS
 from exudyn_models.mathops import USER_FUNCTIONS
 from exudyn_models.models import MODELS
@@ -482,7 +482,7 @@ def _cmd_sweep(args):
 
     directions = ("up", "down") if args.direction == "both" else (args.direction,)
     cases = sweep_cases([args.amplitude], args.fmin, args.fmax, args.df, directions, args.model, args.damper,
-                        args.speed_kmh, _vehicle(args), args.left_right_phase)
+                        args.speed_kmh, _vehicle(args), args.left_right_phase, args.settling)
     per_direction = len(sweep_frequencies(args.fmin, args.fmax, args.df, "up"))
     if args.dry_run:
         return _plan("sweep", cases=len(cases), frequencies_per_direction=per_direction, directions=list(directions))
@@ -491,7 +491,7 @@ def _cmd_sweep(args):
         run = harmonic_sweep(out, args.amplitude, args.fmin, args.fmax, args.df, directions, args.model,
                              args.calibration, args.damper, args.workers, progress=not args.json,
                              speed_kmh=args.speed_kmh, vehicle=_vehicle(args),
-                             left_right_phase_rad=args.left_right_phase)
+                             left_right_phase_rad=args.left_right_phase, settling=args.settling)
     points = run.points
     if not args.json:
         for line in _sweep_table(points):
@@ -711,9 +711,9 @@ def _cmd_reproduce(args) -> dict:
                              "(the documentation's page, e.g. docs/report)")
     if args.dry_run:
         return _plan("reproduce", harmonic=not args.no_harmonic, random=not args.no_random,
-                     road_start=args.road_start)
+                     road_start=args.road_start, settling=args.settling)
     done = reproduce(args.out, progress=not args.json, workers=args.workers, harmonic=not args.no_harmonic,
-                     random=not args.no_random, road_start=args.road_start)
+                     random=not args.no_random, road_start=args.road_start, settling=args.settling)
     if args.docs_page:
         done["docs_page"] = [str(f) for f in write_docs_page(args.out, args.docs_page)]
     return done
@@ -805,6 +805,9 @@ def _left_right_phase(text: str) -> float:
     return math.radians(degrees)
 
 
+SETTLING_HELP = ("how each frequency's transient is settled: extrapolated (default; jumps to the limit the "
+                 "once-per-period samples extrapolate to) or integrated (integrates until they repeat, the paper's "
+                 "method; about 4x the forcing periods)")
 LEFT_RIGHT_PHASE_HELP = ("full car: the right track's sine ahead of the left one: in (in phase), anti (antiphase) or "
                          "an angle [degrees] (default: one road under both sides, in phase)")
 
@@ -910,7 +913,8 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--out", type=_writable_folder, required=True, help="output folder")
     r.add_argument("--workers", type=_count("--workers"), help="workers of the sweeps (default: all cores)")
     r.add_argument("--no-harmonic", action="store_true",
-                   help="skip Figs. 10-13 (the harmonic sweeps take about 5 minutes on 2 cores)")
+                   help="skip Figs. 10-13 (the harmonic sweeps take about 3 minutes on 2 cores)")
+    r.add_argument("--settling", choices=SETTLING, default="extrapolated", help=SETTLING_HELP)
     r.add_argument("--no-random", action="store_true",
                    help="skip Figs. 14-16 (the random-road ensembles take about 10 minutes on 2 cores)")
     r.add_argument("--road-start", action="store_true",
@@ -934,6 +938,7 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--speed-kmh", type=_number("--speed-kmh", strict=True),
                     help="v0 [km/h]: the road's wavelength is v0 / f; the half and full cars need it (rear axle delay)")
     sw.add_argument("--left-right-phase", type=_left_right_phase, metavar="in|anti|DEG", help=LEFT_RIGHT_PHASE_HELP)
+    sw.add_argument("--settling", choices=SETTLING, default="extrapolated", help=SETTLING_HELP)
     sw.add_argument("--calibration", choices=CALIBRATIONS, default="tangent",
                     help="calibration of the linear comparison curves (the nonlinear model is not changed)")
     sw.add_argument("--out", type=_writable_folder, help="folder for sweep_*.nc, the figures and sweep_points.json")

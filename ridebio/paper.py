@@ -248,7 +248,7 @@ def section_clock(sections: dict, name: str):
 
 
 def run_reproduction(out: Path, progress: bool = True, workers: int | None = None, harmonic: bool = True,
-                     random: bool = True, road_start: bool = False) -> Reproduction:
+                     random: bool = True, road_start: bool = False, settling: str = "extrapolated") -> Reproduction:
     """Compute Fig. 2, Figs. 3-9, the seat map and (unless switched off) Figs. 10-16 into ``out``
     with their data, and with ``road_start`` the road-start study (:mod:`ridebio.road_start`, constant
     damper, into ``out/road_start``); the report is written by :func:`reproduce`.
@@ -280,7 +280,7 @@ def run_reproduction(out: Path, progress: bool = True, workers: int | None = Non
         with section_clock(sections, "Figs. 10-13"):
             log_progress(progress, "Figs. 10-13: harmonic sweeps (0.5-15 Hz, 0.05 Hz, both directions), shooting, "
                                    "Poincare sections")
-            harmonic_files, h = figures_10_13(out, workers=workers, progress=progress)
+            harmonic_files, h = figures_10_13(out, workers=workers, progress=progress, settling=settling)
             files += harmonic_files
     if random:
         with section_clock(sections, "Figs. 14-16"):

@@ -15,13 +15,13 @@ from .section33 import ENSEMBLES, LENGTH_M, SAMPLES, statements_section33
 
 
 def reproduce(out: Path, progress: bool = True, workers: int | None = None, harmonic: bool = True,
-              random: bool = True, road_start: bool = False) -> dict:
+              random: bool = True, road_start: bool = False, settling: str = "extrapolated") -> dict:
     """Write Fig. 2, Figs. 3-16 (Figs. 10-13 unless ``harmonic`` is False, Figs. 14-16 unless
-    ``random`` is False), the seat map, the road-start study with ``road_start``, their data and
-    report.md into ``out``; return the file list
+    ``random`` is False; the sweeps settled as ``settling`` says), the seat map, the road-start study
+    with ``road_start``, their data and report.md into ``out``; return the file list
     (:func:`~ridebio.paper.run_reproduction` computes, :func:`reproduction_report` writes)."""
     out = Path(out)
-    run = run_reproduction(out, progress, workers, harmonic, random, road_start)
+    run = run_reproduction(out, progress, workers, harmonic, random, road_start, settling)
     (out / "report.md").write_text(reproduction_report(run, out))
     files = run.files + [out / "report.md"]
     log_progress(progress, f"wrote {len(files)} files to {out} in {run.elapsed_s:.1f} s: " + ", ".join(
@@ -170,6 +170,17 @@ Try other limits with `ridebio seat-map --hic-limit H --pelvis-load-limit N --se
 """
 
 
+SETTLING_TEXT = {
+    "extrapolated": "Settling: `extrapolated` (ours, the default): once the samples settle geometrically, "
+                    "the run jumps to the limit they extrapolate to. Against the paper's plain integration "
+                    "(`--settling integrated`) it needs about a quarter of the forcing periods and classifies a few "
+                    "frequencies differently, each explained in docs/harmonic.md (\"Settling\").",
+    "integrated": "Settling: `integrated` (the paper's method, `--settling integrated`): every frequency is "
+                  "integrated until its samples repeat.",
+}
+"""How the report describes each settling of the sweeps (:data:`~exudyn_models.limits.SETTLING`)."""
+
+
 def harmonic_text(h: dict | None) -> str:
     """The Section 3.2 part: method, cost and statements (or that it was not run)."""
     if h is None:
@@ -179,7 +190,7 @@ x_g = {", ".join(f"{a:g}" for a in AMPLITUDES_M)} m, coupled (`fig10_*`, `fig12_
 models, constant suspension damper (Section 3.2). Each frequency settles until the stroboscopic
 samples repeat (period n <= 30) or 400 periods pass; non-periodic motion is split into
 quasi-periodic and chaotic by the 0-1 test (K > 0.5 chaotic); a motion still creeping towards a
-stable orbit after 400 periods is settled by shooting. Sweeps (worker time, summed over the six
+stable orbit after 400 periods is settled by shooting. {SETTLING_TEXT[h.get("settling", "integrated")]} Sweeps (worker time, summed over the six
 cases of each model): coupled {h['coupled_sweep_worker_time_s']:.0f} s ({h['coupled_periods_integrated']} forcing periods),
 biodynamic {h['biodynamic_sweep_worker_time_s']:.0f} s ({h['biodynamic_periods_integrated']} periods). Shooting with
 pseudo-arclength continuation of the period-1 branch at 0.02 m over 6.5-8 Hz: {h['branch']['orbits']} orbits in

@@ -20,7 +20,7 @@ from exudyn_models.harmonic import frequency_sweep, poincare_section, strobe_coo
 from exudyn_models.harmonic_results import Sweep
 from exudyn_models.models import build_model
 from exudyn_models.statics import static_equilibrium
-from exudyn_models.sweeps import DIRECTIONS, linear_curves, run_sweeps, sweep_figures
+from exudyn_models.sweeps import DIRECTIONS, linear_curves, run_sweeps, sweep_cases, sweep_figures
 
 from .statements import Statement, render
 
@@ -31,22 +31,25 @@ POINCARE_HZ = (6.95, 6.97, 7.00, 7.10, 7.28, 9.0, 10.0)
 SWEEP_RANGE = (0.5, 15.0, 0.05)
 
 
-def figures_10_13(out: Path, workers=None, progress=True, damper="constant"):
-    """Figs. 10-13, a shooting branch through the 7 Hz region, and the numbers for the report."""
+def figures_10_13(out: Path, workers=None, progress=True, damper="constant", settling="extrapolated"):
+    """Figs. 10-13, a shooting branch through the 7 Hz region, and the numbers for the report;
+    ``settling`` as in :func:`~exudyn_models.harmonic.frequency_sweep` ("integrated": the paper's)."""
     from postprocess.plots import plot_branch, plot_poincare  # matplotlib: only when figures are drawn
 
     out = Path(out)
     fmin, fmax, df = SWEEP_RANGE
-    files, numbers, sweeps = [], {"damper": damper}, {}
+    files, numbers, sweeps = [], {"damper": damper, "settling": settling}, {}
     for model_name, figure in (("coupled", "fig10"), ("biodynamic", "fig11")):
         start = time.perf_counter()
         folder = out / "data" / f"sweeps_{model_name}_{damper}"
         stored, summary = run_sweeps(folder, AMPLITUDES_M, fmin, fmax, df, DIRECTIONS, model_name, damper, workers,
-                                     progress)
+                                     progress, settling=settling)
         sweeps[model_name] = {key: Sweep.from_stored(ds) for key, ds in stored.items()}
         numbers[f"{model_name}_sweep_wall_time_s"] = time.perf_counter() - start
-        numbers[f"{model_name}_sweep_worker_time_s"] = float(sum(json.loads(p.read_text())["wall_time_s"]
-                                                                 for p in (folder / "cases").glob("*.json")))
+        ids = [c.case_id for c in sweep_cases(AMPLITUDES_M, fmin, fmax, df, DIRECTIONS, model_name, damper,
+                                              settling=settling)]        # this run's, not others in the folder
+        numbers[f"{model_name}_sweep_worker_time_s"] = float(sum(
+            json.loads((folder / "cases" / f"{i}.json").read_text())["wall_time_s"] for i in ids))
         numbers[f"{model_name}_periods_integrated"] = int(sum(int(sw.periods_integrated.sum())
                                                                for sw in sweeps[model_name].values()))
         built = build_model(model_name, case_parameters({"damper": damper}))
@@ -80,7 +83,7 @@ def figures_10_13(out: Path, workers=None, progress=True, damper="constant"):
                                            "multiplier": [b["crossing_multiplier"].real, b["crossing_multiplier"].imag]}
                                           for b in branch.bifurcations]}
     start = time.perf_counter()       # the brute-force sweep over the branch's range, timed the same way
-    brute = frequency_sweep(model, 0.02, sweep_frequencies(6.5, 8.0, df, "up"))
+    brute = frequency_sweep(model, 0.02, sweep_frequencies(6.5, 8.0, df, "up"), settling=settling)
     numbers["brute_force_6.5_8"] = {"wall_time_s": time.perf_counter() - start, "frequencies": len(brute),
                                     "periods_integrated": int(sum(p["periods_integrated"] for p in brute)),
                                     "non_periodic": int(sum(p["classification"] != "periodic" for p in brute))}

@@ -15,10 +15,11 @@ from pathlib import Path
 
 import pytest
 
-from exudyn_models.cases import (HarmonicSweepCase, RandomRoadCase, TransientCase, case_from_dict, ensemble_cases,
-                                 run_case, transient_case)
+from exudyn_models.cases import (HarmonicSweepCase, RandomRoadCase, TransientCase, case_from_dict, case_key,
+                                 ensemble_cases, run_case, transient_case)
 from exudyn_models.parameters import ParameterError
-from exudyn_models.study_file import load_study
+from exudyn_models.study import make_case
+from exudyn_models.study_file import StudyFileError, load_study
 
 ROOT = Path(__file__).resolve().parent.parent
 SHIPPED = json.loads((ROOT / "tests" / "data" / "shipped_case_ids.json").read_text())["case_ids"]
@@ -29,7 +30,11 @@ OLD_DEFAULT_STEP_S = 1e-3
 
 
 def _with_old_default_step(case):
-    """The case's id with the default step of e4569a1 written out (a step it gave stays)."""
+    """The case's id with the default step of e4569a1 written out (a step it gave stays), and a
+    harmonic sweep's without its settling (which e4569a1 did not write: it integrated)."""
+    if case.spec["analysis"] == "harmonic-sweep":
+        spec = {**case.spec, "run": {k: v for k, v in case.spec["run"].items() if k != "settling"}}
+        return make_case(spec, key=case_key(spec)).case_id
     if case.spec["analysis"] != "transient" or case.spec.get("run", {}).get("step_s"):
         return case.case_id
     spec = {**case.spec, "run": {**case.spec.get("run", {}), "step_s": OLD_DEFAULT_STEP_S}}
@@ -38,21 +43,24 @@ def _with_old_default_step(case):
 
 @pytest.mark.parametrize("name", sorted(SHIPPED))
 def test_the_shipped_studies_keep_their_case_ids(name):
-    """Every id is e4569a1's but for the default step: the harmonic and random studies' ids are
-    unchanged, and a transient case's id with 1 ms written out is its old id."""
+    """Every id is e4569a1's but for the default step and the settling: the random studies' ids
+    are unchanged, a transient case's id with 1 ms written out is its old id, and a harmonic
+    sweep's without its settling."""
     study = load_study(ROOT / "studies" / name)
     assert [_with_old_default_step(c) for c in study.cases] == SHIPPED[name]
 
 
-def test_only_cases_whose_default_step_changed_have_new_ids():
-    """A transient case of a model with a passenger runs at 0.5 ms by default, so its id is new;
-    every other case keeps its e4569a1 id as it is."""
+def test_only_cases_whose_default_step_or_settling_changed_have_new_ids():
+    """A transient case of a model with a passenger runs at 0.5 ms by default, and a harmonic
+    sweep settles by extrapolation, so their ids are new; every other case keeps its e4569a1 id
+    as it is."""
     changed = unchanged = 0
     for name, ids in SHIPPED.items():
         for case, old in zip(load_study(ROOT / "studies" / name).cases, ids):
             step = case_from_dict(case.spec).key().get("run", {}).get("step_s") if case.spec["analysis"] == "transient" \
                 else None
-            if step is not None and step != OLD_DEFAULT_STEP_S and not case.spec.get("run", {}).get("step_s"):
+            if case.spec["analysis"] == "harmonic-sweep" or (
+                    step is not None and step != OLD_DEFAULT_STEP_S and not case.spec.get("run", {}).get("step_s")):
                 assert case.case_id != old
                 changed += 1
             else:
@@ -97,6 +105,12 @@ def test_the_case_id_follows_what_decides_the_result_not_how_it_is_written():
     assert TransientCase(duration_s=2.0).key() != TransientCase().key()
     one = HarmonicSweepCase(0.01, 3.0, 4.0, 0.5, "up")
     assert one.study_case().case_id != HarmonicSweepCase(0.01, 3.0, 4.0, 0.5, "down").study_case().case_id
+    # the settling decides the result and is always written: a sweep stored before it existed
+    # (its spec without the key) has another id than either
+    plain = HarmonicSweepCase(0.01, 3.0, 4.0, 0.5, "up", settling="integrated")
+    assert plain.to_dict()["run"]["settling"] == "integrated" and one.to_dict()["run"]["settling"] == "extrapolated"
+    assert plain.study_case().case_id != one.study_case().case_id
+    assert HarmonicSweepCase.from_dict(plain.to_dict()) == plain
 
 
 def test_ensemble_members_differ_only_in_their_seed():
@@ -145,3 +159,16 @@ def test_one_loader_expands_the_sweeps_of_every_analysis(tmp_path):
         path.write_text(text + "[sweep.parameters]\nzeta3 = [0.2, -0.4]\n")
         with pytest.raises(ValueError, match=r"sweep\.parameters\.zeta3\[1\]: zeta3 = -0.4 is out of range"):
             load_study(path)
+
+
+def test_a_study_file_chooses_the_settling_of_its_sweeps(tmp_path):
+    base = ('[study]\nanalysis = "harmonic-sweep"\n[road]\namplitude_m = 0.01\n'
+            '[frequencies]\nfmin_hz = 3.0\nfmax_hz = 4.0\ndf_hz = 0.5\ndirection = "up"\n')
+    for written, settling in (("", "extrapolated"), ('[run]\nsettling = "integrated"\n', "integrated")):
+        path = tmp_path / "s.toml"
+        path.write_text(base + written)
+        (case,) = load_study(path).cases
+        assert case.spec["run"]["settling"] == settling
+    path.write_text(base + '[run]\nsettling = "quick"\n')
+    with pytest.raises(StudyFileError, match=r"run\.settling = .quick. is not allowed: allowed extrapolated, integrated"):
+        load_study(path)

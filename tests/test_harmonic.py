@@ -73,3 +73,28 @@ def test_a_slow_transient_is_cut_short_by_the_jump_to_its_extrapolated_limit():
     response = orbit_response(model, 0.01, 12.0, orbit.state)["rms_acceleration_m_s2"]
     for mass, rms in steady.rms_acceleration.items():       # measured 2.7e-5
         assert rms == pytest.approx(response[mass], rel=1e-4)
+
+
+def test_integrated_settling_reaches_the_same_orbit_the_long_way():
+    """The paper's settling (integration until the samples repeat) from the same start: the orbit
+    shooting finds, after the body mode's slow decay (0.96 per period: some 270 periods where the
+    jump takes under 60), and the same RMS accelerations as the jump's."""
+    model = coupled_model()
+    start = steady_state(model, HarmonicRoad(0.01, 11.75), settling="integrated")
+    plain = steady_state(model, HarmonicRoad(0.01, 12.0), (start.position, start.velocity), settling="integrated")
+    assert plain.classification == "periodic" and plain.period == 1 and plain.periods_integrated > 200
+    orbit = shoot(model, 0.01, 12.0, plain.state)
+    assert np.max(np.abs(plain.state - orbit.state)) < 1e-5          # measured 1.5e-6 (m, m/s)
+    jumped = steady_state(model, HarmonicRoad(0.01, 12.0), (start.position, start.velocity))
+    for mass, rms in plain.rms_acceleration.items():
+        assert jumped.rms_acceleration[mass] == pytest.approx(rms, rel=1e-3)
+
+
+def test_an_unknown_settling_is_refused_before_any_run():
+    from exudyn_models.parameters import ParameterError
+    from exudyn_models.sweeps import sweep_cases
+
+    with pytest.raises(ParameterError, match="settling = 'shooting' is unknown: allowed extrapolated, integrated"):
+        steady_state(coupled_model(), HarmonicRoad(0.01, 3.0), settling="shooting")
+    with pytest.raises(ParameterError, match="settling = 'fast' is unknown"):
+        sweep_cases([0.01], 3.0, 4.0, 0.5, settling="fast")
