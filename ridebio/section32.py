@@ -6,7 +6,9 @@ c2 by default, as Section 3.2 chose it; every output names the damper.
 """
 from __future__ import annotations
 
+import concurrent.futures
 import json
+import multiprocessing
 import time
 from pathlib import Path
 
@@ -34,9 +36,22 @@ SWEEP_RANGE = (0.5, 15.0, 0.05)
 def figures_10_13(out: Path, workers=None, progress=True, damper="constant", settling="extrapolated"):
     """Figs. 10-13, a shooting branch through the 7 Hz region, and the numbers for the report;
     ``settling`` as in :func:`~exudyn_models.harmonic.frequency_sweep` ("integrated": the paper's)."""
+    out = Path(out)
+    # the shooting branch and the brute-force sweep need no sweep: with several workers they run in
+    # a process of their own beside the sweeps, whose last cases leave a core idle otherwise
+    beside = None if workers == 1 else concurrent.futures.ProcessPoolExecutor(
+        1, mp_context=multiprocessing.get_context("spawn"))
+    try:
+        branch_job = beside.submit(branch_and_brute_force, damper, settling) if beside else None
+        return _figures_10_13(out, workers, progress, damper, settling, branch_job)
+    finally:
+        if beside:
+            beside.shutdown(cancel_futures=True)
+
+
+def _figures_10_13(out, workers, progress, damper, settling, branch_job):
     from postprocess.plots import plot_branch, plot_poincare  # matplotlib: only when figures are drawn
 
-    out = Path(out)
     fmin, fmax, df = SWEEP_RANGE
     files, numbers, sweeps = [], {"damper": damper, "settling": settling}, {}
     for model_name, figure in (("coupled", "fig10"), ("biodynamic", "fig11")):
@@ -71,22 +86,14 @@ def figures_10_13(out: Path, workers=None, progress=True, damper="constant", set
                                f"Fig. 13a: Poincare sections, x_g = 0.02 m, {damper} damper", static))
     files.append(plot_poincare(sections[5:], out / f"fig13b_{damper}.png",
                                f"Fig. 13b: Poincare sections, x_g = 0.02 m, {damper} damper", static))
-    branch = follow_branch(None, 0.02, 6.5, 8.0, 1, 0.05, "coupled", damper, progress=False)
-    ds_branch = branch.to_dataset()
+    ds_branch, branch_numbers, brute_numbers = (branch_job.result() if branch_job else
+                                                branch_and_brute_force(damper, settling))
     ds_branch.to_netcdf(out / "data" / f"branch_0.02_{damper}.nc", engine="scipy")
     files.append(plot_branch(ds_branch, out / f"fig12_branch_{damper}.png",
                              f"Period-1 branch by shooting, x_g = 0.02 m, {damper} damper",
                              sweeps=[(up.to_dataset(), "sequential sweep up", "C0"),
                                      (down.to_dataset(), "sequential sweep down", "C1")]))
-    numbers["branch"] = {"wall_time_s": branch.wall_time_s, "orbits": len(branch.frequency_hz),
-                         "bifurcations": [{"frequency_hz": b["frequency_hz"], "kind": b["kind"],
-                                           "multiplier": [b["crossing_multiplier"].real, b["crossing_multiplier"].imag]}
-                                          for b in branch.bifurcations]}
-    start = time.perf_counter()       # the brute-force sweep over the branch's range, timed the same way
-    brute = frequency_sweep(model, 0.02, sweep_frequencies(6.5, 8.0, df, "up"), settling=settling)
-    numbers["brute_force_6.5_8"] = {"wall_time_s": time.perf_counter() - start, "frequencies": len(brute),
-                                    "periods_integrated": int(sum(p["periods_integrated"] for p in brute)),
-                                    "non_periodic": int(sum(p["classification"] != "periodic" for p in brute))}
+    numbers["branch"], numbers["brute_force_6.5_8"] = branch_numbers, brute_numbers
     numbers["poincare"] = {f"{f:g}": {"spread_x4_mm": float(1e3 * np.ptp(s[1])), "points": len(s[1])}
                            for f, s in zip(POINCARE_HZ, sections)}
     numbers["summary"] = summarise_sweeps(sweeps)
@@ -100,6 +107,24 @@ def figures_10_13(out: Path, workers=None, progress=True, damper="constant", set
             "points_compared": int(regular.sum()), "points": int(len(rel))}
     (out / "data" / f"figs10_13_numbers_{damper}.json").write_text(json_output.dumps(numbers, indent=1))
     return files, numbers
+
+
+def branch_and_brute_force(damper: str, settling: str):
+    """The period-1 branch at x_g = 0.02 m over 6.5-8 Hz by shooting, and the sequential sweep over
+    the same range (its cost beside the branch's): (the branch's Dataset, its numbers, the sweep's
+    numbers). Both start from static equilibrium, so they can run beside the sweeps of Figs. 10-11."""
+    model = build_model("coupled", case_parameters({"damper": damper}))
+    branch = follow_branch(None, 0.02, 6.5, 8.0, 1, 0.05, "coupled", damper, progress=False)
+    branch_numbers = {"wall_time_s": branch.wall_time_s, "orbits": len(branch.frequency_hz),
+                      "bifurcations": [{"frequency_hz": b["frequency_hz"], "kind": b["kind"],
+                                        "multiplier": [b["crossing_multiplier"].real, b["crossing_multiplier"].imag]}
+                                       for b in branch.bifurcations]}
+    start = time.perf_counter()       # timed the same way as the branch
+    brute = frequency_sweep(model, 0.02, sweep_frequencies(6.5, 8.0, SWEEP_RANGE[2], "up"), settling=settling)
+    brute_numbers = {"wall_time_s": time.perf_counter() - start, "frequencies": len(brute),
+                     "periods_integrated": int(sum(p["periods_integrated"] for p in brute)),
+                     "non_periodic": int(sum(p["classification"] != "periodic" for p in brute))}
+    return branch.to_dataset(), branch_numbers, brute_numbers
 
 
 def _intervals(frequencies, mask):
