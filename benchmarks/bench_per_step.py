@@ -11,10 +11,10 @@ Per model: the coupled quarter car, the half car (two contacts, the rear delayed
 car (four contacts on two tracks). Target (issue 16): random / bump <= 1.3.
 
 Then a harmonic sweep of the coupled model (Section 3.2's sequential continuation, x_g = 10 mm,
-2.5-12 Hz in 0.5 Hz steps, up, from the settled 2 Hz orbit): its time per integrated step (the
-stroboscopic monitor, the period checks, the jumps and each frequency's system build included;
-steps = periods integrated x steps per period) against the bump run's, and the forcing periods
-per frequency.
+2.5-12 Hz in 0.5 Hz steps, up, from the settled 2 Hz orbit), with each settling: its time per
+integrated step (the stroboscopic monitor, the period checks, the jumps and each frequency's
+system build included; steps = periods integrated x steps per period) against the bump run's,
+and the forcing periods per frequency.
 
     python benchmarks/bench_per_step.py [--repeats 3] [--part all|random|harmonic]
 """
@@ -23,6 +23,7 @@ import time
 
 from exudyn_models.harmonic import steady_state, sweep_frequencies
 from exudyn_models.integration import steps_per_period
+from exudyn_models.limits import SETTLING
 from exudyn_models.models import coupled_model, full_car_model, half_car_model
 from exudyn_models.random_ensemble import sample_road_input
 from exudyn_models.road import HarmonicRoad, IsolatedIrregularity, TwoTrackRoad
@@ -80,25 +81,30 @@ def harmonic(repeats: int) -> None:
     model = coupled_model()
     frequencies = sweep_frequencies(2.0, 12.0, 0.5, "up")
     start = steady_state(model, HarmonicRoad(0.01, frequencies[0]))      # the sweep's start, not timed
-    sweeps = []
+    sweeps = {}
 
-    def sweep():                # frequency_sweep's continuation, from the settled first frequency
+    def sweep(settling):        # frequency_sweep's continuation, from the settled first frequency
         settled, points = start, []
         for f in frequencies[1:]:
-            settled = steady_state(model, HarmonicRoad(0.01, float(f)), (settled.position, settled.velocity))
+            settled = steady_state(model, HarmonicRoad(0.01, float(f)), (settled.position, settled.velocity),
+                                   settling=settling)
             points.append(settled)
-        sweeps.append(points)
+        sweeps[settling] = points
 
     bump = IsolatedIrregularity.from_speed(0.10, 10.0, 0.5)
-    rows = best_times({"sweep": sweep, "bump run, 30 s": lambda: run_transient(model, bump, 30.0, STEP_S)}, repeats)
-    sweep = sweeps[-1]
-    steps = sum(p.periods_integrated * steps_per_period(p.frequency_hz) for p in sweep)
-    periods = sum(p.periods_integrated for p in sweep)
-    per_step, floor = rows["sweep"] / steps * 1e6, rows["bump run, 30 s"] / round(30.0 / STEP_S) * 1e6
-    print(f"\nharmonic sweep, coupled, 10 mm, 2.5-12 Hz / 0.5 Hz: {periods} forcing periods over {len(sweep)} "
-          f"frequencies ({periods / len(sweep):.1f} per frequency), {steps} steps")
-    print(f"{'coupled':<10} {'harmonic sweep (monitor, checks, builds)':<46} {per_step:8.2f} {per_step / floor:7.2f}x")
-    print(f"{'coupled':<10} {'bump run, compiled closed form':<46} {floor:8.2f} {1:7.2f}x")
+    rows = best_times({**{s: (lambda s=s: sweep(s)) for s in SETTLING},
+                       "bump run, 30 s": lambda: run_transient(model, bump, 30.0, STEP_S)}, repeats)
+    floor = rows["bump run, 30 s"] / round(30.0 / STEP_S) * 1e6
+    print("\nharmonic sweep, coupled, 10 mm, 2.5-12 Hz / 0.5 Hz, from the settled 2 Hz orbit:")
+    print(f"{'settling':<13} {'periods':>8} {'per freq.':>9} {'steps':>8} {'sweep [s]':>9} {'us/step':>8} {'vs bump':>8}")
+    for settling in SETTLING:
+        points = sweeps[settling]
+        steps = sum(p.periods_integrated * steps_per_period(p.frequency_hz) for p in points)
+        periods = sum(p.periods_integrated for p in points)
+        per_step = rows[settling] / steps * 1e6
+        print(f"{settling:<13} {periods:8d} {periods / len(points):9.1f} {steps:8d} {rows[settling]:9.2f} "
+              f"{per_step:8.2f} {per_step / floor:7.2f}x")
+    print(f"{'bump run':<13} {'':>8} {'':>9} {'':>8} {'':>9} {floor:8.2f} {1:7.2f}x")
 
 
 if __name__ == "__main__":

@@ -916,7 +916,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="skip Figs. 10-13 (the harmonic sweeps take about 3 minutes on 2 cores)")
     r.add_argument("--settling", choices=SETTLING, default="extrapolated", help=SETTLING_HELP)
     r.add_argument("--no-random", action="store_true",
-                   help="skip Figs. 14-16 (the random-road ensembles take about 10 minutes on 2 cores)")
+                   help="skip Figs. 14-16 (the random-road ensembles take about 8 minutes on 2 cores)")
     r.add_argument("--road-start", action="store_true",
                    help="also run the road-start study (Section 3.3's excessive-amplitude samples: the abrupt start "
                         "against the fade-in, constant damper, 3900 samples; about 20 minutes on 2 cores)")

@@ -2,7 +2,7 @@
 Poincare sections, the shooting branch through the 7 Hz region, and Section 3.2's numbers.
 
 Runs through the study engine (resumable; the sweeps are in OUT/data/sweeps_*/cases/*.nc).
-About 5 minutes on 2 cores.
+About 3 minutes on 2 cores.
 
     python scripts/fig10_13_harmonic.py --out results/fig10_13 [--workers N]
 """
