@@ -178,7 +178,7 @@ def _class_c_text(n):
         r = _rms_ratios(c60, "rms_without_large")
         without = f"; without them: wheel {r['wheel']:.3f}, pelvis {r['pelvis']:.3f}"
     return (f"{c60['large_amplitude_samples']} of 300 by the RMS rule, {c60.get('seat_separation_samples', 0)} with the "
-            "pelvis off the seat (road faded in over 2 s; the road-start study below applies it abruptly); "
+            "pelvis off the seat (road faded in over 2 s; the road-start study, `ridebio road-start`, applies it abruptly); "
             + _rms(n, "C_60") + without)
 
 
