@@ -231,12 +231,14 @@ def steady_state(model, road: HarmonicRoad | TwoTrackRoad, state=None, user_func
     seat transmissibilities (RMS ratio to the seat, per passenger), ``contact_loss``: whether
     each tyre lifts off and each pelvis separates in the final window (keys of
     :meth:`~exudyn_models.models.ChainModel.contact_elements`), the last KEEP_SAMPLES
-    stroboscopic samples of every coordinate, and the final state at phase 0.
+    stroboscopic samples of every coordinate, the final state at phase 0, and the reruns at half
+    the step (``step_retries``; Exudyn's failure banners are kept from the terminal).
     """
     check_settling(settling)
     for attempt in range(STEP_RETRIES + 1):
         try:
-            return _steady_state(model, road, state, user_functions, max_step_s / 2**attempt, settling)
+            settled = _steady_state(model, road, state, user_functions, max_step_s / 2**attempt, settling)
+            return replace(settled, step_retries=settled.step_retries + attempt)
         except SolverFailed:
             if attempt == STEP_RETRIES:
                 raise
@@ -316,10 +318,13 @@ def frequency_sweep(model, amplitude_m: float, frequencies_hz, user_functions="s
     points = []
     for i, f in enumerate(frequencies_hz):
         road = harmonic_road(model, amplitude_m, float(f), speed_m_s, left_right_phase_rad)
+        retries = 0
         if i == 0:
             settled = steady_state(model, road, None, user_functions, max_step_s, settling)
+            retries = settled.step_retries          # the first pass's reruns count at its frequency too
         settled = steady_state(model, road, (settled.position, settled.velocity), user_functions, max_step_s,
                                settling)
+        settled = replace(settled, step_retries=settled.step_retries + retries)
         points.append(settled.as_point())
         if progress:
             progress(points[-1])
@@ -359,6 +364,7 @@ def sweep_dataset(points: list[dict], attributes: dict):
         "period": ("frequency", np.array([np.nan if p["period"] is None else p["period"] for p in points])),
         "convergence_mismatch": ("frequency", np.array([p["convergence_mismatch"] for p in points])),
         "periods_integrated": ("frequency", np.array([p["periods_integrated"] for p in points])),
+        "step_retries": ("frequency", np.array([p["step_retries"] for p in points])),
         "zero_one_K": ("frequency", np.array([np.nan if p["zero_one_K"] is None else p["zero_one_K"] for p in points])),
         "strobe_x4": (("frequency", "sample"), np.array([p["strobe_x4_m"] for p in points])),
         "strobe_v4": (("frequency", "sample"), np.array([p["strobe_v4_m_s"] for p in points])),
@@ -406,7 +412,8 @@ def sweep_record(model, amplitude_m: float, frequencies_hz, direction: str, user
                                 **track_attributes(model, left_right_phase_rad)})
     counts = {c: int(sum(q["classification"] == c for q in points)) for c in ("periodic", "quasi-periodic", "chaotic")}
     return {"scalars": {**{f"{c}_points": n for c, n in counts.items()},
-                        "periods_integrated": int(sum(q["periods_integrated"] for q in points))},
+                        "periods_integrated": int(sum(q["periods_integrated"] for q in points)),
+                        "step_retries": int(sum(q["step_retries"] for q in points))},
             "dataset": ds}
 
 

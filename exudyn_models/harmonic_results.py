@@ -120,6 +120,8 @@ _MOTION_DESCRIPTIONS = {
                                   "each coordinate's range over the last period"),
     "periods_integrated": ("1", "forcing periods integrated at this frequency"),
     "zero_one_K": ("1", "0-1 test statistic K of the stroboscopic strobe-coordinate position (NaN: periodic)"),
+    "step_retries": ("1", "reruns of this frequency at half the step after a Newton failure (the solver's banner "
+                          "is not printed)"),
 }
 """(units, long_name) of the classification of a steady state (:mod:`exudyn_models.harmonic`)."""
 
@@ -134,7 +136,8 @@ class SteadyState:
     keyed by coordinate name, ``contact_loss`` by contact; ``strobe`` holds the last stroboscopic
     samples (NaN in front when fewer were taken); ``position`` and ``velocity`` (by ``masses``)
     are the final state at phase 0, the start of the next frequency. ``settled_by`` is
-    "integration", or "shooting" when a stable orbit was found beside a slow transient.
+    "integration", or "shooting" when a stable orbit was found beside a slow transient;
+    ``step_retries`` counts the reruns at half the step after a Newton failure.
     """
     frequency_hz: float
     amplitude_m: float
@@ -154,6 +157,7 @@ class SteadyState:
     settled_by: str = "integration"
     left_right_phase_rad: float | None = None
     """Phase lead [rad] of the right track's road over the left's (a full car; None: one track)."""
+    step_retries: int = 0
 
     @property
     def state(self) -> np.ndarray:
@@ -174,7 +178,8 @@ class SteadyState:
             "contact_loss": dict(self.contact_loss),
             "strobe_x4_m": self.strobe.position(self.strobe_coordinate).tolist(),
             "strobe_v4_m_s": self.strobe.velocity(self.strobe_coordinate).tolist(),
-            "final_state": self.state.tolist(), "settled_by": self.settled_by, **phase,
+            "final_state": self.state.tolist(), "settled_by": self.settled_by, "step_retries": self.step_retries,
+            **phase,
         }
 
     def to_dataset(self):
@@ -185,6 +190,7 @@ class SteadyState:
             "period": float("nan") if self.period is None else float(self.period),
             "convergence_mismatch": self.convergence_mismatch, "periods_integrated": self.periods_integrated,
             "zero_one_K": float("nan") if self.zero_one_K is None else self.zero_one_K,
+            "step_retries": self.step_retries,
             "rms_acceleration": ("mass", per_mass(self.rms_acceleration, self.masses)),
             "transmissibility": ("mass", per_mass(self.transmissibility, self.masses)),
             "contact_loss": ("contact", np.array([int(self.contact_loss[c]) for c in contacts])),
@@ -216,7 +222,9 @@ class Sweep:
     ``strobe_velocity`` [m/s] are the last stroboscopic samples (frequency, sample) of the
     ``strobe_coordinate``; ``final_position`` and ``final_velocity`` (frequency, mass) the state
     each frequency ended in. ``passenger_masses`` are the masses with a transmissibility, in the
-    model's order; ``attributes`` the sweep's model, damper, method, speed and model notes.
+    model's order; ``attributes`` the sweep's model, damper, method, speed and model notes;
+    ``step_retries`` the reruns of each frequency at half the step (None: a sweep stored before
+    they were kept).
     """
     amplitude_m: float
     direction: str
@@ -238,6 +246,7 @@ class Sweep:
     final_position: np.ndarray
     final_velocity: np.ndarray
     attributes: dict
+    step_retries: np.ndarray | None = None
 
     @classmethod
     def from_stored(cls, ds) -> Sweep:
@@ -261,7 +270,8 @@ class Sweep:
             # a stored sweep without the attribute sampled the pelvis of its one passenger
             strobe_coordinate=str(ds.attrs.get("strobe_coordinate", "pelvis")),
             strobe_position=ds.strobe_x4.values, strobe_velocity=ds.strobe_v4.values,
-            final_position=state[:, :n], final_velocity=state[:, n:], attributes=attributes)
+            final_position=state[:, :n], final_velocity=state[:, n:], attributes=attributes,
+            step_retries=ds.step_retries.values if "step_retries" in ds else None)
 
     def final_state(self, frequency_hz: float) -> np.ndarray:
         """The final state s = (x, x') at phase 0 of the swept frequency nearest ``frequency_hz``
@@ -271,7 +281,8 @@ class Sweep:
 
     def points(self) -> list[dict]:
         """One object per frequency, in sweep order, as ``ridebio sweep --json`` prints it:
-        classification, period, RMS accelerations, transmissibilities, contact loss."""
+        classification, period, the reruns at half the step, RMS accelerations,
+        transmissibilities, contact loss."""
         mass = {m: i for i, m in enumerate(self.masses)}
         return [{
             "frequency_hz": float(f), "amplitude_m": self.amplitude_m, "direction": self.direction,
@@ -280,6 +291,7 @@ class Sweep:
             "zero_one_K": None if np.isnan(self.zero_one_K[i]) else float(self.zero_one_K[i]),
             "convergence_mismatch": float(self.convergence_mismatch[i]),
             "periods_integrated": int(self.periods_integrated[i]),
+            "step_retries": None if self.step_retries is None else int(self.step_retries[i]),
             "rms_acceleration_m_s2": {m: float(self.rms_acceleration[i, j]) for m, j in mass.items()},
             "transmissibility": {m: float(self.transmissibility[i, mass[m]]) for m in self.passenger_masses},
             "contact_loss": {c: bool(self.contact_loss[i, j]) for j, c in enumerate(self.contacts)},

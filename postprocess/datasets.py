@@ -49,7 +49,8 @@ UNIT_ENDINGS = {"rad_s2": "rad/s^2", "N_m_rad": "N m/rad", "m_s2": "m/s^2", "m_s
 """Units spelled by the last words of a name (``peak_load_pelvis_N``: N; the longest ending that
 fits decides); ``*_pitch_m_s2`` is the acceleration of a pitch coordinate, rad/s^2."""
 DIMENSIONLESS_ENDINGS = {"hic15": "1", "crest_factor": "1", "count": "1", "points": "1", "rel": "1",
-                         "percent": "%", "periods_integrated": "1", "sample": "1", "case": "1", "kappa3": "1"}
+                         "percent": "%", "periods_integrated": "1", "step_retries": "1", "sample": "1", "case": "1",
+                         "kappa3": "1"}
 """Units of names whose last word is not a unit: HIC15, ISO 2631-1 crest factor and SEAT [%],
 interval counts, sweep point counts, relative errors, indices, kappa3 = sqrt(k3 / k_s)."""
 SPECIAL_UNITS = {"sg_ref": "m^2/(cycle/m); m^2/(rad/m) with road.sg_unit = \"rad\""}
@@ -76,6 +77,7 @@ MEASURES = {
     "seat_percent": "ISO 2631-1 SEAT, seat over floor Wk-weighted RMS",
     "points": "number of sweep frequencies whose steady state is {}",
     "periods_integrated": "forcing periods integrated over the sweep",
+    "step_retries": "reruns of a sweep's frequencies at half the step after a Newton failure",
     "sample": "sample index of the ensemble",
     "case": "case index, in the study's order",
     "kappa3": "normalised seat stiffness kappa3 = sqrt(k3 / k_s), k_s = 500 kN/m",

@@ -522,6 +522,9 @@ def _sweep_table(points: list) -> list[str]:
         lost = [c.replace("_", " ") for c, lost in p["contact_loss"].items() if lost]
         lines.append(f"{p['direction']:>4} {p['frequency_hz']:7.3f}  {kind:<26}"
                      + "".join(f" {v:>{w}.3f}" for v, w in zip(values, widths)) + f"  {', '.join(lost) or 'none'}")
+    retried = [f"{p['direction']} {p['frequency_hz']:g} Hz" for p in points if p.get("step_retries")]
+    if retried:
+        lines.append("rerun at half the step after Exudyn's Newton iteration failed: " + ", ".join(retried))
     return lines
 
 

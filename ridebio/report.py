@@ -192,13 +192,22 @@ samples repeat (period n <= 30) or 400 periods pass; non-periodic motion is spli
 quasi-periodic and chaotic by the 0-1 test (K > 0.5 chaotic); a motion still creeping towards a
 stable orbit after 400 periods is settled by shooting. {SETTLING_TEXT[h.get("settling", "integrated")]} Sweeps (worker time, summed over the six
 cases of each model): coupled {h['coupled_sweep_worker_time_s']:.0f} s ({h['coupled_periods_integrated']} forcing periods),
-biodynamic {h['biodynamic_sweep_worker_time_s']:.0f} s ({h['biodynamic_periods_integrated']} periods). Shooting with
+biodynamic {h['biodynamic_sweep_worker_time_s']:.0f} s ({h['biodynamic_periods_integrated']} periods). {_retries_text(h)} Shooting with
 pseudo-arclength continuation of the period-1 branch at 0.02 m over 6.5-8 Hz: {h['branch']['orbits']} orbits in
 {h['branch']['wall_time_s']:.0f} s; the sequential sweep over the same range: {h['brute_force_6.5_8']['frequencies']}
 frequencies in {h['brute_force_6.5_8']['wall_time_s']:.0f} s (`fig12_branch_*.png`: stable and unstable parts,
 bifurcations). Poincare sections: `fig13a_*` (from the down sweep, upper branch), `fig13b_*` (up sweep).
 
 {statements_section32(h)}"""
+
+
+def _retries_text(h: dict) -> str:
+    """Which sweep frequencies were rerun at half the step after a Newton failure."""
+    retried = [f"{m} {1e3 * r['amplitude_m']:g} mm {r['direction']} {r['frequency_hz']:g} Hz"
+               + (f" ({r['retries']}x)" if r["retries"] > 1 else "")
+               for m in ("coupled", "biodynamic") for r in h.get(f"{m}_step_retries", [])]
+    return (("Rerun at half the step after Exudyn's Newton iteration failed: " + ", ".join(retried) + ".")
+            if retried else "No frequency needed a rerun at half the step.")
 
 
 def random_text(r: dict | None, road_start: dict | None = None) -> str:

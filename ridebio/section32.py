@@ -67,6 +67,9 @@ def _figures_10_13(out, workers, progress, damper, settling, branch_job):
             json.loads((folder / "cases" / f"{i}.json").read_text())["wall_time_s"] for i in ids))
         numbers[f"{model_name}_periods_integrated"] = int(sum(int(sw.periods_integrated.sum())
                                                                for sw in sweeps[model_name].values()))
+        numbers[f"{model_name}_step_retries"] = [
+            {"amplitude_m": a, "direction": d, "frequency_hz": float(f), "retries": int(r)}
+            for (a, d), sw in sweeps[model_name].items() for f, r in zip(sw.frequency_hz, sw.step_retries) if r]
         built = build_model(model_name, case_parameters({"damper": damper}))
         linear = {cal: linear_curves(built, AMPLITUDES_M, fmin, fmax, cal) for cal in ("tangent", "paper")}
         files += sweep_figures(out, sweeps[model_name], linear, f"Fig. {figure[-2:]}: {model_name} model, {damper} damper",

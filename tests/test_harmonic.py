@@ -98,3 +98,26 @@ def test_an_unknown_settling_is_refused_before_any_run():
         steady_state(coupled_model(), HarmonicRoad(0.01, 3.0), settling="shooting")
     with pytest.raises(ParameterError, match="settling = 'fast' is unknown"):
         sweep_cases([0.01], 3.0, 4.0, 0.5, settling="fast")
+
+
+def test_a_rerun_at_half_the_step_is_reported_in_the_result(monkeypatch):
+    """A Newton failure reruns the frequency at half the step; the result counts the rerun, the
+    sweep's dataset keeps it per frequency and its scalars in all."""
+    import exudyn_models.harmonic as harmonic
+    from exudyn_models.integration import SolverFailed
+
+    run, steps = harmonic._steady_state, []
+
+    def failing_once(model, road, state, user_functions, max_step_s, settling):
+        steps.append(max_step_s)
+        if len(steps) == 1:
+            raise SolverFailed("Newton did not converge (as at a hard contact switch)")
+        return run(model, road, state, user_functions, max_step_s, settling)
+
+    monkeypatch.setattr(harmonic, "_steady_state", failing_once)
+    model = coupled_model()
+    steady = steady_state(model, HarmonicRoad(0.001, 3.0))
+    assert steady.step_retries == 1 and steps == [1e-3, 5e-4]
+    steps.clear()
+    record = harmonic.sweep_record(model, 0.001, [3.0, 3.1], "up")
+    assert record["scalars"]["step_retries"] == 1 and list(record["dataset"].step_retries.values) == [1, 0]
