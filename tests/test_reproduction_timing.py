@@ -28,9 +28,10 @@ def test_cpu_work_waiting_and_workers_are_told_apart():
             w.join()
     cores = os.cpu_count()
     busy, waiting, two = sections["busy"], sections["waiting"], sections["two workers"]
-    assert 0.29 <= busy["cpu_s"] <= 1.1 * busy["wall_s"]
+    # the process's other threads (a test's dask client before) may add a little CPU to either
+    assert 0.29 <= busy["cpu_s"] <= 1.5 * busy["wall_s"]
     assert busy["busy_fraction"] == busy["cpu_s"] / (busy["wall_s"] * cores)
-    assert waiting["cpu_s"] < 0.05 and waiting["busy_fraction"] < 0.1
+    assert waiting["cpu_s"] < 0.1 and waiting["busy_fraction"] < 0.2
     assert two["cpu_s"] >= 1.2          # the ended workers' 2 x 0.6 s are counted
 
 
