@@ -256,7 +256,8 @@ def _steady_state(model, road, state, user_functions, max_step_s, settling):
     state = (static_equilibrium(model).x, np.zeros(n)) if state is None else state
     spp = steps_per_period(forcing.frequency_hz, max_step_s)
     extrapolated = settling == "extrapolated"
-    monitor = _Monitor(forcing.period_s, spp, min(EXTRAPOLATION_ORDER, 2 * n) if extrapolated else 0)
+    order = min(EXTRAPOLATION_ORDER, 2 * n)       # at most the state's dimension
+    monitor = _Monitor(forcing.period_s, spp, order if extrapolated else 0)
     x, v = state
     while x is not None:
         with build_exudyn_system(model, x, v, base_motion=road, user_functions=user_functions) as system:
@@ -271,7 +272,7 @@ def _steady_state(model, road, state, user_functions, max_step_s, settling):
     strobe = np.array(monitor.strobe)
     k = None
     if monitor.period is None:
-        orbit = _settle_by_shooting(model, road, strobe[-min(EXTRAPOLATION_ORDER, 2 * n) - 2:], monitor.range,
+        orbit = _settle_by_shooting(model, road, strobe[-order - 2:], monitor.range,
                                     extrapolated)
         if orbit is not None:      # a stable orbit the integration was still creeping towards
             settled = steady_state(model, road, (orbit.position, orbit.velocity), user_functions, max_step_s,
