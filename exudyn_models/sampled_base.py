@@ -68,13 +68,23 @@ def grid_index(t: float, step_s: float) -> int | None:
 
 def sampled_bases_update(bases: list):
     """The pre-step function (mbs, t) that sets every :class:`SampledBase` of a system to the
-    step's end time ``t``."""
+    step's end time ``t``: :func:`grid_index` and :meth:`SampledBase.update` with the lookups
+    bound once, since it runs at every step (about 1 us of the 9 us a random-road step takes;
+    benchmarks/bench_per_step.py)."""
     step_s = bases[0].step_s
+    tolerance = _ON_GRID * step_s
+    points = min(len(base._x) for base in bases)
+    on_grid = [(base._symbols[0].SetValue, base._symbols[1].SetValue, base._x, base._v) for base in bases]
 
     def before_step(mbs, t):
-        i = grid_index(t, step_s)
-        for base in bases:
-            base.update(t, i)
+        i = int(t / step_s + 0.5)
+        if abs(t - i * step_s) <= tolerance and i < points:
+            for set_x, set_v, x, v in on_grid:
+                set_x(x[i])
+                set_v(v[i])
+        else:
+            for base in bases:
+                base.update(t, None)
         return True
 
     return before_step
