@@ -6,17 +6,24 @@ model and runs a case) before the clock starts, so the ratio measures the batch,
 start-up, which is printed separately; best of REPEATS batches. The serial in-process run is
 shown for reference.
 
-    python benchmarks/bench_batch.py [--out DIR]
+``--part ensemble``: 12 random-road samples (class C at 60 km/h, 1000 m: 60 s at 1 ms each) on
+2 workers, against the same on 2 workers started with dask's own MALLOC_TRIM_THRESHOLD_ (the
+baseline, set in their environment as dask does) and serially in-process: the median time of a
+sample's runner (on the worker) and the batch's wall time.
+
+    python benchmarks/bench_batch.py [--out DIR] [--part seat-map|ensemble|all]
 """
 import argparse
 import copy
+import json
 import os
+import statistics
 import tempfile
 import time
 from pathlib import Path
 
-from exudyn_models.cases import DEFAULT_SPEC, run_case, transient_case
-from exudyn_models.study import run_study, start_local_cluster
+from exudyn_models.cases import DEFAULT_SPEC, ensemble_cases, run_case, transient_case
+from exudyn_models.study import TRIM_VARIABLE, run_study, start_local_cluster
 
 REPEATS = 3
 """Each batch is run this many times (fresh case ids) and the best time is kept."""
@@ -51,7 +58,7 @@ def timed_on_cluster(workers: int, out: Path) -> tuple[float, float]:
     return wall, startup
 
 
-def main(out: Path) -> None:
+def seat_map(out: Path) -> None:
     run_case(copy.deepcopy(DEFAULT_SPEC))
     serial = float("inf")
     for repeat in range(REPEATS):
@@ -67,12 +74,71 @@ def main(out: Path) -> None:
     print(f"ratio 1 worker / 2 workers: {one / two:.2f}x (target >= 1.8x)")
 
 
+ENSEMBLE_ROAD = {"road_class": "C", "speed_kmh": 60.0, "length_m": 1000.0, "f_max_hz": 25.0}
+ENSEMBLE_SAMPLES = 12
+
+
+def ensemble_batch(out: Path, workers: int, trim: int | None, seed: int) -> tuple[float, float]:
+    """(wall [s], median runner time per sample [s]) of one ensemble batch; ``trim`` set as the
+    workers' MALLOC_TRIM_THRESHOLD_ (the parent's environment is theirs) or None (our default)."""
+    from distributed import Client
+
+    cases = ensemble_cases("coupled", ENSEMBLE_ROAD, ENSEMBLE_SAMPLES, seed, {"damper": "constant"})
+    folder = out / f"ensemble-w{workers}-trim{trim}-{seed}"
+    if workers == 1:
+        begin = time.perf_counter()
+        run_study(cases, folder, run_case, workers=1, progress=False)
+    else:
+        saved = os.environ.get(TRIM_VARIABLE)
+        if trim is not None:
+            os.environ[TRIM_VARIABLE] = str(trim)
+        try:
+            cluster = start_local_cluster(workers)
+        finally:
+            os.environ.pop(TRIM_VARIABLE, None)
+            if saved is not None:
+                os.environ[TRIM_VARIABLE] = saved
+        with Client(cluster) as client:
+            client.run(lambda: run_case(cases[0].spec))                   # warm every worker
+            begin = time.perf_counter()
+            run_study(cases, folder, run_case, scheduler=client, progress=False)
+        cluster.close()
+    wall = time.perf_counter() - begin
+    runner = [json.loads(p.read_text())["wall_time_s"] for p in (folder / "cases").glob("*.json")]
+    assert len(runner) == ENSEMBLE_SAMPLES
+    return wall, statistics.median(runner)
+
+
+def ensemble(out: Path) -> None:
+    run_case(ensemble_cases("coupled", ENSEMBLE_ROAD, 1, 99, {"damper": "constant"})[0].spec)   # warm this process
+    rows = {"2 workers, dask's MALLOC_TRIM_THRESHOLD_ (before)": (2, 65536),
+            "2 workers, without it (now)": (2, None), "serial, in-process": (1, None)}
+    best = {name: (float("inf"), float("inf")) for name in rows}
+    for repeat in range(REPEATS):                                              # interleaved
+        for name, (workers, trim) in rows.items():
+            wall, median = ensemble_batch(out, workers, trim, repeat)
+            best[name] = (min(best[name][0], wall), min(best[name][1], median))
+    base_wall, base_case = best["2 workers, dask's MALLOC_TRIM_THRESHOLD_ (before)"]
+    print(f"{ENSEMBLE_SAMPLES} random-road samples (class C, 60 km/h, 60 s at 1 ms), best of {REPEATS}:")
+    print(f"  {'run':<50} {'wall [s]':>8} {'per sample on the worker [s]':>29} {'vs before':>9}")
+    for name, (wall, median) in best.items():
+        print(f"  {name:<50} {wall:8.2f} {median:29.3f} {base_case / median:8.2f}x")
+
+
+def main(out: Path, part: str) -> None:
+    if part in ("seat-map", "all"):
+        seat_map(out)
+    if part in ("ensemble", "all"):
+        ensemble(out)
+
+
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--out", type=Path, help="folder for the case files (default: a temporary folder)")
+    parser.add_argument("--part", choices=("seat-map", "ensemble", "all"), default="all")
     args = parser.parse_args()
     if args.out:
-        main(args.out)
+        main(args.out, args.part)
     else:
         with tempfile.TemporaryDirectory() as tmp:
-            main(Path(tmp))
+            main(Path(tmp), args.part)

@@ -399,33 +399,26 @@ def _run_serial(todo, runner, store, bar, case_timeout_s):
             child.close()
 
 
-LEAN_WORKER_CONFIG = {"distributed.worker.profile.enabled": False,
-                      "distributed.admin.system-monitor.gil.enabled": False,
-                      "distributed.scheduler.worker-saturation": 1.0,
-                      "distributed.scheduler.allowed-failures": 0}
-"""Settings of the embedded cluster: no statistical profiler or GIL monitor, which take CPU from
-the cases on a small machine; one task per single-threaded worker at a time (dask's default
-saturation 1.1 queues a second one), so that a case that kills its worker takes no innocent task
-queued behind it down with it; and no reruns by the scheduler of a task whose worker died (its
-default: three), which would kill three more workers: the engine reruns such a case once, alone.
-The workers also start without dask's MALLOC_TRIM_THRESHOLD_ (:func:`worker_environment`)."""
-
 TRIM_VARIABLE = "MALLOC_TRIM_THRESHOLD_"
 """The glibc variable dask sets in every worker's environment (64 KiB) so that freed memory goes
 back to the system at once. Setting it also freezes glibc's mmap threshold at 128 KiB, so every
 array above it (a 60-s history of 60,000 samples is 480 KB) is mapped and unmapped again, page
-by page: a random-road sample took 0.87 s in a worker against 0.65 s in-process, a Welch PSD of
-it 3.2x as long (benchmarks/bench_batch.py --part ensemble)."""
+by page: a 60-s random-road sample took 0.80 s on a worker with it, 0.67 s without and 0.63 s
+in-process (benchmarks/bench_batch.py --part ensemble); its Welch PSDs alone took 3.2x as long."""
 
-
-def worker_environment() -> dict:
-    """dask's environment for new worker processes (``distributed.nanny.pre-spawn-environ``: one
-    thread for OpenMP, MKL, OpenBLAS) without :data:`TRIM_VARIABLE`: a worker allocates as this
-    process does, and holds at most its largest case's memory, freed memory kept for the next."""
-    import dask
-
-    environ = dask.config.get("distributed.nanny.pre-spawn-environ", default={}) or {}
-    return {k: v for k, v in environ.items() if k != TRIM_VARIABLE}
+LEAN_WORKER_CONFIG = {"distributed.worker.profile.enabled": False,
+                      "distributed.admin.system-monitor.gil.enabled": False,
+                      f"distributed.nanny.pre-spawn-environ.{TRIM_VARIABLE}": None,
+                      "distributed.scheduler.worker-saturation": 1.0,
+                      "distributed.scheduler.allowed-failures": 0}
+"""Settings of the embedded cluster: no statistical profiler or GIL monitor, which take CPU from
+the cases on a small machine; no :data:`TRIM_VARIABLE` in the workers' environment (None: dask's
+nanny leaves it out; its other variables, one thread for OpenMP, MKL and OpenBLAS, stay), so a
+worker allocates as this process does and keeps its largest case's memory for the next; one
+task per single-threaded worker at a time (dask's default saturation 1.1 queues a second one),
+so that a case that kills its worker takes no innocent task queued behind it down with it; and
+no reruns by the scheduler of a task whose worker died (its default: three), which would kill
+three more workers: the engine reruns such a case once, alone."""
 
 
 _fresh_names = itertools.count(1)
@@ -444,8 +437,7 @@ def start_local_cluster(workers: int):
         def _new_worker_name(self, worker_number):
             return f"replacement-{next(_fresh_names)}"
 
-    lean = {**LEAN_WORKER_CONFIG, "distributed.nanny.pre-spawn-environ": worker_environment()}
-    with dask.config.set(lean), warnings.catch_warnings():
+    with dask.config.set(LEAN_WORKER_CONFIG), warnings.catch_warnings():
         warnings.filterwarnings("ignore", message=".*already in use.*")   # another cluster holds the default port
         return Cluster(n_workers=workers, threads_per_worker=1, processes=True,
                        dashboard_address=None, silence_logs=logging.ERROR)

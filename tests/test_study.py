@@ -236,6 +236,27 @@ def test_a_local_cluster_has_a_sane_size(tmp_path):
     assert not (tmp_path / "o").exists()
 
 
+def _environment(names):
+    return {name: os.environ.get(name) for name in names}
+
+
+def test_local_workers_start_without_dasks_malloc_trim_threshold(monkeypatch):
+    """dask puts MALLOC_TRIM_THRESHOLD_ into each worker's environment; it freezes glibc's mmap
+    threshold: a 60-s random-road sample took 0.80 s on a worker with it, 0.67 s without."""
+    from distributed import Client
+
+    from exudyn_models.study import TRIM_VARIABLE, start_local_cluster
+
+    monkeypatch.delenv(TRIM_VARIABLE, raising=False)
+    cluster = start_local_cluster(1)
+    try:
+        with Client(cluster) as client:
+            (seen,) = client.run(_environment, [TRIM_VARIABLE, "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS"]).values()
+    finally:
+        cluster.close()
+    assert seen == {TRIM_VARIABLE: None, "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
+
+
 def test_grid_keeps_the_study_order_and_a_failed_case_keeps_its_place(tmp_path):
     path = write(tmp_path, """
         [run]
