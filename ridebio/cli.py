@@ -431,11 +431,11 @@ def _cmd_road_start(args) -> dict:
 
         configs = configurations(dampers, lengths, not args.no_whole_record)
         for c in configs:           # every road checked before anything runs
-            ensemble_cases("coupled", c["road"], samples, 0, {"damper": c["damper"]})
+            ensemble_cases("coupled", c["road"], samples, 0, {"damper": c["damper"]}, max_cases=args.max_cases or MAX_CASES)
         return _plan("road-start", ensembles=len(configs), cases=len(configs) * samples,
                      labels=[c["label"] for c in configs])
     numbers = run_road_start(args.out, samples, dampers, lengths, not args.no_whole_record, args.workers,
-                             progress=not args.json)
+                             progress=not args.json, max_cases=args.max_cases or MAX_CASES)
     if not args.json:
         print(f"road-start study written to {args.out}: road_start.md, road_start.json, road_start_samples.csv")
     return {"out": str(args.out), **{k: numbers[k] for k in ("samples", "wall_time_s", "paper_counts")},
@@ -1067,6 +1067,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_limits(rd, steps=True, cases=True, timeout=True)
     _add_limits(pr, steps=True)
     _add_limits(sm, cases=True)
+    _add_limits(rs, cases=True)
     return parser
 
 

@@ -26,6 +26,7 @@ import numpy as np
 from exudyn_models import json_output
 from exudyn_models.cases import RandomRoadCase, ensemble_cases, run_case
 from exudyn_models.ensemble_bands import ensemble_band_ratios
+from exudyn_models.limits import MAX_CASES
 from exudyn_models.integration import DEFAULT_STEP_S
 from exudyn_models.random_ensemble import DISCARD_S, ensemble_summary, road_sg_ref, run_sample, sample_road
 from exudyn_models.road_start import (best_threshold, best_two_sided, separation_details, start_conditions,
@@ -157,12 +158,14 @@ def predicted_count(samples: int, lower_m: float, upper_m: float, std_m: float) 
 
 
 def run_road_start(out: Path, samples: int = SAMPLES, dampers=DAMPERS, lengths=LENGTHS_M, whole_record=True,
-                   workers=None, progress=True) -> dict:
-    """Run (or resume) the study into ``out`` (module docstring) and write its files; return its numbers."""
+                   workers=None, progress=True, max_cases: int = MAX_CASES) -> dict:
+    """Run (or resume) the study into ``out`` (module docstring) and write its files; return its
+    numbers. ``max_cases`` bounds the samples of each ensemble (:mod:`exudyn_models.limits`)."""
     out = Path(out)
     folder = out / "data" / "road_start"
     configs = configurations(dampers, lengths, whole_record)
-    per_config = {c["label"]: ensemble_cases("coupled", c["road"], samples, 0, {"damper": c["damper"]}) for c in configs}
+    per_config = {c["label"]: ensemble_cases("coupled", c["road"], samples, 0, {"damper": c["damper"]}, max_cases=max_cases)
+                  for c in configs}
     start = time.perf_counter()
     summary = run_study([case for cases in per_config.values() for case in cases], folder, run_case, workers=workers,
                         progress=progress, name="road-start study")

@@ -130,6 +130,13 @@ def test_road_start_cli_plan_and_refusals(capsys, tmp_path):
         main(["road-start", "--out", x, "--lengths", "-5"])
     assert main(["road-start", "--out", x, "--dry-run", "--lengths", "100"]) != 0
     assert "length_m = 100.0 is out of range" in capsys.readouterr().err
+    # the samples per ensemble are bounded, and the message's option exists
+    assert main(["road-start", "--out", x, "--dry-run", "--samples", "12", "--max-cases", "10"]) != 0
+    err = capsys.readouterr().err
+    assert "samples = 12 (cases of the ensemble) is out of range: allowed <= 10; set --max-cases" in err
+    assert main(["road-start", "--out", x, "--dry-run", "--json", "--samples", "12", "--max-cases", "12",
+                 "--dampers", "constant", "--lengths", "--no-whole-record"]) == 0
+    assert json.loads(capsys.readouterr().out)["cases"] == 6 * 12
 
 
 def test_road_start_study_end_to_end(tmp_path):
