@@ -60,16 +60,11 @@ class SampledBase:
             self._symbols[1].SetValue(self.road.velocity(t, SCALAR))
 
 
-def grid_index(t: float, step_s: float) -> int | None:
-    """The grid point k of ``t`` = k ``step_s`` [s], or None if ``t`` is off the grid."""
-    i = int(t / step_s + 0.5)
-    return i if abs(t - i * step_s) <= _ON_GRID * step_s else None
-
-
 def sampled_bases_update(bases: list):
     """The pre-step function (mbs, t) that sets every :class:`SampledBase` of a system to the
-    step's end time ``t``: :func:`grid_index` and :meth:`SampledBase.update` with the lookups
-    bound once, since it runs at every step (about 1 us of the 9 us a random-road step takes;
+    step's end time ``t``: from the grid point k if ``t`` is within _ON_GRID of a step of
+    k step_s, else as :meth:`SampledBase.update` off the grid. Its lookups are bound once, since
+    it runs at every step (about 1 us of the 9 us a random-road step takes;
     benchmarks/bench_per_step.py)."""
     step_s = bases[0].step_s
     tolerance = _ON_GRID * step_s

@@ -7,7 +7,7 @@ from exudyn_models.mathops import SCALAR
 from exudyn_models.models import coupled_model, full_car_model, half_car_model
 from exudyn_models.random_ensemble import sample_record, sample_road_input
 from exudyn_models.road import TabulatedRoad
-from exudyn_models.sampled_base import SampledBase, grid_index
+from exudyn_models.sampled_base import SampledBase, sampled_bases_update
 from exudyn_models.transient import run_transient
 
 ROAD = {"road_class": "C", "speed_kmh": 60.0, "length_m": 360.0, "f_max_hz": 25.0}
@@ -40,16 +40,30 @@ def test_off_the_grid_the_table_is_interpolated_as_the_python_path_does():
     t = np.linspace(0.0, 1.0, 101)
     road = TabulatedRoad(tuple(t), tuple(np.sin(3 * t)))
     base = SampledBase(road, 0.01, 100)
-    for time in (0.0, 0.37, 0.371234, 0.999, 1.5):                # on the grid, between, after the table
-        base.update(time, grid_index(time, 0.01))
+    before_step = sampled_bases_update([base])
+    for time in (0.0, 0.37, 0.371234, 0.999, 1.0, 1.5):          # on the grid, between, its end, after it
+        assert before_step(None, time) is True
         assert base.position(time, _symbolic()).Evaluate() == road.position(time, SCALAR)
         assert base.velocity(time, _symbolic()).Evaluate() == road.velocity(time, SCALAR)
 
 
 def test_a_time_is_on_the_grid_within_its_summation_round_off():
-    t = sum([1e-3] * 30000)                                       # Exudyn's time: a sum of steps
-    assert t != 30.0 and grid_index(t, 1e-3) == 30000
-    assert grid_index(30.0 + 0.5e-3, 1e-3) is None and grid_index(0.0, 1e-3) == 0
+    """Exudyn's time is a sum of steps: 30000 steps of 1 ms end 1.4e-11 s after 30 s, and the
+    pre-step reads grid point 30000 there, half a step later the table between the points."""
+    table = np.linspace(0.0, 30.001, 3001)
+    road = TabulatedRoad(tuple(table), tuple(np.cos(table) + table**2))
+    base = SampledBase(road, 1e-3, 30001)
+    before_step = sampled_bases_update([base])
+    on_grid = np.arange(30002) * 1e-3                             # the grid points k step_s
+    t = sum([1e-3] * 30000)
+    assert t != on_grid[30000]
+    before_step(None, t)
+    assert base.position(t, _symbolic()).Evaluate() == road.position(on_grid[30000], SCALAR)
+    assert base.velocity(t, _symbolic()).Evaluate() == road.velocity(on_grid[30000], SCALAR)
+    half = 30.0 + 0.5e-3
+    before_step(None, half)
+    assert base.position(half, _symbolic()).Evaluate() == road.position(half, SCALAR)
+    assert road.position(half, SCALAR) != road.position(on_grid[30000], SCALAR)
 
 
 def _symbolic():
