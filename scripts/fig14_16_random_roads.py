@@ -1,7 +1,8 @@
 """Figs. 14-16: Monte Carlo ensembles on random roads (300 samples each) against eq. (11).
 
-Runs through the study engine (resumable; samples in OUT/data/ensemble_*/cases). Each damper law
-takes about 9 minutes on 2 cores; ``--damper both`` (the default) runs the constant damper (the
+Runs through the study engine (resumable; samples in OUT/data/ensemble_*/cases). On 2 cores the
+constant damper takes about 5.5 minutes, the bilinear one about 7 (its samples need more Newton
+iterations: 775 s of worker time against 631 s); ``--damper both`` (the default) runs the constant damper (the
 paper's Section 3 choice) and the bilinear one of eq. (4), and reports how far the latter moves
 the spectra. ``--sg-unit rad`` reads the paper's road values per rad/m instead of per cycle/m.
 
