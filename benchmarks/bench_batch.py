@@ -11,9 +11,15 @@ shown for reference.
 baseline, set in their environment as dask does) and serially in-process: the median time of a
 sample's runner (on the worker) and the batch's wall time.
 
-    python benchmarks/bench_batch.py [--out DIR] [--part seat-map|ensemble|all]
+``--part studies``: six such 40-case seat maps one after the other (as the six studies of
+Figs. 7-9 in ``ridebio reproduce``), each on a 2-worker cluster of its own (the baseline), against
+all six on one cluster (:func:`~exudyn_models.study.shared_local_cluster`, as the reproduction
+runs them), clusters started on the clock, best of STUDY_REPEATS interleaved.
+
+    python benchmarks/bench_batch.py [--out DIR] [--part seat-map|ensemble|studies|all]
 """
 import argparse
+import contextlib
 import copy
 import json
 import os
@@ -23,7 +29,7 @@ import time
 from pathlib import Path
 
 from exudyn_models.cases import DEFAULT_SPEC, ensemble_cases, run_case, transient_case
-from exudyn_models.study import TRIM_VARIABLE, run_study, start_local_cluster
+from exudyn_models.study import TRIM_VARIABLE, run_study, shared_local_cluster, start_local_cluster
 
 REPEATS = 3
 """Each batch is run this many times (fresh case ids) and the best time is kept."""
@@ -125,17 +131,45 @@ def ensemble(out: Path) -> None:
         print(f"  {name:<50} {wall:8.2f} {median:29.3f} {base_case / median:8.2f}x")
 
 
+STUDIES = 6
+STUDY_REPEATS = 2
+
+
+def studies_in_a_row(out: Path, shared: bool) -> float:
+    """Wall time [s] of STUDIES seat maps run one after the other, cluster start-ups included."""
+    begin = time.perf_counter()
+    with shared_local_cluster(2) if shared else contextlib.nullcontext():
+        for study in range(STUDIES):
+            summary = run_study(seat_map_cases(), out / f"study-{study}", run_case, workers=2, progress=False)
+            assert summary.computed == 40 and not summary.failed
+    return time.perf_counter() - begin
+
+
+def studies(out: Path) -> None:
+    best = {"a cluster per study (before)": float("inf"), "one shared cluster (now)": float("inf")}
+    for repeat in range(STUDY_REPEATS):                                         # interleaved
+        for name, shared in zip(best, (False, True)):
+            best[name] = min(best[name], studies_in_a_row(out / f"{'shared' if shared else 'own'}-{repeat}", shared))
+    base = best["a cluster per study (before)"]
+    print(f"{STUDIES} studies of 40 seat-map cases in a row on 2 workers, best of {STUDY_REPEATS}:")
+    for name, wall in best.items():
+        print(f"  {name:<30} {wall:7.2f} s  {base / wall:5.2f}x")
+    print(f"  saved per study: {(base - best['one shared cluster (now)']) / STUDIES:.2f} s")
+
+
 def main(out: Path, part: str) -> None:
     if part in ("seat-map", "all"):
         seat_map(out)
     if part in ("ensemble", "all"):
         ensemble(out)
+    if part in ("studies", "all"):
+        studies(out)
 
 
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--out", type=Path, help="folder for the case files (default: a temporary folder)")
-    parser.add_argument("--part", choices=("seat-map", "ensemble", "all"), default="all")
+    parser.add_argument("--part", choices=("seat-map", "ensemble", "studies", "all"), default="all")
     args = parser.parse_args()
     if args.out:
         main(args.out, args.part)

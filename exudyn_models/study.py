@@ -3,7 +3,9 @@
 - ``workers=1`` runs serially in this process (for debugging); otherwise the cases go to a
   ``distributed.LocalCluster`` with that many single-threaded worker processes (default: all
   cores), or to an existing scheduler given by address (``scheduler="tcp://host:port"``, e.g.
-  one started by dask-jobqueue on SLURM/PBS).
+  one started by dask-jobqueue on SLURM/PBS). Inside ``with shared_local_cluster(workers):``
+  every study of that many local workers runs on one cluster, started once (a reproduction's
+  dozen studies would otherwise start a dozen, about 2.7 s each).
 - Each finished case is written at once to ``OUT/cases/<case_id>.json`` (spec and scalar
   results; histories, if asked for, to ``<case_id>.nc``), atomically. A rerun skips every case
   whose record checks out (:meth:`_Store.problem`), so a killed study resumes losing nothing
@@ -20,6 +22,7 @@
 """
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import hashlib
 import itertools
@@ -443,6 +446,29 @@ def start_local_cluster(workers: int):
                        dashboard_address=None, silence_logs=logging.ERROR)
 
 
+_shared_clusters: dict[int, object] = {}
+"""Local clusters of :func:`shared_local_cluster` by their number of workers."""
+
+
+@contextlib.contextmanager
+def shared_local_cluster(workers: int | None = None):
+    """Within it, every study on a local cluster of ``workers`` (default: all cores) worker
+    processes runs on this one cluster, started on entering and closed on leaving, instead of
+    starting and closing its own. A study that loses workers still has them replaced
+    (:class:`_WorkerWatch`); the workers keep the modules they imported between studies. With
+    ``workers = 1`` (serial studies) or one such cluster already open it does nothing."""
+    n = workers or os.cpu_count() or 1
+    if n == 1 or n in _shared_clusters:
+        yield
+        return
+    cluster = _shared_clusters[n] = start_local_cluster(n)
+    try:
+        yield
+    finally:
+        del _shared_clusters[n]
+        cluster.close()
+
+
 MAX_WORKERS_PER_CORE = 4
 """A local cluster has at most this many workers per core: the cases are CPU-bound and
 single-threaded, so more than one per core gains nothing, and each worker process takes some
@@ -529,7 +555,7 @@ def _run_dask(todo, runner, store, bar, workers, scheduler, case_timeout_s):
     elif scheduler:
         cluster, client = None, Client(scheduler)
     else:
-        cluster = start_local_cluster(workers)
+        cluster = _shared_clusters.get(workers) or start_local_cluster(workers)
         client = Client(cluster)
     try:
         parallel = workers if cluster is not None else max(EXTERNAL_PARALLELISM, len(client.scheduler_info()["workers"]))
@@ -602,7 +628,7 @@ def _run_dask(todo, runner, store, bar, workers, scheduler, case_timeout_s):
             client.unsubscribe_topic(START_TOPIC)          # a client given to us outlives the study
         if own_client:
             client.close()
-        if cluster is not None:
+        if cluster is not None and _shared_clusters.get(workers) is not cluster:
             cluster.close()
 
 

@@ -25,6 +25,7 @@ from exudyn_models.modes import modes, natural_frequencies_versus
 from exudyn_models.parameters import PAPER_DEFAULTS, ModelParameters
 from exudyn_models.road import IsolatedIrregularity
 from exudyn_models.seat_map import SeatMap, seat_map
+from exudyn_models.study import shared_local_cluster
 from exudyn_models.transient import run_transient
 from postprocess.histories import write_histories
 from postprocess.summary import transient_summary
@@ -229,10 +230,20 @@ class Reproduction:
 
 
 def _cpu_s() -> float:
-    """CPU time [s] of this process and of its ended child processes (a study's workers are
-    ended, and so counted, when the study returns)."""
-    own, children = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
-    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
+    """CPU time [s] of this process, of its ended child processes and of the live ones (the
+    workers of a shared cluster live through several parts). A child counted live at a part's
+    start and ended by its end is counted once: its whole time moves to the ended ones."""
+    import psutil                 # a dependency of dask.distributed
+
+    own, ended = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    live = 0.0
+    for child in psutil.Process().children(recursive=True):
+        try:
+            times = child.cpu_times()
+        except psutil.Error:      # ended meanwhile: counted with the ended ones
+            continue
+        live += times.user + times.system
+    return own.ru_utime + own.ru_stime + ended.ru_utime + ended.ru_stime + live
 
 
 @contextlib.contextmanager
@@ -258,43 +269,44 @@ def run_reproduction(out: Path, progress: bool = True, workers: int | None = Non
     out = Path(out)
     (out / "data").mkdir(parents=True, exist_ok=True)
     start, sections = time.perf_counter(), {}
-    with section_clock(sections, "Fig. 2"):
-        table, freq_data = natural_frequency_table()
-        (out / "data" / "natural_frequencies.json").write_text(json_output.dumps(freq_data, indent=1))
-        files = figure_2(out, progress)
-    with section_clock(sections, "Figs. 3-4"):
-        bump_files, summaries = figures_3_4(out, progress)
-        files += bump_files
-    with section_clock(sections, "Figs. 5-6"):
-        log_progress(progress, "Figs. 5-6: x_g = 0.14 m at 10 Hz, nonlinear against linearized models")
-        fig56_files, fig56 = figures_5_6(out)
-    with section_clock(sections, "Figs. 7-9"):
-        fig79_files, fig79 = figures_7_8_9(out, workers=workers, progress=progress)
-    with section_clock(sections, "seat map"):
-        log_progress(progress, "seat map: HIC15 and pelvis peak load over (kappa3, zeta3)")
-        design = seat_map(out / "seat_map", hic_limit=0.10, pelvis_load_limit_N=550.0, seat_travel_limit_m=0.10,
-                          workers=workers, progress=progress)
-    files += fig56_files + fig79_files + [Path(f) for f in design.files]
-    h = r = None
-    if harmonic:
-        with section_clock(sections, "Figs. 10-13"):
-            log_progress(progress, "Figs. 10-13: harmonic sweeps (0.5-15 Hz, 0.05 Hz, both directions), shooting, "
-                                   "Poincare sections")
-            harmonic_files, h = figures_10_13(out, workers=workers, progress=progress, settling=settling)
-            files += harmonic_files
-    if random:
-        with section_clock(sections, "Figs. 14-16"):
-            log_progress(progress, "Figs. 14-16: random-road ensembles (300 samples each)")
-            random_files, r = figures_14_16(out, workers=workers, progress=progress)
-            files += random_files
-    starts = None
-    if road_start:
-        from .road_start import run_road_start  # the study and its figures load only when asked for
+    with shared_local_cluster(workers):     # one cluster for the dozen studies, started once
+        with section_clock(sections, "Fig. 2"):
+            table, freq_data = natural_frequency_table()
+            (out / "data" / "natural_frequencies.json").write_text(json_output.dumps(freq_data, indent=1))
+            files = figure_2(out, progress)
+        with section_clock(sections, "Figs. 3-4"):
+            bump_files, summaries = figures_3_4(out, progress)
+            files += bump_files
+        with section_clock(sections, "Figs. 5-6"):
+            log_progress(progress, "Figs. 5-6: x_g = 0.14 m at 10 Hz, nonlinear against linearized models")
+            fig56_files, fig56 = figures_5_6(out)
+        with section_clock(sections, "Figs. 7-9"):
+            fig79_files, fig79 = figures_7_8_9(out, workers=workers, progress=progress)
+        with section_clock(sections, "seat map"):
+            log_progress(progress, "seat map: HIC15 and pelvis peak load over (kappa3, zeta3)")
+            design = seat_map(out / "seat_map", hic_limit=0.10, pelvis_load_limit_N=550.0, seat_travel_limit_m=0.10,
+                              workers=workers, progress=progress)
+        files += fig56_files + fig79_files + [Path(f) for f in design.files]
+        h = r = None
+        if harmonic:
+            with section_clock(sections, "Figs. 10-13"):
+                log_progress(progress, "Figs. 10-13: harmonic sweeps (0.5-15 Hz, 0.05 Hz, both directions), shooting, "
+                                       "Poincare sections")
+                harmonic_files, h = figures_10_13(out, workers=workers, progress=progress, settling=settling)
+                files += harmonic_files
+        if random:
+            with section_clock(sections, "Figs. 14-16"):
+                log_progress(progress, "Figs. 14-16: random-road ensembles (300 samples each)")
+                random_files, r = figures_14_16(out, workers=workers, progress=progress)
+                files += random_files
+        starts = None
+        if road_start:
+            from .road_start import run_road_start  # the study and its figures load only when asked for
 
-        with section_clock(sections, "road-start study"):
-            log_progress(progress, "Section 3.3: the road-start study (abrupt start against the fade-in, 300 samples each)")
-            starts = run_road_start(out / "road_start", dampers=("constant",), workers=workers, progress=progress)
-            files += sorted((out / "road_start").glob("road_start*.*"))
-    return Reproduction(table, summaries, fig56, fig79, sections["Figs. 7-9"]["wall_s"], design, h, r, files,
-                        time.perf_counter() - start, starts, sections)
+            with section_clock(sections, "road-start study"):
+                log_progress(progress, "Section 3.3: the road-start study (abrupt start against the fade-in, 300 samples each)")
+                starts = run_road_start(out / "road_start", dampers=("constant",), workers=workers, progress=progress)
+                files += sorted((out / "road_start").glob("road_start*.*"))
+        return Reproduction(table, summaries, fig56, fig79, sections["Figs. 7-9"]["wall_s"], design, h, r, files,
+                            time.perf_counter() - start, starts, sections)
 

@@ -1,5 +1,5 @@
-"""The time per part of ``ridebio reproduce``: wall, CPU of the process and its ended workers,
-and the cores' busy fraction, measured against work whose CPU time is known."""
+"""The time per part of ``ridebio reproduce``: wall, CPU of the process and its workers (ended
+or still alive), and the cores' busy fraction, measured against work whose CPU time is known."""
 import multiprocessing
 import os
 import time
@@ -33,6 +33,38 @@ def test_cpu_work_waiting_and_workers_are_told_apart():
     assert busy["busy_fraction"] == busy["cpu_s"] / (busy["wall_s"] * cores)
     assert waiting["cpu_s"] < 0.1 and waiting["busy_fraction"] < 0.2
     assert two["cpu_s"] >= 1.2          # the ended workers' 2 x 0.6 s are counted
+
+
+def _ready_burn_wait(ready, start, seconds, done):
+    ready.set()
+    start.wait(30)
+    _burn(seconds)
+    done.set()
+    time.sleep(60)
+
+
+def test_workers_alive_before_and_after_the_part_are_counted():
+    """A shared cluster's workers start before a part and end after it: their CPU in the part counts."""
+    spawn = multiprocessing.get_context("spawn")
+    ready, start, done = ([spawn.Event() for _ in range(2)] for _ in range(3))
+    workers = [spawn.Process(target=_ready_burn_wait, args=(r, s, 0.6, d)) for r, s, d in zip(ready, start, done)]
+    for w in workers:
+        w.start()
+    try:
+        for r in ready:
+            assert r.wait(60)            # the interpreters have started: their start-up is not the part's
+        sections = {}
+        with section_clock(sections, "live workers"):
+            for s in start:
+                s.set()
+            for d in done:
+                assert d.wait(30)
+        part = sections["live workers"]
+        assert 1.2 <= part["cpu_s"] <= 1.2 + part["wall_s"] + 0.1   # + at most this process's waiting
+    finally:
+        for w in workers:
+            w.kill()
+            w.join()
 
 
 def test_the_report_tables_each_part():

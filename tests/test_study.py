@@ -190,6 +190,35 @@ def test_a_case_that_kills_its_worker_harms_no_other_case_many_times(tmp_path, r
     check_a_case_that_kills_its_worker_harms_no_other_case(tmp_path)
 
 
+def _pid(spec):
+    return {"scalars": {"pid": float(os.getpid())}, "dataset": None}
+
+
+def test_studies_inside_a_shared_cluster_run_on_one_that_survives_a_dead_worker(tmp_path, monkeypatch):
+    import exudyn_models.study as study
+
+    started = []
+    monkeypatch.setattr(study, "start_local_cluster", lambda n, start=study.start_local_cluster: started.append(n) or start(n))
+    cases = small_cases(6)
+    with study.shared_local_cluster(2):
+        cluster = study._shared_clusters[2]
+        first = run_study(cases, tmp_path / "crash", crash_the_worker, workers=2, progress=False)
+        second = run_study(cases, tmp_path / "after", run_case, workers=2, progress=False)
+        pids = run_study(small_cases(6, 0.05), tmp_path / "pids", _pid, workers=2, progress=False)
+        from distributed import Client
+
+        with Client(cluster) as client:
+            worker_pids = set(client.run(os.getpid).values())
+    assert started == [2] and not study._shared_clusters and cluster.status.name == "closed"
+    assert {f["case_id"] for f in first.failed} == {c.case_id for c in cases if c.coordinates["zeta3"] == 1.0}
+    assert second.computed == 6 and not second.failed and len(worker_pids) == 2   # the dead worker replaced
+    assert set(xr.open_dataset(pids.results_file).pid.values.astype(int)) <= worker_pids   # ran on the shared one
+    serial = run_study(cases, tmp_path / "serial", run_case, workers=1, progress=False)
+    a, b = xr.open_dataset(serial.results_file), xr.open_dataset(second.results_file)
+    for name in a.data_vars:
+        np.testing.assert_array_equal(a[name].values, b[name].values, err_msg=name)
+
+
 def test_a_cluster_without_workers_fails_the_cases_instead_of_waiting(tmp_path, monkeypatch):
     from distributed import Client, LocalCluster
 
