@@ -22,6 +22,7 @@ from exudyn_models.models import coupled_model
 from exudyn_models.parameters import ModelParameters
 from exudyn_models.road import IsolatedIrregularity
 from exudyn_models.seat_map import run_seat_grid
+from exudyn_models.study import shared_local_cluster
 from exudyn_models.transient import run_transient
 from postprocess.histories import write_histories
 
@@ -59,52 +60,53 @@ def figures_7_8_9(out: Path, workers=None, progress=True, dampers=("constant", "
     from postprocess.plots import plot_seat_sweep  # matplotlib: only when figures are drawn
 
     files, numbers = [], {}
-    for damper in dampers:
-        for figure, frequency in (("fig07", 10.0), ("fig08", 1.0)):
+    with shared_local_cluster(workers):          # one cluster for the figures' studies
+        for damper in dampers:
+            for figure, frequency in (("fig07", 10.0), ("fig08", 1.0)):
+                start = time.perf_counter()
+                ds, _ = run_seat_grid(out / "data" / f"{figure}_{damper}", 0.10, frequency, KAPPA3, ZETA3_CURVES,
+                                      damper, workers, progress, f"{figure} {damper}")
+                curves = {f"$\\zeta_3$ = {z:g}": {q: ds[q].sel(zeta3=z).values for q in SWEEP_QUANTITIES}
+                          for z in ZETA3_CURVES}
+                files.append(plot_seat_sweep(ds.kappa3.values, curves, out / f"{figure}_{damper}.png",
+                                             r"$\kappa_3 = \sqrt{k_3/k_s}$ [-]",
+                                             f"Fig. {figure[-1]}: bump x_g = 0.10 m at {frequency:g} Hz, {damper} damper",
+                                             marker_x=1.0, marker_label=r"default seat, $\kappa_3$ = 1"))
+                spreads = {q: spread_over(ds[q].values, axis=1) for q in SWEEP_QUANTITIES}
+                numbers[f"{figure}_{damper}"] = {
+                    "wall_time_s": time.perf_counter() - start, "cases": int(ds.kappa3.size * ds.zeta3.size),
+                    "critical_kappa3": {q: critical_kappa3(ds.kappa3.values, s) for q, s in spreads.items()},
+                    "critical_kappa3_by_threshold": {str(th): {q: critical_kappa3(ds.kappa3.values, s, th)
+                                                               for q, s in spreads.items()} for th in (0.02, 0.05, 0.10)},
+                    "spread_at_smallest_kappa3": {q: float(s[0]) for q, s in spreads.items()},
+                    "spread_at_kappa3_1": {q: float(s[np.argmin(abs(ds.kappa3.values - 1.0))]) for q, s in spreads.items()},
+                    "max_hic15": float(ds.hic15.max()), "max_peak_load_pelvis_N": float(ds.peak_load_pelvis_N.max()),
+                }
             start = time.perf_counter()
-            ds, _ = run_seat_grid(out / "data" / f"{figure}_{damper}", 0.10, frequency, KAPPA3, ZETA3_CURVES,
-                                  damper, workers, progress, f"{figure} {damper}")
-            curves = {f"$\\zeta_3$ = {z:g}": {q: ds[q].sel(zeta3=z).values for q in SWEEP_QUANTITIES}
-                      for z in ZETA3_CURVES}
-            files.append(plot_seat_sweep(ds.kappa3.values, curves, out / f"{figure}_{damper}.png",
-                                         r"$\kappa_3 = \sqrt{k_3/k_s}$ [-]",
-                                         f"Fig. {figure[-1]}: bump x_g = 0.10 m at {frequency:g} Hz, {damper} damper",
-                                         marker_x=1.0, marker_label=r"default seat, $\kappa_3$ = 1"))
+            ds, _ = run_seat_grid(out / "data" / f"fig09_{damper}", 0.10, 10.0, KAPPA3_CURVES, ZETA3, damper, workers,
+                                  progress, f"fig09 {damper}")
+            curves = {f"$\\kappa_3$ = {k:g}": {q: ds[q].sel(kappa3=k).values for q in SWEEP_QUANTITIES}
+                      for k in KAPPA3_CURVES}
+            files.append(plot_seat_sweep(ds.zeta3.values, curves, out / f"fig09_{damper}.png",
+                                         r"seat damping ratio $\zeta_3$ [-]",
+                                         f"Fig. 9: bump x_g = 0.10 m at 10 Hz, {damper} damper", marker_x=0.5,
+                                         marker_label=r"default seat, $\zeta_3$ = 0.5", xscale="log"))
             spreads = {q: spread_over(ds[q].values, axis=1) for q in SWEEP_QUANTITIES}
-            numbers[f"{figure}_{damper}"] = {
-                "wall_time_s": time.perf_counter() - start, "cases": int(ds.kappa3.size * ds.zeta3.size),
-                "critical_kappa3": {q: critical_kappa3(ds.kappa3.values, s) for q, s in spreads.items()},
-                "critical_kappa3_by_threshold": {str(th): {q: critical_kappa3(ds.kappa3.values, s, th)
-                                                           for q, s in spreads.items()} for th in (0.02, 0.05, 0.10)},
-                "spread_at_smallest_kappa3": {q: float(s[0]) for q, s in spreads.items()},
-                "spread_at_kappa3_1": {q: float(s[np.argmin(abs(ds.kappa3.values - 1.0))]) for q, s in spreads.items()},
-                "max_hic15": float(ds.hic15.max()), "max_peak_load_pelvis_N": float(ds.peak_load_pelvis_N.max()),
-            }
-        start = time.perf_counter()
-        ds, _ = run_seat_grid(out / "data" / f"fig09_{damper}", 0.10, 10.0, KAPPA3_CURVES, ZETA3, damper, workers,
-                              progress, f"fig09 {damper}")
-        curves = {f"$\\kappa_3$ = {k:g}": {q: ds[q].sel(kappa3=k).values for q in SWEEP_QUANTITIES}
-                  for k in KAPPA3_CURVES}
-        files.append(plot_seat_sweep(ds.zeta3.values, curves, out / f"fig09_{damper}.png",
-                                     r"seat damping ratio $\zeta_3$ [-]",
-                                     f"Fig. 9: bump x_g = 0.10 m at 10 Hz, {damper} damper", marker_x=0.5,
-                                     marker_label=r"default seat, $\zeta_3$ = 0.5", xscale="log"))
-        spreads = {q: spread_over(ds[q].values, axis=1) for q in SWEEP_QUANTITIES}
-        z = ds.zeta3.values
-        low, high = z <= 0.2 + 1e-12, z >= 0.2 - 1e-12
+            z = ds.zeta3.values
+            low, high = z <= 0.2 + 1e-12, z >= 0.2 - 1e-12
 
-        def change(values, mask):
-            v = values[mask]
-            return float((v.max() - v.min()) / v.max())
-        numbers[f"fig09_{damper}"] = {
-            "wall_time_s": time.perf_counter() - start, "cases": int(ds.kappa3.size * ds.zeta3.size),
-            "spread_over_zeta3": {q: dict(zip(map(str, KAPPA3_CURVES), map(float, s))) for q, s in spreads.items()},
-            "change_zeta3_0.02_to_0.2": {q: {str(k): change(ds[q].sel(kappa3=k).values, low) for k in KAPPA3_CURVES}
-                                         for q in SWEEP_QUANTITIES},
-            "change_zeta3_0.2_to_2": {q: {str(k): change(ds[q].sel(kappa3=k).values, high) for k in KAPPA3_CURVES}
-                                      for q in SWEEP_QUANTITIES},
-        }
-    (out / "data" / "figs07_09_numbers.json").write_text(json_output.dumps(numbers, indent=1))
+            def change(values, mask):
+                v = values[mask]
+                return float((v.max() - v.min()) / v.max())
+            numbers[f"fig09_{damper}"] = {
+                "wall_time_s": time.perf_counter() - start, "cases": int(ds.kappa3.size * ds.zeta3.size),
+                "spread_over_zeta3": {q: dict(zip(map(str, KAPPA3_CURVES), map(float, s))) for q, s in spreads.items()},
+                "change_zeta3_0.02_to_0.2": {q: {str(k): change(ds[q].sel(kappa3=k).values, low) for k in KAPPA3_CURVES}
+                                             for q in SWEEP_QUANTITIES},
+                "change_zeta3_0.2_to_2": {q: {str(k): change(ds[q].sel(kappa3=k).values, high) for k in KAPPA3_CURVES}
+                                          for q in SWEEP_QUANTITIES},
+            }
+        (out / "data" / "figs07_09_numbers.json").write_text(json_output.dumps(numbers, indent=1))
     return files, numbers
 
 

@@ -22,6 +22,7 @@ from exudyn_models.harmonic import frequency_sweep, poincare_section, strobe_coo
 from exudyn_models.harmonic_results import Sweep
 from exudyn_models.models import build_model
 from exudyn_models.statics import static_equilibrium
+from exudyn_models.study import shared_local_cluster
 from exudyn_models.sweeps import DIRECTIONS, linear_curves, run_sweeps, sweep_cases, sweep_figures
 
 from .statements import Statement, render
@@ -43,7 +44,8 @@ def figures_10_13(out: Path, workers=None, progress=True, damper="constant", set
         1, mp_context=multiprocessing.get_context("spawn"))
     try:
         branch_job = beside.submit(branch_and_brute_force, damper, settling) if beside else None
-        return _figures_10_13(out, workers, progress, damper, settling, branch_job)
+        with shared_local_cluster(workers):      # one cluster for the two models' sweeps
+            return _figures_10_13(out, workers, progress, damper, settling, branch_job)
     finally:
         if beside:
             beside.shutdown(cancel_futures=True)

@@ -18,7 +18,7 @@ from exudyn_models.ensemble_bands import ensemble_band_ratios
 from exudyn_models.integration import DEFAULT_STEP_S
 from exudyn_models.models import build_model
 from exudyn_models.random_ensemble import Ensemble, ensemble_summary, road_track_width_m, sample_road
-from exudyn_models.study import CasesFailed, run_study
+from exudyn_models.study import CasesFailed, run_study, shared_local_cluster
 
 from .statements import Statement, render
 
@@ -101,30 +101,31 @@ def figures_14_16(out: Path, workers=None, progress=True, damper="constant", sg_
     out = Path(out)
     numbers, files, results = {"damper": damper, "sg_unit": sg_unit}, [], {}
     variant = damper + ("" if sg_unit == "cycle" else f"_sg_per_{sg_unit}")
-    for name, (road_kind, speed) in ENSEMBLES.items():
-        road = {**road_kind, "speed_kmh": speed, "length_m": LENGTH_M, "f_max_hz": F_MAX_HZ}
-        if sg_unit != "cycle":
-            road["sg_unit"] = sg_unit
-        start = time.perf_counter()
-        cases, model = run_ensemble(out, f"{name}_{variant}", road, damper=damper, workers=workers, progress=progress)
-        folder = out / "data" / f"ensemble_{name}_{variant}"
-        per_m, bands = {}, {}
-        for m in (10, 100, 300):
-            ensemble = ensemble_summary(cases[:m], folder, model, road)
-            per_m[m] = (ensemble.as_dict(), ensemble.to_dataset())
-            bands[str(m)] = _band_ratios(ensemble, model, cases)
-        results[name] = per_m
-        worker_time = sum(json.loads(p.read_text())["wall_time_s"] for p in (folder / "cases").glob("*.json"))
-        s300, d300 = per_m[300]
-        numbers[name] = {
-            "wall_time_s": time.perf_counter() - start, "worker_time_s": worker_time,
-            "large_amplitude_samples": s300["large_amplitude_samples"], "large_amplitude_seeds": s300["large_amplitude_seeds"],
-            "psd_band_ratios": bands,
-            "seat_separation_samples": s300["seat_separation_samples"],
-            "rms": s300["rms_acceleration_m_s2"], "linear_rms": s300["linear_rms_acceleration_m_s2"],
-            "rms_without_large": s300["rms_acceleration_without_large_m_s2"], "iso2631": s300["iso2631"],
-        }
-        d300.to_netcdf(out / "data" / f"ensemble_{name}_{variant}.nc", engine="scipy")
+    with shared_local_cluster(workers):          # one cluster for the four ensembles
+        for name, (road_kind, speed) in ENSEMBLES.items():
+            road = {**road_kind, "speed_kmh": speed, "length_m": LENGTH_M, "f_max_hz": F_MAX_HZ}
+            if sg_unit != "cycle":
+                road["sg_unit"] = sg_unit
+            start = time.perf_counter()
+            cases, model = run_ensemble(out, f"{name}_{variant}", road, damper=damper, workers=workers, progress=progress)
+            folder = out / "data" / f"ensemble_{name}_{variant}"
+            per_m, bands = {}, {}
+            for m in (10, 100, 300):
+                ensemble = ensemble_summary(cases[:m], folder, model, road)
+                per_m[m] = (ensemble.as_dict(), ensemble.to_dataset())
+                bands[str(m)] = _band_ratios(ensemble, model, cases)
+            results[name] = per_m
+            worker_time = sum(json.loads(p.read_text())["wall_time_s"] for p in (folder / "cases").glob("*.json"))
+            s300, d300 = per_m[300]
+            numbers[name] = {
+                "wall_time_s": time.perf_counter() - start, "worker_time_s": worker_time,
+                "large_amplitude_samples": s300["large_amplitude_samples"], "large_amplitude_seeds": s300["large_amplitude_seeds"],
+                "psd_band_ratios": bands,
+                "seat_separation_samples": s300["seat_separation_samples"],
+                "rms": s300["rms_acceleration_m_s2"], "linear_rms": s300["linear_rms_acceleration_m_s2"],
+                "rms_without_large": s300["rms_acceleration_without_large_m_s2"], "iso2631": s300["iso2631"],
+            }
+            d300.to_netcdf(out / "data" / f"ensemble_{name}_{variant}.nc", engine="scipy")
     a = results["A_120"]
     unit = "" if sg_unit == "cycle" else f", S_g per {sg_unit}/m"
     files.append(plot_psd_family([(f"mean of m = {m} samples", ds) for m, (_, ds) in a.items()], ("wheel", "pelvis"),

@@ -204,14 +204,15 @@ def test_studies_inside_a_shared_cluster_run_on_one_that_survives_a_dead_worker(
         cluster = study._shared_clusters[2]
         first = run_study(cases, tmp_path / "crash", crash_the_worker, workers=2, progress=False)
         second = run_study(cases, tmp_path / "after", run_case, workers=2, progress=False)
-        pids = run_study(small_cases(6, 0.05), tmp_path / "pids", _pid, workers=2, progress=False)
         from distributed import Client
 
         with Client(cluster) as client:
+            client.wait_for_workers(2, timeout=60)          # the nannies restart the killed workers
             worker_pids = set(client.run(os.getpid).values())
+        pids = run_study(small_cases(6, 0.05), tmp_path / "pids", _pid, workers=2, progress=False)
     assert started == [2] and not study._shared_clusters and cluster.status.name == "closed"
     assert {f["case_id"] for f in first.failed} == {c.case_id for c in cases if c.coordinates["zeta3"] == 1.0}
-    assert second.computed == 6 and not second.failed and len(worker_pids) == 2   # the dead worker replaced
+    assert second.computed == 6 and not second.failed and len(worker_pids) == 2   # the dead workers replaced
     assert set(xr.open_dataset(pids.results_file).pid.values.astype(int)) <= worker_pids   # ran on the shared one
     serial = run_study(cases, tmp_path / "serial", run_case, workers=1, progress=False)
     a, b = xr.open_dataset(serial.results_file), xr.open_dataset(second.results_file)
