@@ -5,7 +5,8 @@
   cores), or to an existing scheduler given by address (``scheduler="tcp://host:port"``, e.g.
   one started by dask-jobqueue on SLURM/PBS). Inside ``with shared_local_cluster(workers):``
   every study of that many local workers runs on one cluster, started once (a reproduction's
-  dozen studies would otherwise start a dozen, about 2.7 s each).
+  thirteen studies would otherwise start thirteen, each costing about 4.7 s: the start and the
+  new workers' imports and caches).
 - Each finished case is written at once to ``OUT/cases/<case_id>.json`` (spec and scalar
   results; histories, if asked for, to ``<case_id>.nc``), atomically. A rerun skips every case
   whose record checks out (:meth:`_Store.problem`), so a killed study resumes losing nothing
@@ -457,6 +458,7 @@ def shared_local_cluster(workers: int | None = None):
     starting and closing its own. A study that loses workers still has them replaced
     (:class:`_WorkerWatch`); the workers keep the modules they imported between studies. With
     ``workers = 1`` (serial studies) or one such cluster already open it does nothing."""
+    check_workers(workers)
     n = workers or os.cpu_count() or 1
     if n == 1 or n in _shared_clusters:
         yield
@@ -478,6 +480,16 @@ scheduler is not limited."""
 
 def max_local_workers() -> int:
     return MAX_WORKERS_PER_CORE * (os.cpu_count() or 1)
+
+
+def check_workers(workers: int | None, local: bool = True) -> None:
+    """ValueError unless ``workers`` is None (all cores) or an integer >= 1, on a ``local``
+    cluster at most :func:`max_local_workers`."""
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
+        raise ValueError(f"workers = {workers!r} is out of range: allowed an integer >= 1")
+    if workers is not None and local and workers > max_local_workers():
+        raise ValueError(f"workers = {workers} is out of range: allowed 1 .. {max_local_workers()} on a local cluster "
+                         f"({MAX_WORKERS_PER_CORE} per core, {os.cpu_count()} cores); more on an external scheduler")
 
 
 RESULT_TIMEOUT_S = 60.0
@@ -655,11 +667,7 @@ def run_study(cases: list[Case], out: Path, runner: Callable[[dict], dict], work
     out = Path(out)
     if len({c.case_id for c in cases}) != len(cases):
         raise ValueError("two cases have the same case_id")
-    if workers is not None and workers < 1:
-        raise ValueError(f"workers = {workers} is out of range: allowed an integer >= 1")
-    if workers is not None and not scheduler and workers > max_local_workers():
-        raise ValueError(f"workers = {workers} is out of range: allowed 1 .. {max_local_workers()} on a local cluster "
-                         f"({MAX_WORKERS_PER_CORE} per core, {os.cpu_count()} cores); more on an external scheduler")
+    check_workers(workers, local=not scheduler)
     _check_case_timeout(case_timeout_s)
     store = _Store(out, cases)
     todo = [c for c in cases if not store.finished(c)]

@@ -267,9 +267,9 @@ def run_reproduction(out: Path, progress: bool = True, workers: int | None = Non
     The seat sweeps run through the study engine in ``out/data``, so an interrupted
     reproduction resumes where it stopped."""
     out = Path(out)
-    (out / "data").mkdir(parents=True, exist_ok=True)
     start, sections = time.perf_counter(), {}
-    with shared_local_cluster(workers):     # one cluster for the dozen studies, started once
+    with shared_local_cluster(workers):     # one cluster for the thirteen studies (workers checked first)
+        (out / "data").mkdir(parents=True, exist_ok=True)
         with section_clock(sections, "Fig. 2"):
             table, freq_data = natural_frequency_table()
             (out / "data" / "natural_frequencies.json").write_text(json_output.dumps(freq_data, indent=1))

@@ -220,6 +220,16 @@ def test_studies_inside_a_shared_cluster_run_on_one_that_survives_a_dead_worker(
         np.testing.assert_array_equal(a[name].values, b[name].values, err_msg=name)
 
 
+@pytest.mark.parametrize("workers", [0, -2, 100000, 2.5, True, "2"])
+def test_a_shared_cluster_checks_its_size_before_starting(workers, monkeypatch):
+    import exudyn_models.study as study
+
+    monkeypatch.setattr(study, "start_local_cluster", lambda n: pytest.fail("a cluster was started"))
+    with pytest.raises(ValueError, match=rf"workers = {workers!r} is out of range: allowed"):
+        with study.shared_local_cluster(workers):
+            pytest.fail("entered")
+
+
 def test_a_cluster_without_workers_fails_the_cases_instead_of_waiting(tmp_path, monkeypatch):
     from distributed import Client, LocalCluster
 
