@@ -60,7 +60,9 @@ def test_workers_alive_before_and_after_the_part_are_counted():
             for d in done:
                 assert d.wait(30)
         part = sections["live workers"]
-        assert 1.2 <= part["cpu_s"] <= 1.2 + part["wall_s"] + 0.1   # + at most this process's waiting
+        # a live process's CPU time is read in clock ticks (/proc), each of the 2 x 2 readings to a tick
+        tick = 1.0 / os.sysconf("SC_CLK_TCK")
+        assert 1.2 - 4 * tick <= part["cpu_s"] <= 1.2 + part["wall_s"] + 0.1   # + at most this process's waiting
     finally:
         for w in workers:
             w.kill()
