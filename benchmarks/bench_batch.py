@@ -13,7 +13,7 @@ sample's runner (on the worker) and the batch's wall time.
 
 ``--part studies``: six such 40-case seat maps one after the other (as the six studies of
 Figs. 7-9 in ``ridebio reproduce``), each on a 2-worker cluster of its own (the baseline), against
-all six on one cluster (:func:`~exudyn_models.study.shared_local_cluster`, as the reproduction
+all six on one cluster (:func:`~exudyn_models.studies.engine.shared_local_cluster`, as the reproduction
 runs them), clusters started on the clock, best of STUDY_REPEATS interleaved.
 
     python benchmarks/bench_batch.py [--out DIR] [--part seat-map|ensemble|studies|all]
@@ -28,8 +28,8 @@ import tempfile
 import time
 from pathlib import Path
 
-from exudyn_models.cases import DEFAULT_SPEC, ensemble_cases, run_case, transient_case
-from exudyn_models.study import TRIM_VARIABLE, run_study, shared_local_cluster, start_local_cluster
+from exudyn_models.studies.cases import DEFAULT_SPEC, ensemble_cases, run_case, transient_case
+from exudyn_models.studies.engine import TRIM_VARIABLE, run_study, shared_local_cluster, start_local_cluster
 
 REPEATS = 3
 """Each batch is run this many times (fresh case ids) and the best time is kept."""

@@ -3,7 +3,7 @@
 Measured side by side in this process (best of --repeats, the runs interleaved), symbolic user
 functions unless stated:
 - a random-road sample (eq. (12), class C at 60 km/h, 30 s, 1 ms): the road as a sampled input
-  of the compiled elements (:mod:`exudyn_models.sampled_base`), and for reference the same road
+  of the compiled elements (:mod:`exudyn_models.roads.sampled`), and for reference the same road
   through Python user functions everywhere;
 - the bump run (0.10 m at 10 Hz, then the road at rest) over the same 30 s: the floor a road
   input can reach, since its elements are compiled closed forms.
@@ -21,13 +21,13 @@ and the forcing periods per frequency.
 import argparse
 import time
 
-from exudyn_models.harmonic import steady_state, sweep_frequencies
-from exudyn_models.integration import steps_per_period
-from exudyn_models.limits import SETTLING
-from exudyn_models.models import coupled_model, full_car_model, half_car_model
-from exudyn_models.random_ensemble import sample_road_input
-from exudyn_models.road import HarmonicRoad, IsolatedIrregularity, TwoTrackRoad
-from exudyn_models.transient import run_transient
+from exudyn_models.analyses.harmonic import steady_state, sweep_frequencies
+from exudyn_models.analyses.random_ensemble import sample_road_input
+from exudyn_models.analyses.transient import run_transient
+from exudyn_models.core.limits import SETTLING
+from exudyn_models.model.compositions import coupled_model, full_car_model, half_car_model
+from exudyn_models.roads.inputs import HarmonicRoad, IsolatedIrregularity, TwoTrackRoad
+from exudyn_models.solver.integration import steps_per_period
 
 STEP_S = 1e-3
 ROAD = {"road_class": "C", "speed_kmh": 60.0, "length_m": 500.0, "f_max_hz": 25.0}

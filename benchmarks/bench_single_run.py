@@ -24,12 +24,12 @@ import time
 
 import numpy as np
 
-from exudyn_models.accuracy import errors_against, worst_peak_error
-from exudyn_models.linearization import linearized
-from exudyn_models.models import coupled_model, full_car_model, half_car_model
-from exudyn_models.road import IsolatedIrregularity, Stationary, TwoTrackRoad
-from exudyn_models.scipy_integrator import integrate_with_scipy
-from exudyn_models.transient import default_step_s, run_transient
+from exudyn_models.analyses.accuracy import errors_against, worst_peak_error
+from exudyn_models.analyses.scipy_reference import integrate_with_scipy
+from exudyn_models.analyses.transient import default_step_s, run_transient
+from exudyn_models.model.compositions import coupled_model, full_car_model, half_car_model
+from exudyn_models.model.linearization import linearized
+from exudyn_models.roads.inputs import IsolatedIrregularity, Stationary, TwoTrackRoad
 
 DURATION_S = 3.0
 

@@ -12,7 +12,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import ridebio as rb
-from exudyn_models.frequency_response import linear_harmonic_response
+from exudyn_models.analyses.frequency_response import linear_harmonic_response
 
 model = rb.biodynamic_model()
 frequencies = np.arange(1.0, 8.01, 0.25)

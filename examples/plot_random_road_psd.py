@@ -12,10 +12,10 @@ from pathlib import Path
 
 import matplotlib.pyplot as plt
 
-from exudyn_models.cases import ensemble_cases, run_case
-from exudyn_models.models import quarter_car_model
-from exudyn_models.random_ensemble import ensemble_summary
-from exudyn_models.study import run_study
+from exudyn_models.analyses.random_ensemble import ensemble_summary
+from exudyn_models.model.compositions import quarter_car_model
+from exudyn_models.studies.cases import ensemble_cases, run_case
+from exudyn_models.studies.engine import run_study
 
 road = {"road_class": "B", "speed_kmh": 60.0, "length_m": 400.0, "f_max_hz": 20.0}
 cases = ensemble_cases("quarter-car", road, samples=4, seed=1)

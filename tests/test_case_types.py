@@ -15,11 +15,19 @@ from pathlib import Path
 
 import pytest
 
-from exudyn_models.cases import (HarmonicSweepCase, RandomRoadCase, TransientCase, case_from_dict, case_key,
-                                 ensemble_cases, run_case, transient_case)
-from exudyn_models.parameters import ParameterError
-from exudyn_models.study import make_case
-from exudyn_models.study_file import StudyFileError, load_study
+from exudyn_models.model.parameters import ParameterError
+from exudyn_models.studies.cases import (
+    HarmonicSweepCase,
+    RandomRoadCase,
+    TransientCase,
+    case_from_dict,
+    case_key,
+    ensemble_cases,
+    run_case,
+    transient_case,
+)
+from exudyn_models.studies.engine import make_case
+from exudyn_models.studies.study_file import StudyFileError, load_study
 
 ROOT = Path(__file__).resolve().parent.parent
 SHIPPED = json.loads((ROOT / "tests" / "data" / "shipped_case_ids.json").read_text())["case_ids"]
@@ -100,7 +108,7 @@ def test_the_case_id_follows_what_decides_the_result_not_how_it_is_written():
     assert written.study_case().case_id == resolved.study_case().case_id
     assert TransientCase().study_case().case_id == transient_case(TransientCase().to_dict()).case_id
     # the paper's default k3 written out is the default case (the key resolves every parameter)
-    from exudyn_models.parameters import PAPER_DEFAULTS
+    from exudyn_models.model.parameters import PAPER_DEFAULTS
     assert TransientCase(parameters={"k3": PAPER_DEFAULTS.k3}).key() == TransientCase().key()
     assert TransientCase(duration_s=2.0).key() != TransientCase().key()
     one = HarmonicSweepCase(0.01, 3.0, 4.0, 0.5, "up")

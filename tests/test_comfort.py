@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from postprocess.comfort import comfort_measures, seat, weighted, wk_weighting
+from postprocess.iso2631.part1 import comfort_measures, seat, weighted, wk_weighting
 
 # ISO 2631-1:1997, Table 3, Wk weighting factors (x 1000) at the one-third-octave frequencies
 TABLE3_HZ = [0.5, 0.63, 0.8, 1, 1.25, 1.6, 2, 2.5, 3.15, 4, 5, 6.3, 8, 10, 12.5, 16, 20, 25, 31.5, 40, 50, 63, 80]
@@ -52,7 +52,7 @@ def _digital_over_analog_error(fs, band_hz=(0.5, 20.0)):
     the analog Wk magnitude (which test_wk_weighting_matches_the_standard_table ties to ISO's table)."""
     from scipy.signal import sosfreqz
 
-    from postprocess.comfort import _bilinear_prewarped_sos, _wk_polynomials
+    from postprocess.iso2631.part1 import _bilinear_prewarped_sos, _wk_polynomials
 
     f = np.geomspace(*band_hz, 400)
     _, h = sosfreqz(_bilinear_prewarped_sos(*_wk_polynomials(), fs, 6.3), worN=2 * np.pi * f / fs)
@@ -60,7 +60,7 @@ def _digital_over_analog_error(fs, band_hz=(0.5, 20.0)):
 
 
 def test_the_lowest_sampling_rate_keeps_wk_within_its_tolerance_up_to_the_band_edge():
-    from postprocess.comfort import WK_BAND_EDGE_HZ, WK_MAX_ERROR, WK_MIN_SAMPLING_HZ
+    from postprocess.iso2631.part1 import WK_BAND_EDGE_HZ, WK_MAX_ERROR, WK_MIN_SAMPLING_HZ
 
     assert _digital_over_analog_error(WK_MIN_SAMPLING_HZ, (0.5, WK_BAND_EDGE_HZ)) <= WK_MAX_ERROR
     assert _digital_over_analog_error(0.9 * WK_MIN_SAMPLING_HZ, (0.5, WK_BAND_EDGE_HZ)) > WK_MAX_ERROR
@@ -94,14 +94,14 @@ def _table_b1_hz():
 
 def test_wb_magnitude_reproduces_iso_8041_table_b1():
     # within the table's 4-figure rounding (measured: 0.047 % at worst, at 6.31 Hz)
-    from postprocess.comfort import weighting_magnitude
+    from postprocess.iso2631.part1 import weighting_magnitude
 
     np.testing.assert_allclose(weighting_magnitude(_table_b1_hz(), "Wb"), TABLE_B1_WB, rtol=1e-3)
 
 
 def test_wb_needs_its_gain_k_and_its_own_parameters():
     """Without K = 1.024 the Wb magnitude is 2.4 % short of the table; Wk is not Wb."""
-    from postprocess.comfort import WB, WEIGHTINGS, _polynomials, weighting_magnitude
+    from postprocess.iso2631.part1 import WB, WEIGHTINGS, _polynomials, weighting_magnitude
 
     f = _table_b1_hz()
     num, den = _polynomials({**WB, "k": 1.0})
@@ -116,7 +116,7 @@ def test_wb_asymptotes_and_wk_unchanged():
     """Closed forms of the analog filter far outside its band: K (f5/f6)^2 (f/f1)^2 well below f1
     (high pass times the step's low-frequency gain) and K (f4^2/f3) f2^2 / f^3 well above f2;
     Wk through the generic builder is the old wk_weighting."""
-    from postprocess.comfort import WB, weighting_magnitude
+    from postprocess.iso2631.part1 import WB, weighting_magnitude
 
     k = WB["k"]
     assert weighting_magnitude(0.004, "Wb") == pytest.approx(k * (2.5 / 4.0) ** 2 * (0.004 / 0.4) ** 2, rel=1e-3)
@@ -131,7 +131,7 @@ def test_wb_weighted_rms_of_a_sine(f):
     t = np.arange(0, T, 1 / fs)
     a = 2.0 * np.sin(2 * np.pi * f * t)
     aw = weighted(a, fs, weighting="Wb")[int(10 * fs):]
-    from postprocess.comfort import weighting_magnitude
+    from postprocess.iso2631.part1 import weighting_magnitude
 
     assert np.sqrt(np.mean(aw**2)) == pytest.approx(weighting_magnitude(f, "Wb") * 2.0 / np.sqrt(2), rel=3e-3)
     np.testing.assert_array_equal(weighted(a, fs), weighted(a, fs, weighting="Wk"))       # default unchanged
@@ -140,7 +140,7 @@ def test_wb_weighted_rms_of_a_sine(f):
 def test_the_sampling_floor_holds_for_wb():
     from scipy.signal import sosfreqz
 
-    from postprocess.comfort import (
+    from postprocess.iso2631.part1 import (
         WB,
         WK_BAND_EDGE_HZ,
         WK_MAX_ERROR,
@@ -161,7 +161,7 @@ def test_the_sampling_floor_holds_for_wb():
 
 @pytest.mark.parametrize("bad", ["wk", "Wd", "", None])
 def test_an_unknown_weighting_is_refused(bad):
-    from postprocess.comfort import weighting_magnitude
+    from postprocess.iso2631.part1 import weighting_magnitude
 
     with pytest.raises(ValueError, match=r"weighting = .* is not a known frequency weighting: allowed 'Wk' or 'Wb'"):
         weighted(np.zeros(1000), 1000.0, weighting=bad)

@@ -9,7 +9,12 @@ import sys
 import numpy as np
 import pytest
 
-from ridebio.cli import _per_unit, _plan, _plan_text, _plural, _sweep_table, build_parser
+from ridebio.cli.commands import dry_run_plan as _plan
+from ridebio.cli.options import build_parser
+from ridebio.cli.render import per_unit as _per_unit
+from ridebio.cli.render import plan_text as _plan_text
+from ridebio.cli.render import plural as _plural
+from ridebio.cli.render import sweep_table as _sweep_table
 
 RIDEBIO = [sys.executable, "-m", "ridebio.cli"]
 
@@ -156,8 +161,8 @@ def test_the_sweep_shows_progress_per_frequency_and_a_table_with_units(tmp_path)
 # progress files
 
 def test_progress_files_count_the_steps_of_every_case(tmp_path, monkeypatch):
-    from exudyn_models import progress_files
-    from exudyn_models.progress_files import PROGRESS_DIR_ENV, ProgressFiles, progress_writer, steps_done
+    from exudyn_models.studies import progress_files
+    from exudyn_models.studies.progress_files import PROGRESS_DIR_ENV, ProgressFiles, progress_writer, steps_done
 
     monkeypatch.delenv(PROGRESS_DIR_ENV, raising=False)
     assert progress_writer("a", 3) is None                     # nobody asked: nothing written
@@ -180,8 +185,8 @@ def test_progress_files_count_the_steps_of_every_case(tmp_path, monkeypatch):
 
 
 def test_a_sweep_case_writes_its_progress_under_its_case_id(tmp_path, monkeypatch):
-    from exudyn_models.cases import HarmonicSweepCase, run_case
-    from exudyn_models.progress_files import PROGRESS_DIR_ENV
+    from exudyn_models.studies.cases import HarmonicSweepCase, run_case
+    from exudyn_models.studies.progress_files import PROGRESS_DIR_ENV
 
     case = HarmonicSweepCase(0.001, 3.0, 3.1, 0.1, "up", "biodynamic").study_case()
     monkeypatch.setenv(PROGRESS_DIR_ENV, str(tmp_path))
@@ -197,7 +202,7 @@ def test_a_sweep_case_writes_its_progress_under_its_case_id(tmp_path, monkeypatc
 
 @pytest.fixture(scope="module")
 def profiles(tmp_path_factory):
-    from exudyn_models.random_road import density_per_rad, synthesise_profile
+    from exudyn_models.roads.random import density_per_rad, synthesise_profile
 
     d = tmp_path_factory.mktemp("profiles")
     z, e, _ = synthesise_profile(density_per_rad(16e-6), 1.0, 100.0, 5.0, 0.05, seed=3)
@@ -230,7 +235,7 @@ def test_the_elevation_scale_reads_a_profile_in_mm(profiles):
 
 
 def test_a_study_file_takes_an_elevation_scale_and_keeps_its_case_ids(profiles):
-    from exudyn_models.study_file import StudyFileError, load_study
+    from exudyn_models.studies.study_file import StudyFileError, load_study
 
     text = '[road]\ntype = "profile"\nfile = "{}"\nspeed_kmh = 40.0\n'
     (profiles / "m.toml").write_text(text.format("road_m.csv"))

@@ -78,7 +78,7 @@ def test_command_line_examples_run(page, tmp_path):
 def test_the_report_shows_its_headline_figures_and_copies_them_into_the_docs(tmp_path):
     from types import SimpleNamespace
 
-    from ridebio.report import figures, write_docs_page
+    from ridebio.paper.report import figures, write_docs_page
 
     out = tmp_path / "run"
     (out / "seat_map").mkdir(parents=True)
@@ -98,7 +98,7 @@ def test_the_report_shows_its_headline_figures_and_copies_them_into_the_docs(tmp
 
 
 def test_the_docs_page_replaces_only_what_an_earlier_page_showed(tmp_path):
-    from ridebio.report import write_docs_page
+    from ridebio.paper.report import write_docs_page
 
     run, docs = tmp_path / "run", tmp_path / "docs"
     run.mkdir()

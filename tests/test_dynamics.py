@@ -4,7 +4,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from postprocess.dynamics import detect_period, extrapolate_fixed_point, zero_one_test
+from postprocess.measures.dynamics import detect_period, extrapolate_fixed_point, zero_one_test
 
 
 @pytest.mark.parametrize("n", [1, 3, 17])

@@ -2,10 +2,10 @@
 their numbers stay the labels of the results (d104, contact_loss_104_s, ...)."""
 import pytest
 
-from exudyn_models.components import PAPER_NUMBERS
-from exudyn_models.linearization import linearized
-from exudyn_models.models import biodynamic_model, coupled_model, half_car_model, quarter_car_model
-from exudyn_models.parameters import HalfCarParameters
+from exudyn_models.model.components import PAPER_NUMBERS
+from exudyn_models.model.compositions import biodynamic_model, coupled_model, half_car_model, quarter_car_model
+from exudyn_models.model.linearization import linearized
+from exudyn_models.model.parameters import HalfCarParameters
 
 
 def test_half_car_roles_groups_and_labels():

@@ -6,8 +6,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from postprocess.comfort import comfort_measures, weighted
-from postprocess.exposure import (
+from postprocess.exposure.daily import (
     comfort_reaction,
     daily_exposure_a8,
     equivalent_rms,
@@ -18,6 +17,7 @@ from postprocess.exposure import (
     scaled_vdv,
     total_vdv,
 )
+from postprocess.iso2631.part1 import comfort_measures, weighted
 
 H = 3600.0
 SINE_VDV_RATIO = math.sqrt(2) * (3 / 8) ** 0.25        # VDV / (a_w T^(1/4)) of a sine: 1.1067

@@ -3,12 +3,12 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from exudyn_models.components import TangentSpringDamper, Tyre
-from exudyn_models.linearization import linearized, tangent_matrices
-from exudyn_models.models import biodynamic_model, coupled_model
-from exudyn_models.parameters import ModelParameters, ParameterError
-from exudyn_models.road import IsolatedIrregularity
-from exudyn_models.transient import run_transient
+from exudyn_models.analyses.transient import run_transient
+from exudyn_models.model.components import TangentSpringDamper, Tyre
+from exudyn_models.model.compositions import biodynamic_model, coupled_model
+from exudyn_models.model.linearization import linearized, tangent_matrices
+from exudyn_models.model.parameters import ModelParameters, ParameterError
+from exudyn_models.roads.inputs import IsolatedIrregularity
 
 BUMP = IsolatedIrregularity.bump(0.10, 10.0)
 
@@ -124,9 +124,9 @@ def test_exudyn_connector_forces_equal_the_element_laws():
     import exudyn as exu
     import exudyn.itemInterface as ei
 
-    from exudyn_models.exudyn_system import build_exudyn_system
-    from exudyn_models.integration import case_context, solve
-    from exudyn_models.statics import static_equilibrium
+    from exudyn_models.model.statics import static_equilibrium
+    from exudyn_models.solver.exudyn_system import build_exudyn_system
+    from exudyn_models.solver.integration import case_context, solve
 
     model = coupled_model()
     state = static_equilibrium(model)

@@ -20,7 +20,8 @@ import pytest  # noqa: E402
 import xarray as xr  # noqa: E402
 from matplotlib.colors import to_rgba  # noqa: E402
 
-from postprocess import plots  # noqa: E402
+from exudyn_models.roads.random import road_class_densities  # noqa: E402
+from postprocess.plots import figures as plots  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -212,7 +213,8 @@ def test_profile_run_windows_the_wheel_and_limits_the_spectrum(tmp_path, figures
     rough = {"omega_rad_m": np.concatenate([[0.0], w]), "density_m2_per_rad_m": np.concatenate([[0.0], g_measured]),
              "fitted_m2_per_rad_m": np.concatenate([[0.0], g]), "fit_band_rad_m": [0.12, 7.9],
              "sg_ref_m2_per_cycle_m": 1.6e-5, "paper_class": "B"}
-    path = plots.plot_profile_run(result, rough, tmp_path / "profile_run.png", "profile at 60 km/h")
+    path = plots.plot_profile_run(result, rough, tmp_path / "profile_run.png", "profile at 60 km/h",
+                                  class_densities=road_class_densities)
     assert _written(path)
     fig = figures[-1]
     panels = _panels(fig)

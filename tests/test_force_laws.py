@@ -4,9 +4,9 @@ import math
 import numpy as np
 import pytest
 
-from exudyn_models import force_laws as law
-from exudyn_models.mathops import NUMPY, SCALAR
-from exudyn_models.parameters import ModelParameters
+from exudyn_models.core.mathops import NUMPY, SCALAR
+from exudyn_models.model import force_laws as law
+from exudyn_models.model.parameters import ModelParameters
 
 P = ModelParameters()
 BACKENDS = [NUMPY, SCALAR]

@@ -8,16 +8,23 @@ import numpy as np
 import pytest
 from scipy.linalg import eigh
 
-from exudyn_models import transient
-from exudyn_models.exudyn_system import exudyn_natural_frequencies_hz, static_residual_N
-from exudyn_models.models import full_car_model, half_car_model
-from exudyn_models.modes import modes
-from exudyn_models.parameters import (CORNERS, FULL_CAR_DEFAULTS, HALF_CAR_DEFAULTS, PAPER_DEFAULTS, FullCarParameters,
-                                      HalfCarParameters, ModelParameters)
-from exudyn_models.road import IsolatedIrregularity, LevelRoad, TwoTrackRoad
-from exudyn_models.scipy_integrator import integrate_with_scipy
-from exudyn_models.statics import static_equilibrium
-from exudyn_models.transient import run_transient
+from exudyn_models.analyses import transient
+from exudyn_models.analyses.modes import modes
+from exudyn_models.analyses.scipy_reference import integrate_with_scipy
+from exudyn_models.analyses.transient import run_transient
+from exudyn_models.model.compositions import full_car_model, half_car_model
+from exudyn_models.model.parameters import (
+    CORNERS,
+    FULL_CAR_DEFAULTS,
+    HALF_CAR_DEFAULTS,
+    PAPER_DEFAULTS,
+    FullCarParameters,
+    HalfCarParameters,
+    ModelParameters,
+)
+from exudyn_models.model.statics import static_equilibrium
+from exudyn_models.roads.inputs import IsolatedIrregularity, LevelRoad, TwoTrackRoad
+from exudyn_models.solver.exudyn_system import exudyn_natural_frequencies_hz, static_residual_N
 
 P = PAPER_DEFAULTS
 PARTS = ("seat", "pelvis", "torso", "viscera", "head")

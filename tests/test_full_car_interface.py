@@ -16,8 +16,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from exudyn_models.cases import HarmonicSweepCase, TransientCase, case_from_dict
-from exudyn_models.study_file import StudyFileError, load_study
+from exudyn_models.studies.cases import HarmonicSweepCase, TransientCase, case_from_dict
+from exudyn_models.studies.study_file import StudyFileError, load_study
 from ridebio.cli import main
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -17,18 +17,36 @@ import numpy as np
 import pytest
 from scipy import signal
 
-from exudyn_models.frequency_response import (contact_receptance, contact_spectral_matrix, linear_harmonic_response,
-                                              model_track_width_m, receptance, response_psd, road_contacts)
-from exudyn_models.harmonic import PERIOD_TOLERANCE, steady_state, sweep_frequencies, sweep_record, track_attributes
-from exudyn_models.harmonic_results import Sweep
-from exudyn_models.linearization import tangent_matrices
-from exudyn_models.models import coupled_model, full_car_model, half_car_model
-from exudyn_models.parameters import HALF_CAR_DEFAULTS, PAPER_DEFAULTS, FullCarParameters, ParameterError
-from exudyn_models.random_ensemble import (check_random_road, check_road_tracks, road_track_width_m, sample_road,
-                                           sample_road_input)
-from exudyn_models.random_road import cross_spectral_ratio, ramp_in, synthesise_profile, synthesise_two_tracks
-from exudyn_models.road import HarmonicRoad, TabulatedRoad, TwoTrackRoad
-from exudyn_models.shooting import harmonic_road
+from exudyn_models.analyses.frequency_response import (
+    contact_receptance,
+    contact_spectral_matrix,
+    linear_harmonic_response,
+    model_track_width_m,
+    receptance,
+    response_psd,
+    road_contacts,
+)
+from exudyn_models.analyses.harmonic import (
+    PERIOD_TOLERANCE,
+    steady_state,
+    sweep_frequencies,
+    sweep_record,
+    track_attributes,
+)
+from exudyn_models.analyses.harmonic_results import Sweep
+from exudyn_models.analyses.random_ensemble import (
+    check_random_road,
+    check_road_tracks,
+    road_track_width_m,
+    sample_road,
+    sample_road_input,
+)
+from exudyn_models.analyses.shooting import harmonic_road
+from exudyn_models.model.compositions import coupled_model, full_car_model, half_car_model
+from exudyn_models.model.linearization import tangent_matrices
+from exudyn_models.model.parameters import HALF_CAR_DEFAULTS, PAPER_DEFAULTS, FullCarParameters, ParameterError
+from exudyn_models.roads.inputs import HarmonicRoad, TabulatedRoad, TwoTrackRoad
+from exudyn_models.roads.random import cross_spectral_ratio, ramp_in, synthesise_profile, synthesise_two_tracks
 
 SPEED = 15.0
 """Vehicle speed v0 [m/s] of the harmonic tests."""
@@ -353,9 +371,9 @@ def test_eq11_two_tracks_against_long_nonlinear_run_class_a(tmp_path):
     """The nonlinear full car (Exudyn) on 8 samples x 120 s of class A at 72 km/h, two tracks of
     isotropic coherence: the ensemble's mean Welch PSD over eq. (11) on two tracks, per seat and
     pelvis, median over 1..20 Hz within 10 % of 1, and the body roll's too."""
-    from exudyn_models.cases import ensemble_cases, run_case
-    from exudyn_models.random_ensemble import ensemble_summary
-    from exudyn_models.study import run_study
+    from exudyn_models.analyses.random_ensemble import ensemble_summary
+    from exudyn_models.studies.cases import ensemble_cases, run_case
+    from exudyn_models.studies.engine import run_study
 
     road = {**ROAD, "length_m": 2400.0}
     cases = ensemble_cases("full-car", road, 8, 5)

@@ -6,14 +6,14 @@ import numpy as np
 import pytest
 from scipy.linalg import eigh
 
-from exudyn_models.exudyn_system import exudyn_natural_frequencies_hz, static_residual_N
-from exudyn_models.models import coupled_model, half_car_model, quarter_car_model
-from exudyn_models.modes import modes
-from exudyn_models.parameters import PAPER_DEFAULTS, HalfCarParameters, ParameterError
-from exudyn_models.road import IsolatedIrregularity
-from exudyn_models.statics import static_equilibrium
-from exudyn_models import transient
-from exudyn_models.transient import run_transient
+from exudyn_models.analyses import transient
+from exudyn_models.analyses.modes import modes
+from exudyn_models.analyses.transient import run_transient
+from exudyn_models.model.compositions import coupled_model, half_car_model, quarter_car_model
+from exudyn_models.model.parameters import PAPER_DEFAULTS, HalfCarParameters, ParameterError
+from exudyn_models.model.statics import static_equilibrium
+from exudyn_models.roads.inputs import IsolatedIrregularity
+from exudyn_models.solver.exudyn_system import exudyn_natural_frequencies_hz, static_residual_N
 
 P = PAPER_DEFAULTS
 
@@ -127,7 +127,7 @@ def test_receptance_with_axle_delay_splits_into_bounce_and_pitch_quarter_cars():
     half a passenger driven by the mean road (1 + e) / 2 (bounce, passenger) plus the quarter car
     without passenger driven by (1 - e) / 2 (pitch), so the passenger does not move where the
     axles are in antiphase."""
-    from exudyn_models.frequency_response import receptance
+    from exudyn_models.analyses.frequency_response import receptance
 
     q_static = static_equilibrium(coupled_model(half_passenger())).d[1]
     car = symmetric_car((("p", 0.0),)).replace(compression_travel_m=P.d2c - q_static, extension_travel_m=q_static - P.d2e)
@@ -155,8 +155,8 @@ def test_receptance_with_axle_delay_splits_into_bounce_and_pitch_quarter_cars():
 def test_weakly_excited_half_car_follows_the_delayed_linear_response():
     """Sequential continuation on a 0.5 mm sine road at 40 km/h (Exudyn, nonlinear) against the
     frequency-domain solution of the linearized half car with the axle delay."""
-    from exudyn_models.frequency_response import linear_harmonic_response
-    from exudyn_models.harmonic import frequency_sweep
+    from exudyn_models.analyses.frequency_response import linear_harmonic_response
+    from exudyn_models.analyses.harmonic import frequency_sweep
 
     model = half_car_model()
     f = [1.2, 3.0, 7.0]
@@ -177,7 +177,7 @@ def test_half_car_bump_agrees_with_the_independent_scipy_integrator():
     """LSODA on the small-angle equations of motion (z + x theta, the rear road delayed) against
     Exudyn's rigid body (exact rotation, generalized-alpha at 0.5 ms): a 5 cm bump of 0.5 m at
     30 km/h that lifts both tyres off. Measured: peaks within 5e-4, lift-off times within 3 us."""
-    from exudyn_models.scipy_integrator import integrate_with_scipy
+    from exudyn_models.analyses.scipy_reference import integrate_with_scipy
 
     m = half_car_model()
     road = IsolatedIrregularity.from_speed(0.05, 30 / 3.6, 0.5)
@@ -194,7 +194,7 @@ def test_comfort_floor_under_each_seat_is_the_seat_mount_motion():
     """ISO 2631-1 weights the floor under each seat: heave + x pitch of the body. Checked
     against the second difference of the seat-mount position read from the seat suspension's
     deformation (d3 = floor - seat), which Exudyn's run gives independently."""
-    from postprocess.comfort import _comfort_places
+    from postprocess.iso2631.part1 import _comfort_places
 
     m = half_car_model()
     r = run_transient(m, IsolatedIrregularity.from_speed(0.03, 20 / 3.6, 1.0), 2.0, step_s=1e-3)
@@ -208,9 +208,9 @@ def test_comfort_floor_under_each_seat_is_the_seat_mount_motion():
 
 
 def test_linearized_half_car_variants():
-    from exudyn_models.cases import build_case_model, run_case
-    from exudyn_models.components import TangentContact, TangentSpringDamper
-    from exudyn_models.linearization import linearized
+    from exudyn_models.model.components import TangentContact, TangentSpringDamper
+    from exudyn_models.model.linearization import linearized
+    from exudyn_models.studies.cases import build_case_model, run_case
 
     partly = build_case_model({"model": {"name": "half-car", "variant": "biodynamic-linearized", "calibration": "tangent"},
                                "parameters": {}})
@@ -230,7 +230,7 @@ def test_linearized_half_car_variants():
 
 
 def test_half_car_inputs_that_would_silently_do_nothing_are_rejected():
-    from exudyn_models.cases import case_parameters
+    from exudyn_models.studies.cases import case_parameters
 
     with pytest.raises(ParameterError, match="parameters.k2 = 20000.0 has no effect on the half car"):
         half_car_model(case_parameters({"k2": 2e4}))

@@ -3,12 +3,12 @@ that cuts a slow transient short."""
 import numpy as np
 import pytest
 
-from exudyn_models.frequency_response import linear_harmonic_response
-from exudyn_models.harmonic import frequency_sweep, steady_state
-from exudyn_models.linearization import linearized
-from exudyn_models.models import biodynamic_model, coupled_model
-from exudyn_models.road import HarmonicRoad
-from exudyn_models.shooting import orbit_response, shoot
+from exudyn_models.analyses.frequency_response import linear_harmonic_response
+from exudyn_models.analyses.harmonic import frequency_sweep, steady_state
+from exudyn_models.analyses.shooting import orbit_response, shoot
+from exudyn_models.model.compositions import biodynamic_model, coupled_model
+from exudyn_models.model.linearization import linearized
+from exudyn_models.roads.inputs import HarmonicRoad
 
 
 @pytest.mark.parametrize("builder, f", [(coupled_model, 3.0), (coupled_model, 9.0), (biodynamic_model, 4.5)])
@@ -38,7 +38,7 @@ def test_weakly_excited_nonlinear_model_follows_the_linear_one():
 
 
 def test_sweep_dataset_holds_every_point(tmp_path):
-    from exudyn_models.cases import run_case
+    from exudyn_models.studies.cases import run_case
 
     spec = {"analysis": "harmonic-sweep", "model": {"name": "coupled"}, "parameters": {},
             "sweep": {"amplitude_m": 0.001, "fmin_hz": 3.0, "fmax_hz": 3.2, "df_hz": 0.1, "direction": "down"},
@@ -52,7 +52,7 @@ def test_sweep_dataset_holds_every_point(tmp_path):
 
 def test_a_step_equal_to_the_range_gives_both_ends():
     """4.1 - 4.0 is 0.0999... in floating point: df = 0.1 must not be refused as wider than the range."""
-    from exudyn_models.harmonic import sweep_frequencies
+    from exudyn_models.analyses.harmonic import sweep_frequencies
 
     assert list(sweep_frequencies(4.0, 4.1, 0.1, "up")) == [4.0, 4.1]
     with pytest.raises(ValueError, match="df_hz = 0.2 is out of range"):
@@ -91,8 +91,8 @@ def test_integrated_settling_reaches_the_same_orbit_the_long_way():
 
 
 def test_an_unknown_settling_is_refused_before_any_run():
-    from exudyn_models.parameters import ParameterError
-    from exudyn_models.sweeps import sweep_cases
+    from exudyn_models.model.parameters import ParameterError
+    from ridebio.designs.sweeps import sweep_cases
 
     with pytest.raises(ParameterError, match="settling = 'shooting' is unknown: allowed extrapolated, integrated"):
         steady_state(coupled_model(), HarmonicRoad(0.01, 3.0), settling="shooting")
@@ -103,8 +103,8 @@ def test_an_unknown_settling_is_refused_before_any_run():
 def test_a_rerun_at_half_the_step_is_reported_in_the_result(monkeypatch):
     """A Newton failure reruns the frequency at half the step; the result counts the rerun, the
     sweep's dataset keeps it per frequency and its scalars in all."""
-    import exudyn_models.harmonic as harmonic
-    from exudyn_models.integration import SolverFailed
+    import exudyn_models.analyses.harmonic as harmonic
+    from exudyn_models.solver.integration import SolverFailed
 
     run, steps = harmonic._steady_state, []
 

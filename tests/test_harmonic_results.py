@@ -5,15 +5,15 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from exudyn_models.branches import follow_branch
-from exudyn_models.cases import run_case
-from exudyn_models.harmonic import poincare_section, steady_state
-from exudyn_models.harmonic_results import Sweep, mass_units
-from exudyn_models.models import biodynamic_model, half_car_model
-from exudyn_models.road import HarmonicRoad
-from exudyn_models.shooting import shoot, stroboscopic_map
-from exudyn_models.sweeps import HarmonicSweep, linear_curves
-from postprocess.datasets import undescribed
+from exudyn_models.analyses.harmonic import poincare_section, steady_state
+from exudyn_models.analyses.harmonic_results import Sweep, mass_units
+from exudyn_models.analyses.shooting import shoot, stroboscopic_map
+from exudyn_models.model.compositions import biodynamic_model, half_car_model
+from exudyn_models.roads.inputs import HarmonicRoad
+from exudyn_models.studies.cases import run_case
+from postprocess.datasets.described import undescribed
+from ridebio.designs.branches import follow_branch
+from ridebio.designs.sweeps import HarmonicSweep, linear_curves
 
 AMPLITUDE_M = 0.001
 FREQUENCY_HZ = 4.0

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from postprocess.injury import head_injury_criterion
+from postprocess.measures.injury import head_injury_criterion
 
 G = 9.81
 

@@ -34,7 +34,7 @@ from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 from hypothesis.control import currently_in_test_context
 
-from exudyn_models.parameters import HalfCarParameters, ModelParameters
+from exudyn_models.model.parameters import HalfCarParameters, ModelParameters
 from ridebio.cli import main
 
 VALIDATION_S = 5.0

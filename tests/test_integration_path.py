@@ -6,13 +6,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from exudyn_models.exudyn_system import build_exudyn_system
-from exudyn_models.harmonic import STEP_RETRIES, poincare_section, steady_state
-from exudyn_models.integration import NewtonTolerance, SolverFailed, case_context, solve
-from exudyn_models.models import coupled_model
-from exudyn_models.road import HarmonicRoad, IsolatedIrregularity
-from exudyn_models.shooting import stroboscopic_map
-from exudyn_models.statics import static_equilibrium
+from exudyn_models.analyses.harmonic import STEP_RETRIES, poincare_section, steady_state
+from exudyn_models.analyses.shooting import stroboscopic_map
+from exudyn_models.model.compositions import coupled_model
+from exudyn_models.model.statics import static_equilibrium
+from exudyn_models.roads.inputs import HarmonicRoad, IsolatedIrregularity
+from exudyn_models.solver.exudyn_system import build_exudyn_system
+from exudyn_models.solver.integration import NewtonTolerance, SolverFailed, case_context, solve
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -85,11 +85,11 @@ def test_the_steady_state_retries_a_failed_frequency_with_half_the_step(monkeypa
 
 
 def test_solve_dynamic_is_called_in_one_module_only():
-    """The solver set-up lives in exudyn_models/integration.py; no analysis keeps its own copy."""
+    """The solver set-up lives in exudyn_models/solver/integration.py; no analysis keeps its own copy."""
     callers = set()
     for folder in ("exudyn_models", "ridebio", "postprocess"):
         for path in (ROOT / folder).rglob("*.py"):
             tree = ast.parse(path.read_text(), str(path))
             if any(isinstance(node, ast.Attribute) and node.attr == "SolveDynamic" for node in ast.walk(tree)):
                 callers.add(path.relative_to(ROOT).as_posix())
-    assert callers == {"exudyn_models/integration.py"}
+    assert callers == {"exudyn_models/solver/integration.py"}

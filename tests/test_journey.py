@@ -9,12 +9,12 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from exudyn_models.journey import ExposurePattern, journey_verdicts
-from exudyn_models.models import build_model
-from exudyn_models.study_file import StudyFileError, load_study
-from postprocess.comfort import weighting_magnitude
-from postprocess.journey_exposure import SegmentRecords, seat_journey
-from postprocess.seat_exposure import records_from_store, records_to_store, seat_records
+from exudyn_models.model.compositions import build_model
+from exudyn_models.studies.journey import ExposurePattern, journey_verdicts
+from exudyn_models.studies.study_file import StudyFileError, load_study
+from postprocess.exposure.journey import SegmentRecords, seat_journey
+from postprocess.exposure.seat import records_from_store, records_to_store, seat_records
+from postprocess.iso2631.part1 import weighting_magnitude
 
 FS = 1000.0
 MODEL = build_model("coupled")

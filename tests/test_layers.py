@@ -1,15 +1,17 @@
-"""Layers point one way: model -> analyses -> studies -> command line and paper.
+"""Layers point one way, and the folders are the layers.
 
 An import graph of the three packages is read from the source with ``ast`` (nothing is
 imported): every ``import`` and ``from ... import`` at module level and inside functions,
-relative imports resolved. Checked: no import cycle at all; each ``exudyn_models`` module
-imports only modules of its own or a lower layer (:data:`LAYERS`); ``postprocess`` imports
-nothing from ``ridebio`` and from ``exudyn_models`` only :data:`ALLOWED_FROM_MODEL`;
-``exudyn_models`` imports nothing from ``ridebio``; an import inside a function of the
-library states its reason in a comment on its line (the command line's are explained once, in
-its module docstring: it starts without Exudyn, xarray and matplotlib). And, in fresh
-processes: importing ``postprocess`` loads no Exudyn, and the symbolic back end is built on
-first use. ``pytest -s tests/test_layers.py`` prints the layer graph.
+relative imports resolved. A module's layer is its folder: the subpackages of
+:data:`LAYERS`, lowest first, from ``exudyn_models.core`` up to the command line. Checked: no
+import cycle at all; every module lives in a listed folder and every listed folder exists; each
+module imports only from its own or a lower layer; ``postprocess`` imports nothing from
+``ridebio`` and from ``exudyn_models`` only its ``core`` (errors and checks, no model);
+``exudyn_models`` imports nothing from ``ridebio``; an import inside a function of the library
+states its reason in a comment on its line (the command line's are explained once, in its
+module docstring: it starts without Exudyn, xarray and matplotlib). And, in fresh processes:
+importing ``postprocess`` loads no Exudyn, and the symbolic back end is built on first use.
+``pytest -s tests/test_layers.py`` prints the layer graph.
 """
 from __future__ import annotations
 
@@ -21,36 +23,45 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 PACKAGES = ("exudyn_models", "postprocess", "ridebio")
 
-ALLOWED_FROM_MODEL = {("postprocess.plots", "exudyn_models.random_road")}
-"""(postprocess module, exudyn_models module) imports allowed: the road-class reference lines of
-``plot_profile_run`` come from the paper's class levels and eq. (10), defined once in
-``random_road`` (numpy only), and ``ridebio profile`` calls the plot without passing them."""
+LAYERS = ("exudyn_models", "postprocess", "exudyn_models.core", "exudyn_models.roads", "exudyn_models.model", "exudyn_models.solver",
+          "postprocess.datasets", "postprocess.measures", "postprocess.iso2631", "postprocess.exposure",
+          "postprocess.plots", "exudyn_models.analyses", "exudyn_models.studies",
+          "ridebio.designs", "ridebio.paper", "ridebio.cli", "ridebio")
+"""The layers, lowest first, each a folder: the two library packages' roots (their empty
+``__init__``, nothing else); what every layer stands on (errors, checks, arithmetic
+back ends); the roads; the model (parameters, force laws, components, compositions, statics,
+linearization); the Exudyn system and its one solver call; ``postprocess`` (data sets, measures,
+ISO 2631, exposure, figures: numpy, xarray and result objects only); the analyses; the studies
+(cases, study files, journeys, the engine); and in ``ridebio`` the study designs that write files
+and figures, the paper's reproduction, the command line and, on top, the public API
+(``ridebio/__init__.py``). A package's ``__init__`` belongs to its own folder's layer."""
 
-
-LAYERS = {
-    "model": ("parameters", "force_laws", "mathops", "components", "models", "road", "road_profile", "road_coherence", "random_road",
-              "limits", "json_output", "linearization", "sampled_base", "exudyn_system", "statics", "integration"),
-    "analyses": ("modes", "frequency_response", "transient", "accuracy", "scipy_integrator", "harmonic",
-                 "harmonic_results", "shooting", "random_ensemble", "profile_run", "transient_scalars", "welch_expectation",
-                 "ensemble_bands", "road_start"),
-    "studies": ("case_spec", "cases", "journey", "study", "study_file", "sweeps", "branches", "seat_map", "progress_files"),
-}
-"""The layers of ``exudyn_models``, lowest first: the model (parameters, force laws, components,
-their composition, roads, statics and linearization, the Exudyn system and its one solver
-call), the analyses on a model (modes, eq. (11), transient, harmonic, shooting, random-road
-samples, profile runs), and the studies (typed cases, the study engine and its files, and the
-design tools built on them). ``ridebio`` (command line, paper report) sits above them all."""
+POSTPROCESS_MAY_IMPORT = ("exudyn_models.core",)
+"""What ``postprocess`` may take from ``exudyn_models``: the error family and the checks."""
 
 
 def _modules() -> dict[str, Path]:
     out = {}
     for package in PACKAGES:
-        for path in sorted((ROOT / package).glob("*.py")):
-            out[package if path.stem == "__init__" else f"{package}.{path.stem}"] = path
+        for path in sorted((ROOT / package).rglob("*.py")):
+            parts = path.relative_to(ROOT).with_suffix("").parts
+            out[".".join(parts[:-1] if parts[-1] == "__init__" else parts)] = path
     return out
 
 
 MODULES = _modules()
+
+
+def layer_of(module: str) -> str:
+    """The folder (a :data:`LAYERS` entry) a module belongs to: the longest listed prefix."""
+    for layer in sorted(LAYERS, key=len, reverse=True):
+        if module == layer or module.startswith(layer + "."):
+            return layer
+    raise AssertionError(f"{module} is in no layer folder")
+
+
+def _layer(module: str) -> int:
+    return LAYERS.index(layer_of(module))
 
 
 def _targets(module: str, node: ast.Import | ast.ImportFrom) -> list[str]:
@@ -60,7 +71,7 @@ def _targets(module: str, node: ast.Import | ast.ImportFrom) -> list[str]:
     else:
         base = node.module or ""
         if node.level:
-            package = module if MODULES[module].stem == "__init__" else module.rpartition(".")[0]
+            package = module if MODULES[module].name == "__init__.py" else module.rpartition(".")[0]
             parts = package.split(".")
             parts = parts[:len(parts) - (node.level - 1)]
             base = ".".join(parts + ([node.module] if node.module else []))
@@ -141,7 +152,7 @@ def test_postprocess_needs_no_model_and_no_command_line():
     found = {(m, t) for m in MODULES if m.startswith("postprocess") for t in top[m] | inner[m]
              if not t.startswith("postprocess")}
     assert not {(m, t) for m, t in found if t.startswith("ridebio")}
-    assert {(m, t) for m, t in found if t.startswith("exudyn_models")} <= ALLOWED_FROM_MODEL
+    assert {(m, t) for m, t in found if t.startswith("exudyn_models") and layer_of(t) not in POSTPROCESS_MAY_IMPORT} == set()
 
 
 def test_the_model_package_imports_nothing_from_the_command_line():
@@ -155,24 +166,18 @@ def test_no_cycle_hidden_in_function_level_imports():
     assert strongly_connected({m: top[m] | inner[m] for m in MODULES}) == []
 
 
-def _layer(module: str) -> int:
-    if module.startswith("ridebio"):
-        return len(LAYERS)
-    short = module.removeprefix("exudyn_models.")
-    return next(i for i, members in enumerate(LAYERS.values()) if short in members)
-
-
-def test_every_model_module_has_a_layer():
-    listed = [m for members in LAYERS.values() for m in members]
-    assert len(listed) == len(set(listed))
-    assert sorted(listed) == sorted(m.removeprefix("exudyn_models.") for m in MODULES
-                                    if m.startswith("exudyn_models."))
+def test_every_module_lives_in_a_layer_folder_and_every_layer_is_a_folder():
+    assert len(LAYERS) == len(set(LAYERS))
+    assert sorted({layer_of(m) for m in MODULES}) == sorted(LAYERS)
+    for layer in LAYERS:
+        assert (ROOT / layer.replace(".", "/") / "__init__.py").is_file(), layer
+    flat = [m for m in MODULES if m.count(".") == 1 and layer_of(m) in PACKAGES]
+    assert flat == [], "modules outside a layer folder"
 
 
 def test_layers_import_only_downwards():
     top, inner, _ = import_graph()
-    upward = sorted(f"{m} -> {t}" for m in MODULES if m.startswith("exudyn_models.") for t in top[m] | inner[m]
-                    if t.startswith("exudyn_models.") and _layer(t) > _layer(m))
+    upward = sorted(f"{m} -> {t}" for m in MODULES for t in top[m] | inner[m] if _layer(t) > _layer(m))
     assert upward == []
 
 
@@ -191,8 +196,8 @@ def _explained(lines: list[str], i: int) -> bool:
 def test_imports_inside_library_functions_state_their_reason():
     unexplained = []
     for module, path in MODULES.items():
-        if module == "ridebio.cli":
-            continue                      # its module docstring states the reason for all of them
+        if module.startswith("ridebio.cli"):
+            continue                      # its package docstring states the reason for all of them
         lines = path.read_text().splitlines()
         for node in ast.walk(ast.parse("\n".join(lines))):
             if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
@@ -203,21 +208,18 @@ def test_imports_inside_library_functions_state_their_reason():
 
 
 def test_print_the_layer_graph():
-    """``pytest -s``: which layer imports which, at module level (the closing note's graph)."""
+    """``pytest -s``: which layer imports which, at module level or inside functions (the closing
+    note's graph); every edge points down."""
     top, inner, count = import_graph()
-    names = [*LAYERS, "ridebio"]
     edges = {}
     for m in MODULES:
-        if m.startswith("postprocess") or m == "exudyn_models":
-            continue
         for t in top[m] | inner[m]:
-            if t.startswith("postprocess"):
-                edges.setdefault((names[_layer(m)], "postprocess"), set()).add(t.removeprefix("postprocess."))
-            elif t != "exudyn_models":
-                edges.setdefault((names[_layer(m)], names[_layer(t)]), set()).add(t.rpartition(".")[2])
+            if layer_of(t) != layer_of(m):
+                edges.setdefault((layer_of(m), layer_of(t)), set()).add(t.rpartition(".")[2])
+    assert all(_layer(b) < _layer(a) for a, b in edges)
     print(f"\n{count} function-level import statements")
-    for (a, b), targets in sorted(edges.items(), key=lambda e: (names + ["postprocess"]).index(e[0][0])):
-        print(f"{a:>8} -> {b:<11} ({', '.join(sorted(targets))})")
+    for (a, b), targets in sorted(edges.items(), key=lambda e: (-_layer(e[0][0]), -_layer(e[0][1]))):
+        print(f"{a:>22} -> {b:<22} ({', '.join(sorted(targets))})")
 
 
 def _fresh(code: str) -> None:
@@ -232,10 +234,10 @@ def test_importing_postprocess_loads_no_exudyn():
 
 def test_the_symbolic_back_end_is_built_on_first_use():
     _fresh("import sys\n"
-           "import exudyn_models.components, exudyn_models.exudyn_system, exudyn_models.statics\n"
-           "from exudyn_models import mathops\n"
+           "import exudyn_models.model.components, exudyn_models.solver.exudyn_system, exudyn_models.model.statics\n"
+           "from exudyn_models.core import mathops\n"
            "assert 'exudyn' not in sys.modules, 'exudyn imported'\n"
-           "from exudyn_models.mathops import SYMBOLIC\n"
+           "from exudyn_models.core.mathops import SYMBOLIC\n"
            "assert 'exudyn' in sys.modules and SYMBOLIC.name == 'symbolic'\n"
            "assert SYMBOLIC is mathops.SYMBOLIC is mathops.symbolic_ops() is mathops.USER_FUNCTION_OPS['symbolic']\n"
            "assert mathops.user_function_ops('python') is mathops.SCALAR\n")

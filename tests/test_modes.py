@@ -2,16 +2,16 @@
 import numpy as np
 import pytest
 
-from exudyn_models.exudyn_system import exudyn_damped_eigenvalues, exudyn_natural_frequencies_hz
-from exudyn_models.linearization import element_tangent, linearized, tangent_matrices
-from exudyn_models.models import build_model
+from exudyn_models.model.compositions import build_model
+from exudyn_models.model.linearization import element_tangent, linearized, tangent_matrices
+from exudyn_models.solver.exudyn_system import exudyn_damped_eigenvalues, exudyn_natural_frequencies_hz
 
 PAPER_MODELS = ["coupled", "biodynamic", "quarter-car"]
 """The paper's models (the half car has its own checks in test_half_car.py)."""
-from exudyn_models.modes import damped_eigenvalues, modal_damping, modes, undamped_modes
-from exudyn_models.parameters import ModelParameters
-from exudyn_models.statics import static_equilibrium
-from ridebio.paper import PAPER_FREQUENCIES_HZ
+from exudyn_models.analyses.modes import damped_eigenvalues, modal_damping, modes, undamped_modes
+from exudyn_models.model.parameters import ModelParameters
+from exudyn_models.model.statics import static_equilibrium
+from ridebio.paper.reproduction import PAPER_FREQUENCIES_HZ
 
 P = ModelParameters()
 

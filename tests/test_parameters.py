@@ -3,8 +3,8 @@ import math
 
 import pytest
 
-from exudyn_models.parameters import ModelParameters, ParameterError
-from exudyn_models.road import IsolatedIrregularity
+from exudyn_models.model.parameters import ModelParameters, ParameterError
+from exudyn_models.roads.inputs import IsolatedIrregularity
 
 
 def test_defaults_are_the_papers():

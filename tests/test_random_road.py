@@ -3,9 +3,15 @@ import numpy as np
 import pytest
 from scipy.signal import welch
 
-from exudyn_models.frequency_response import response_psd
-from exudyn_models.models import quarter_car_model
-from exudyn_models.random_road import harmonic_amplitudes, ramp_in, road_class_sg_ref, spectral_density, synthesise_profile
+from exudyn_models.analyses.frequency_response import response_psd
+from exudyn_models.model.compositions import quarter_car_model
+from exudyn_models.roads.random import (
+    harmonic_amplitudes,
+    ramp_in,
+    road_class_sg_ref,
+    spectral_density,
+    synthesise_profile,
+)
 
 
 def test_road_classes_and_eq10():
@@ -58,9 +64,9 @@ def test_linear_response_psd_at_low_frequency_follows_the_road():
 def test_random_road_run_of_the_linear_model_matches_eq11():
     # a class-A road at 120 km/h under the linearized quarter car: the Welch PSD of the body
     # acceleration of one long Exudyn run against eq. (11)
-    from exudyn_models.linearization import linearized
-    from exudyn_models.road import TabulatedRoad
-    from exudyn_models.transient import run_transient
+    from exudyn_models.analyses.transient import run_transient
+    from exudyn_models.model.linearization import linearized
+    from exudyn_models.roads.inputs import TabulatedRoad
 
     model = quarter_car_model()
     sg, v0 = 4e-6, 120 / 3.6
@@ -78,9 +84,9 @@ def test_random_road_run_of_the_linear_model_matches_eq11():
 def test_nonlinear_coupled_model_on_a_class_a_road_follows_linear_theory():
     # the paper's Fig. 14 statement: for class A at 120 km/h the nonlinear model and eq. (11)
     # coincide (pelvis PSD median ratio measured at 1.0003 for this 200-s sample)
-    from exudyn_models.models import coupled_model
-    from exudyn_models.road import TabulatedRoad
-    from exudyn_models.transient import run_transient
+    from exudyn_models.analyses.transient import run_transient
+    from exudyn_models.model.compositions import coupled_model
+    from exudyn_models.roads.inputs import TabulatedRoad
 
     model = coupled_model()
     sg, v0 = 4e-6, 120 / 3.6
@@ -93,10 +99,9 @@ def test_nonlinear_coupled_model_on_a_class_a_road_follows_linear_theory():
 
 
 def test_ensemble_is_deterministic_and_flags_outliers(tmp_path):
-    from exudyn_models.cases import run_case
-    from exudyn_models.cases import ensemble_cases
-    from exudyn_models.random_ensemble import large_amplitude_samples, sample_seeds
-    from exudyn_models.study import run_study
+    from exudyn_models.analyses.random_ensemble import large_amplitude_samples, sample_seeds
+    from exudyn_models.studies.cases import ensemble_cases, run_case
+    from exudyn_models.studies.engine import run_study
 
     assert sample_seeds(5, 3) == sample_seeds(5, 4)[:3]           # a sample's seed depends on its index only
     road = {"road_class": "A", "speed_kmh": 120.0, "length_m": 800.0, "f_max_hz": 25.0}
@@ -115,7 +120,7 @@ def test_ensemble_is_deterministic_and_flags_outliers(tmp_path):
 
 
 def test_section33_statement_rules():
-    from ridebio.section33 import statements_section33
+    from ridebio.paper.section33 import statements_section33
 
     def entry(ratio, large=0, rms=1.0):
         bands = {b: {"power": ratio, "median": ratio, "power_welch": ratio, "median_welch": ratio}
@@ -138,7 +143,7 @@ def test_road_values_are_read_per_cycle_per_metre():
     """The paper's S_g(Omega_ref) is per cycle/m: G = S_g / (2 pi) per rad/m. Independent check
     against ISO 8608, whose class A has G_d(n0 = 0.1 cycle/m) < 32e-6 m^3 with waviness 2 below
     n = 1/(2 pi) cycle/m: the paper's class A (4e-6 at 1/(2 pi)) must fall inside it."""
-    from exudyn_models.random_ensemble import road_sg_ref, sample_road
+    from exudyn_models.analyses.random_ensemble import road_sg_ref, sample_road
 
     road = {"road_class": "A", "speed_kmh": 72.0, "length_m": 2000.0, "f_max_hz": 20.0}
     assert road_sg_ref(road) == pytest.approx(4e-6 / (2 * np.pi))
@@ -157,7 +162,7 @@ def test_road_values_are_read_per_cycle_per_metre():
 def test_saved_harmonics_rebuild_the_sample_road():
     """The harmonics table written for a flagged sample, summed directly as eq. (12), gives the
     FFT-synthesised road the sample ran on (after the ramp-in)."""
-    from exudyn_models.random_ensemble import sample_road
+    from exudyn_models.analyses.random_ensemble import sample_road
 
     road = {"road_class": "C", "speed_kmh": 60.0, "length_m": 400.0, "f_max_hz": 25.0}
     t, x, h = sample_road(road, seed=123)
@@ -177,7 +182,7 @@ def test_saved_harmonics_rebuild_the_sample_road():
     ({"road_class": "A", "speed_kmh": 120.0, "length_m": 1000.0, "f_max_hz": 600.0}, "road.f_max_hz = 600.0 is out of range"),
 ])
 def test_bad_ensemble_roads_are_rejected_before_running(road, message):
-    from exudyn_models.cases import ensemble_cases
+    from exudyn_models.studies.cases import ensemble_cases
 
     with pytest.raises(ValueError) as err:
         ensemble_cases("coupled", road, 3, seed=0)
@@ -188,9 +193,9 @@ def test_half_car_on_a_class_a_road_follows_eq11_with_the_axle_delay():
     # one 200-s run of the nonlinear half car at 80 km/h (the rear axle meets the road 0.126 s
     # later); eq. (11) with e^{-i omega Delta} on the rear contact against the Welch PSDs. The
     # same eq. (11) without the delay misses the pitch PSD by a factor of 45 (measured: 1.007 with it).
-    from exudyn_models.models import half_car_model
-    from exudyn_models.road import TabulatedRoad
-    from exudyn_models.transient import run_transient
+    from exudyn_models.analyses.transient import run_transient
+    from exudyn_models.model.compositions import half_car_model
+    from exudyn_models.roads.inputs import TabulatedRoad
 
     model = half_car_model()
     sg, v0 = 4e-6, 80 / 3.6
@@ -203,7 +208,7 @@ def test_half_car_on_a_class_a_road_follows_eq11_with_the_axle_delay():
         band = (f > 0.5) & (f < 15)
         ratio = np.median(p[band] / response_psd(model, f[band], sg, v0)[name])
         assert abs(ratio - 1) < 0.05, (name, ratio)
-    from exudyn_models.frequency_response import receptance
+    from exudyn_models.analyses.frequency_response import receptance
 
     f, p = welch(res.of_mass("a", "body_pitch")[5000:], fs=1000.0, nperseg=8192)
     i = model.mass_index("body_pitch")
@@ -214,7 +219,7 @@ def test_half_car_on_a_class_a_road_follows_eq11_with_the_axle_delay():
 def test_a_sample_whose_length_is_no_whole_number_of_steps_runs():
     """21 km/h over 130 m lasts 22.2857 s: the table has round(T / dt) points, a spacing 2e-5
     below the step, which must not be refused as "step_s > the road's point spacing" at the worker."""
-    from exudyn_models.cases import ensemble_cases, run_case
+    from exudyn_models.studies.cases import ensemble_cases, run_case
 
     road = {"road_class": "A", "speed_kmh": 21.0, "length_m": 130.0, "f_max_hz": 25.0}
     out = run_case(ensemble_cases("quarter-car", road, 1, seed=0)[0].spec)

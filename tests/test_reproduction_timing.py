@@ -4,8 +4,8 @@ import multiprocessing
 import os
 import time
 
-from ridebio.paper import Reproduction, section_clock
-from ridebio.report import timing_table
+from ridebio.paper.report import timing_table
+from ridebio.paper.reproduction import Reproduction, section_clock
 
 
 def _burn(seconds):

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from exudyn_models.cases import run_case, scalar_names, spec_model
-from exudyn_models.study import run_study
-from postprocess.datasets import scalar_attributes, scalar_units, undescribed
+from exudyn_models.studies.cases import run_case, scalar_names, spec_model
+from exudyn_models.studies.engine import run_study
+from postprocess.datasets.described import scalar_attributes, scalar_units, undescribed
 
 ROAD = {"road_class": "B", "speed_kmh": 20.0, "length_m": 130.0, "f_max_hz": 20.0}
 """The shortest ensemble road at 20 km/h: 23.4 s per sample, DISCARD_S + 2 Welch segments."""
@@ -39,8 +39,8 @@ def test_every_scalar_the_models_give_has_units():
 
 
 def test_ensemble_dataset_holds_the_samples_statistics(tmp_path):
-    from exudyn_models.cases import ensemble_cases
-    from exudyn_models.random_ensemble import ensemble_summary
+    from exudyn_models.analyses.random_ensemble import ensemble_summary
+    from exudyn_models.studies.cases import ensemble_cases
 
     cases = ensemble_cases("coupled", ROAD, 3, seed=0)
     run_study(cases, tmp_path, run_case, workers=1, progress=False)
@@ -74,8 +74,8 @@ def test_ensemble_dataset_holds_the_samples_statistics(tmp_path):
 
 
 def test_profile_run_dataset_has_histories_road_and_comfort():
-    from exudyn_models.profile_run import plan_profile_run, run_profile
-    from exudyn_models.road_profile import read_profile
+    from exudyn_models.analyses.profile_run import plan_profile_run, run_profile
+    from exudyn_models.roads.profile import read_profile
 
     distance, elevation = read_profile("studies/data/class_b_profile.csv")
     keep = distance <= 60.0
@@ -96,7 +96,7 @@ def test_profile_run_dataset_has_histories_road_and_comfort():
 
 
 def test_seat_map_dataset_is_on_the_grid(tmp_path):
-    from exudyn_models.seat_map import SeatMap, seat_map
+    from ridebio.designs.seat_map import SeatMap, seat_map
 
     result = seat_map(tmp_path, 0.10, 10.0, (0.5, 1.0, 2), (0.2, 0.5, 2), pelvis_load_limit_N=600.0, workers=1,
                       progress=False)
@@ -114,9 +114,9 @@ def test_seat_map_dataset_is_on_the_grid(tmp_path):
 
 
 def test_transient_histories_are_described():
-    from exudyn_models.models import coupled_model
-    from exudyn_models.road import IsolatedIrregularity
-    from exudyn_models.transient import run_transient
+    from exudyn_models.analyses.transient import run_transient
+    from exudyn_models.model.compositions import coupled_model
+    from exudyn_models.roads.inputs import IsolatedIrregularity
 
     result = run_transient(coupled_model(), IsolatedIrregularity.bump(0.10, 10.0), duration_s=0.5)
     ds = result.to_dataset()
@@ -127,7 +127,7 @@ def test_transient_histories_are_described():
 
 
 def test_study_results_and_histories_are_described(tmp_path):
-    from exudyn_models.study_file import load_study
+    from exudyn_models.studies.study_file import load_study
 
     path = tmp_path / "study.toml"
     path.write_text(textwrap.dedent("""

@@ -1,4 +1,4 @@
-"""Every road is a :class:`~exudyn_models.road.RoadInput`: the model, the Exudyn system and the
+"""Every road is a :class:`~exudyn_models.roads.inputs.RoadInput`: the model, the Exudyn system and the
 integrators read its attributes directly, with no ``hasattr`` fallbacks."""
 from __future__ import annotations
 
@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from exudyn_models.road import Delayed, HarmonicRoad, IsolatedIrregularity, RoadInput, Stationary, TabulatedRoad
-from exudyn_models.road_profile import profile_road
+from exudyn_models.roads.inputs import Delayed, HarmonicRoad, IsolatedIrregularity, RoadInput, Stationary, TabulatedRoad
+from exudyn_models.roads.profile import profile_road
 
 ROADS = [Stationary(), IsolatedIrregularity.bump(0.1, 10.0), HarmonicRoad(0.01, 3.0),
          TabulatedRoad((0.0, 0.5, 1.0), (0.0, 0.01, 0.0), speed_m_s=10.0),

@@ -8,11 +8,11 @@ import sys
 import numpy as np
 import pytest
 
-from exudyn_models.models import coupled_model
-from exudyn_models.random_road import density_per_rad, synthesise_profile
-from exudyn_models.road import Delayed, IsolatedIrregularity
-from exudyn_models.road_profile import prepared_elevation, profile_road, read_profile, roughness
-from exudyn_models.transient import default_step_s, run_transient
+from exudyn_models.analyses.transient import default_step_s, run_transient
+from exudyn_models.model.compositions import coupled_model
+from exudyn_models.roads.inputs import Delayed, IsolatedIrregularity
+from exudyn_models.roads.profile import prepared_elevation, profile_road, read_profile, roughness
+from exudyn_models.roads.random import density_per_rad, synthesise_profile
 
 
 def test_profile_file_is_read_with_header_comments_and_any_separator(tmp_path):
@@ -70,14 +70,14 @@ def test_roughness_of_roads_of_known_spectrum(level, paper, iso):
 
 
 def test_roughness_class_bounds():
-    from exudyn_models.road_profile import iso_8608_class, paper_class
+    from exudyn_models.roads.profile import iso_8608_class, paper_class
 
     assert [paper_class(v) for v in (7.9e-6, 8.1e-6, 31e-6, 33e-6)] == ["A", "B", "B", "C"]
     assert [iso_8608_class(v) for v in (31e-6, 33e-6, 127e-6, 129e-6, 1.4e-1)] == ["A", "B", "B", "C", "H"]
 
 
 def test_profile_warnings():
-    from exudyn_models.road_profile import profile_warnings
+    from exudyn_models.roads.profile import profile_warnings
 
     z = np.arange(0.0, 300.0, 0.1)
     assert profile_warnings(z, 0.01 * np.sin(z), 60 / 3.6) == []
@@ -149,8 +149,8 @@ def test_profile_command(tmp_path):
 
 
 def test_profile_road_in_a_study_file(tmp_path):
-    from exudyn_models.cases import run_case
-    from exudyn_models.study_file import StudyFileError, load_study
+    from exudyn_models.studies.cases import run_case
+    from exudyn_models.studies.study_file import StudyFileError, load_study
 
     z, e, _ = synthesise_profile(density_per_rad(16e-6), 1.0, 200.0, 4.0, 0.1, seed=5)
     np.savetxt(tmp_path / "road.csv", np.column_stack([z, e]), delimiter=",")
@@ -184,8 +184,8 @@ def test_linear_comparison_on_a_profile():
     """The nonlinear run against the linearized model on the same road: on a class A road the
     nonlinearities stay idle (RMS within 1 %); a class D road lifts the tyre off and hits the
     stoppers, and the pelvis RMS departs from linear theory (measured +31 % at 60 km/h, 600 m)."""
-    from exudyn_models.linearization import linearized
-    from exudyn_models.profile_run import linear_comparison
+    from exudyn_models.analyses.profile_run import linear_comparison
+    from exudyn_models.model.linearization import linearized
 
     v0 = 60 / 3.6
     for level, low, high in ((4e-6, 0.99, 1.01), (256e-6, 1.1, 2.0)):
@@ -215,7 +215,7 @@ def test_a_bom_and_inline_comments_keep_every_row(tmp_path):
 def test_only_regular_files_of_limited_size_are_read(tmp_path, monkeypatch):
     import os
 
-    import exudyn_models.road_profile as rp
+    import exudyn_models.roads.profile as rp
 
     with pytest.raises(ValueError, match="a directory: allowed a regular text file"):
         read_profile(tmp_path)
@@ -235,8 +235,8 @@ def test_only_regular_files_of_limited_size_are_read(tmp_path, monkeypatch):
 def test_a_profile_run_from_arrays_or_a_file_is_the_same_run(tmp_path):
     """:func:`run_profile` takes a file or its arrays; its ISO 2631-1 values are those a study
     case over the same profile gives (one reduction, :func:`profile_comfort`)."""
-    from exudyn_models.cases import DEFAULT_SPEC, run_case
-    from exudyn_models.profile_run import plan_profile_run, run_profile
+    from exudyn_models.analyses.profile_run import plan_profile_run, run_profile
+    from exudyn_models.studies.cases import DEFAULT_SPEC, run_case
 
     z, e, _ = synthesise_profile(density_per_rad(16e-6), 1.0, 150.0, 4.0, 0.1, seed=7)
     path = tmp_path / "road.csv"
@@ -259,7 +259,7 @@ def test_a_profile_run_from_arrays_or_a_file_is_the_same_run(tmp_path):
 def test_elevations_evidently_not_in_metres_are_refused():
     """A class B road in mm or cm is 1000 or 100 times steeper than any street: refused with the
     factor to give; a long hilly road (30 m over 5 km) and short steep cobbles stay metres."""
-    from exudyn_models.road_profile import elevation_in_metres
+    from exudyn_models.roads.profile import elevation_in_metres
 
     z, e, _ = synthesise_profile(density_per_rad(16e-6), 1.0, 300.0, 5.0, 0.05, seed=3)
     np.testing.assert_array_equal(elevation_in_metres(z, e), e)
@@ -281,7 +281,7 @@ def test_a_scale_that_makes_elevations_impossible_is_refused():
     """--elevation-scale 1e308 overflowed to inf elevations and ran on; 1e6 made a 7500-km road."""
     import numpy as np
 
-    from exudyn_models.road_profile import MAX_ELEVATION_M, elevation_in_metres
+    from exudyn_models.roads.profile import MAX_ELEVATION_M, elevation_in_metres
 
     z = np.arange(0.0, 100.0, 0.1)
     e = 0.01 * np.sin(z)

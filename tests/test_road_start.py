@@ -9,16 +9,23 @@ import math
 import numpy as np
 import pytest
 
-from exudyn_models.cases import RandomRoadCase, ensemble_cases, run_case
-from exudyn_models.parameters import ParameterError
-from exudyn_models.random_ensemble import (check_random_road, ensemble_summary, ramp_in, road_sg_ref, run_sample,
-                                           sample_record, sample_road)
-from exudyn_models.random_road import harmonic_amplitudes, synthesise_profile
-from exudyn_models.road import TabulatedRoad
-from exudyn_models.statics import static_equilibrium
-from exudyn_models.study import run_study
-from exudyn_models.study_file import load_study
-from exudyn_models.transient import run_transient
+from exudyn_models.analyses.random_ensemble import (
+    check_random_road,
+    ensemble_summary,
+    ramp_in,
+    road_sg_ref,
+    run_sample,
+    sample_record,
+    sample_road,
+)
+from exudyn_models.analyses.transient import run_transient
+from exudyn_models.model.parameters import ParameterError
+from exudyn_models.model.statics import static_equilibrium
+from exudyn_models.roads.inputs import TabulatedRoad
+from exudyn_models.roads.random import harmonic_amplitudes, synthesise_profile
+from exudyn_models.studies.cases import RandomRoadCase, ensemble_cases, run_case
+from exudyn_models.studies.engine import run_study
+from exudyn_models.studies.study_file import load_study
 from ridebio.cli import main
 
 ROAD = {"road_class": "C", "speed_kmh": 20.0, "length_m": 125.0, "f_max_hz": 25.0}

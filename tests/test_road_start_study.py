@@ -6,14 +6,27 @@ import math
 import numpy as np
 import pytest
 
-from exudyn_models.cases import RandomRoadCase, ensemble_cases
-from exudyn_models.ensemble_bands import band_ratios
-from exudyn_models.parameters import PAPER_DEFAULTS, ParameterError
-from exudyn_models.random_ensemble import DISCARD_S, check_random_road, road_sg_ref, run_sample, sample_record, sample_road
-from exudyn_models.random_ensemble import sample_seeds
-from exudyn_models.statics import static_equilibrium
-from exudyn_models.road_start import (best_threshold, best_two_sided, separation_details, start_conditions, start_spread,
-                                      tyre_force_jump_N)
+from exudyn_models.analyses.ensemble_bands import band_ratios
+from exudyn_models.analyses.random_ensemble import (
+    DISCARD_S,
+    check_random_road,
+    road_sg_ref,
+    run_sample,
+    sample_record,
+    sample_road,
+    sample_seeds,
+)
+from exudyn_models.analyses.road_start import (
+    best_threshold,
+    best_two_sided,
+    separation_details,
+    start_conditions,
+    start_spread,
+    tyre_force_jump_N,
+)
+from exudyn_models.model.parameters import PAPER_DEFAULTS, ParameterError
+from exudyn_models.model.statics import static_equilibrium
+from exudyn_models.studies.cases import RandomRoadCase, ensemble_cases
 from ridebio.cli import main
 
 ROAD = {"road_class": "C", "speed_kmh": 60.0, "length_m": 400.0, "f_max_hz": 25.0}
@@ -140,8 +153,8 @@ def test_road_start_cli_plan_and_refusals(capsys, tmp_path):
 
 
 def test_road_start_study_end_to_end(tmp_path):
-    from ridebio.road_start import run_road_start
-    from ridebio.road_start_report import section33_road_start
+    from ridebio.paper.road_start import run_road_start
+    from ridebio.paper.road_start_report import section33_road_start
 
     n = run_road_start(tmp_path, samples=2, dampers=("constant",), lengths=(), whole_record=False, workers=1,
                        progress=False)

@@ -7,14 +7,22 @@ import time
 import numpy as np
 import pytest
 
-from exudyn_models.integration import SolverFailed
-from exudyn_models.models import build_model, coupled_model, quarter_car_model
-from exudyn_models.parameters import PAPER_DEFAULTS, ParameterError
-from exudyn_models.road import IsolatedIrregularity, Stationary, TabulatedRoad
-from exudyn_models.transient import (MAX_STEPS, STEPS_PER_MODE_PERIOD, check_finite_states, check_run_grid,
-                                     grid_indices, highest_frequency_hz, max_step_s, run_transient)
-from postprocess.injury import head_injury_criterion
-from postprocess.summary import transient_summary
+from exudyn_models.analyses.transient import (
+    MAX_STEPS,
+    STEPS_PER_MODE_PERIOD,
+    check_finite_states,
+    check_run_grid,
+    grid_indices,
+    highest_frequency_hz,
+    max_step_s,
+    run_transient,
+)
+from exudyn_models.model.compositions import build_model, coupled_model, quarter_car_model
+from exudyn_models.model.parameters import PAPER_DEFAULTS, ParameterError
+from exudyn_models.roads.inputs import IsolatedIrregularity, Stationary, TabulatedRoad
+from exudyn_models.solver.integration import SolverFailed
+from postprocess.measures.injury import head_injury_criterion
+from postprocess.measures.summary import transient_summary
 
 
 def quarter_car_frequencies_hz(p=PAPER_DEFAULTS):
@@ -63,7 +71,7 @@ def test_the_road_limits_the_step():
 
 
 def test_comfort_adds_the_wk_band():
-    from postprocess.comfort import WK_MAX_STEP_S
+    from postprocess.iso2631.part1 import WK_MAX_STEP_S
 
     road = IsolatedIrregularity(0.05, 0.2)                # tau = 2.5 s: the road and the car allow >= 13 ms
     assert max_step_s(quarter_car_model(), road, comfort=True)[0] == WK_MAX_STEP_S
@@ -171,9 +179,9 @@ def test_a_10_km_profile_at_60_kmh_runs_and_reports(tmp_path):
     the path of ``ridebio profile`` (profile_road, run_transient, transient_summary,
     comfort_scalars). Checks the grid, HIC and comfort values against the run's own histories
     (the Wk RMS of the seat lies between 0.3 and 1.1 of its unweighted RMS: |Wk| <= 1.05)."""
-    from exudyn_models.random_road import density_per_rad, synthesise_profile
-    from exudyn_models.road_profile import RAMP_S, profile_road, read_profile
-    from postprocess.comfort import comfort_scalars
+    from exudyn_models.roads.profile import RAMP_S, profile_road, read_profile
+    from exudyn_models.roads.random import density_per_rad, synthesise_profile
+    from postprocess.iso2631.part1 import comfort_scalars
 
     v0 = 60 / 3.6
     z, e, _ = synthesise_profile(density_per_rad(16e-6), 1.0, 10e3, 5.0, 0.05, seed=7)

@@ -1,14 +1,14 @@
-"""A tabulated road read by compiled elements (:mod:`exudyn_models.sampled_base`) against the
+"""A tabulated road read by compiled elements (:mod:`exudyn_models.roads.sampled`) against the
 same road through Python user functions, which interpolate the table at every call."""
 import numpy as np
 import pytest
 
-from exudyn_models.mathops import SCALAR
-from exudyn_models.models import coupled_model, full_car_model, half_car_model
-from exudyn_models.random_ensemble import sample_record, sample_road_input
-from exudyn_models.road import TabulatedRoad
-from exudyn_models.sampled_base import SampledBase, sampled_bases_update
-from exudyn_models.transient import run_transient
+from exudyn_models.analyses.random_ensemble import sample_record, sample_road_input
+from exudyn_models.analyses.transient import run_transient
+from exudyn_models.core.mathops import SCALAR
+from exudyn_models.model.compositions import coupled_model, full_car_model, half_car_model
+from exudyn_models.roads.inputs import TabulatedRoad
+from exudyn_models.roads.sampled import SampledBase, sampled_bases_update
 
 ROAD = {"road_class": "C", "speed_kmh": 60.0, "length_m": 360.0, "f_max_hz": 25.0}
 
@@ -67,6 +67,6 @@ def test_a_time_is_on_the_grid_within_its_summation_round_off():
 
 
 def _symbolic():
-    from exudyn_models.mathops import symbolic_ops
+    from exudyn_models.core.mathops import symbolic_ops
 
     return symbolic_ops()

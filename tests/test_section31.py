@@ -1,4 +1,4 @@
-"""Section 3.1 tools: the unilateral tangent contact, seat sweeps, the seat map (exudyn_models.seat_map)."""
+"""Section 3.1 tools: the unilateral tangent contact, seat sweeps, the seat map (ridebio.designs.seat_map)."""
 import json
 import subprocess
 import sys
@@ -6,16 +6,16 @@ import sys
 import numpy as np
 import pytest
 
-from exudyn_models.cases import case_parameters
-from exudyn_models.components import TangentContact
-from exudyn_models.linearization import linearized
-from exudyn_models.mathops import NUMPY
-from exudyn_models.models import coupled_model
-from exudyn_models.parameters import ParameterError
-from exudyn_models.road import IsolatedIrregularity
-from exudyn_models.seat_map import seat_map
-from exudyn_models.transient import run_transient
-from ridebio.section31 import critical_kappa3, spread_over
+from exudyn_models.analyses.transient import run_transient
+from exudyn_models.core.mathops import NUMPY
+from exudyn_models.model.components import TangentContact
+from exudyn_models.model.compositions import coupled_model
+from exudyn_models.model.linearization import linearized
+from exudyn_models.model.parameters import ParameterError
+from exudyn_models.roads.inputs import IsolatedIrregularity
+from exudyn_models.studies.cases import case_parameters
+from ridebio.designs.seat_map import seat_map
+from ridebio.paper.section31 import critical_kappa3, spread_over
 
 
 def test_tangent_contact_is_the_tangent_while_loaded_and_never_pulls():
@@ -99,7 +99,7 @@ def _numbers(bump=0.8, pothole=0.3, bio=0.03, small=0.005, spread0=0.3, spread1=
 
 
 def test_statement_rules_say_no_when_the_numbers_contradict():
-    from ridebio.section31 import statements_5_9
+    from ridebio.paper.section31 import statements_5_9
 
     def verdicts(**kw):
         return [row.rsplit("|", 2)[1].strip() for row in statements_5_9(*_numbers(**kw)).splitlines()[2:]]

@@ -2,12 +2,12 @@
 import numpy as np
 import pytest
 
-from exudyn_models.harmonic import steady_state
-from exudyn_models.linearization import linearized, tangent_matrices
-from exudyn_models.models import coupled_model, quarter_car_model
-from exudyn_models.modes import damped_eigenvalues
-from exudyn_models.road import HarmonicRoad
-from exudyn_models.shooting import classify_crossing, shoot, stroboscopic_map
+from exudyn_models.analyses.harmonic import steady_state
+from exudyn_models.analyses.modes import damped_eigenvalues
+from exudyn_models.analyses.shooting import classify_crossing, shoot, stroboscopic_map
+from exudyn_models.model.compositions import coupled_model, quarter_car_model
+from exudyn_models.model.linearization import linearized, tangent_matrices
+from exudyn_models.roads.inputs import HarmonicRoad
 
 
 def test_linear_orbit_multipliers_are_exp_lambda_T():
@@ -15,7 +15,7 @@ def test_linear_orbit_multipliers_are_exp_lambda_T():
     # exp(lambda T) for the eigenvalues lambda of M x'' + C x' + K x = 0
     model = quarter_car_model()
     lin = linearized(model)
-    from exudyn_models.statics import static_equilibrium
+    from exudyn_models.model.statics import static_equilibrium
 
     x0 = static_equilibrium(model).x
     mu = shoot(lin, 0.01, 3.0, np.concatenate([x0, np.zeros(2)])).multipliers
@@ -65,7 +65,7 @@ def test_half_car_orbit_with_axle_delay_agrees_with_long_integration():
     # 20 mm at 11 Hz and 40 km/h: both tyres lift off once per period, the rear one 0.252 s
     # (2.77 periods) after the front one; shooting on Exudyn's rigid-body half car with the
     # delayed rear road finds the orbit that sequential continuation settled to
-    from exudyn_models.models import half_car_model
+    from exudyn_models.model.compositions import half_car_model
 
     model, v0 = half_car_model(), 40 / 3.6
     steady = steady_state(model, HarmonicRoad(0.02, 11.0, speed_m_s=v0))

@@ -2,13 +2,13 @@
 import numpy as np
 import pytest
 
-from exudyn_models.exudyn_system import static_residual_N
-from exudyn_models.models import build_model
+from exudyn_models.model.compositions import build_model
+from exudyn_models.solver.exudyn_system import static_residual_N
 
 PAPER_MODELS = ["coupled", "biodynamic", "quarter-car"]
 """The paper's models (the half car has its own checks in test_half_car.py)."""
-from exudyn_models.parameters import ModelParameters
-from exudyn_models.statics import static_equilibrium
+from exudyn_models.model.parameters import ModelParameters
+from exudyn_models.model.statics import static_equilibrium
 
 P = ModelParameters()
 G = P.g

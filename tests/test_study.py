@@ -12,9 +12,9 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from exudyn_models.cases import DEFAULT_SPEC, run_case, transient_case
-from exudyn_models.study import make_case, run_study
-from exudyn_models.study_file import StudyFileError, load_study
+from exudyn_models.studies.cases import DEFAULT_SPEC, run_case, transient_case
+from exudyn_models.studies.engine import make_case, run_study
+from exudyn_models.studies.study_file import StudyFileError, load_study
 
 
 def small_cases(n=6, duration=0.4):
@@ -195,7 +195,7 @@ def _pid(spec):
 
 
 def test_studies_inside_a_shared_cluster_run_on_one_that_survives_a_dead_worker(tmp_path, monkeypatch):
-    import exudyn_models.study as study
+    import exudyn_models.studies.engine as study
 
     started = []
     monkeypatch.setattr(study, "start_local_cluster", lambda n, start=study.start_local_cluster: started.append(n) or start(n))
@@ -222,7 +222,7 @@ def test_studies_inside_a_shared_cluster_run_on_one_that_survives_a_dead_worker(
 
 @pytest.mark.parametrize("workers", [0, -2, 100000, 2.5, True, "2"])
 def test_a_shared_cluster_checks_its_size_before_starting(workers, monkeypatch):
-    import exudyn_models.study as study
+    import exudyn_models.studies.engine as study
 
     monkeypatch.setattr(study, "start_local_cluster", lambda n: pytest.fail("a cluster was started"))
     with pytest.raises(ValueError, match=rf"workers = {workers!r} is out of range: allowed"):
@@ -233,7 +233,7 @@ def test_a_shared_cluster_checks_its_size_before_starting(workers, monkeypatch):
 def test_a_cluster_without_workers_fails_the_cases_instead_of_waiting(tmp_path, monkeypatch):
     from distributed import Client, LocalCluster
 
-    import exudyn_models.study as study
+    import exudyn_models.studies.engine as study
 
     monkeypatch.setattr(study, "NO_WORKER_TIMEOUT_S", 1.0)
     cases = small_cases(2)
@@ -285,7 +285,7 @@ def test_local_workers_start_without_dasks_malloc_trim_threshold(monkeypatch):
     threshold: a 60-s random-road sample took 0.80 s on a worker with it, 0.67 s without."""
     from distributed import Client
 
-    from exudyn_models.study import TRIM_VARIABLE, start_local_cluster
+    from exudyn_models.studies.engine import TRIM_VARIABLE, start_local_cluster
 
     monkeypatch.delenv(TRIM_VARIABLE, raising=False)
     cluster = start_local_cluster(1)

@@ -12,9 +12,9 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from exudyn_models.cases import DEFAULT_SPEC, run_case, transient_case
-from exudyn_models.study import make_case, run_study
-from exudyn_models.study_file import load_study
+from exudyn_models.studies.cases import DEFAULT_SPEC, run_case, transient_case
+from exudyn_models.studies.engine import make_case, run_study
+from exudyn_models.studies.study_file import load_study
 
 
 def cheap_cases(n=3, histories=False):

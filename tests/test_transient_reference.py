@@ -1,7 +1,7 @@
 """Transient runs against an independent scipy reference of the 7-DOF equations of motion.
 
 The reference below is written from the paper (Section 2, eqs. (3)-(8); Section 3 parameter
-values) and the sign convention of :mod:`exudyn_models.force_laws` only; it imports nothing from
+values) and the sign convention of :mod:`exudyn_models.model.force_laws` only; it imports nothing from
 ``exudyn_models`` except to run the project's transient for comparison. Its force laws are
 plain scalar Python, the seat-pelvis series split d4 = d4c + d4p is found numerically (brentq,
 not the closed-form cubic root), and static equilibrium is solved element by element.
@@ -213,10 +213,10 @@ PEAK_TOL = 3.3e-3  # peak |pelvis acceleration|; measured at most 2.2e-3 (pothol
 
 @functools.lru_cache(maxsize=None)
 def project_run(case, step_s=None):
-    from exudyn_models.models import coupled_model
-    from exudyn_models.parameters import ModelParameters
-    from exudyn_models.road import IsolatedIrregularity
-    from exudyn_models.transient import run_transient
+    from exudyn_models.analyses.transient import run_transient
+    from exudyn_models.model.compositions import coupled_model
+    from exudyn_models.model.parameters import ModelParameters
+    from exudyn_models.roads.inputs import IsolatedIrregularity
 
     phi, damper = CASES[case]
     return run_transient(coupled_model(ModelParameters(damper=damper)),

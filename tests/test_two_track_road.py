@@ -9,10 +9,18 @@ from hypothesis import strategies as st
 from scipy import integrate, special
 from scipy.signal import csd, welch
 
-from exudyn_models.parameters import ParameterError
-from exudyn_models.random_road import (N1, N2, OMEGA_REF_RAD_M, cross_spectral_ratio, spectral_density,
-                                       synthesise_profile, synthesise_two_tracks, track_cross_density)
-from exudyn_models.road_coherence import isotropic_cross_spectral_ratio, power_law_cross_spectral_ratio
+from exudyn_models.model.parameters import ParameterError
+from exudyn_models.roads.coherence import isotropic_cross_spectral_ratio, power_law_cross_spectral_ratio
+from exudyn_models.roads.random import (
+    N1,
+    N2,
+    OMEGA_REF_RAD_M,
+    cross_spectral_ratio,
+    spectral_density,
+    synthesise_profile,
+    synthesise_two_tracks,
+    track_cross_density,
+)
 
 B = 1.5      # a car's track width [m]
 

@@ -3,7 +3,7 @@ estimate averaged over many phase draws, and against Parseval."""
 import numpy as np
 from scipy.signal import get_window, welch
 
-from exudyn_models.welch_expectation import expected_welch_psd, hann_kernel
+from exudyn_models.analyses.welch_expectation import expected_welch_psd, hann_kernel
 
 
 def test_kernel_is_the_hann_window_transform_and_integrates_to_one():

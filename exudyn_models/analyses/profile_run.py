@@ -1,0 +1,201 @@
+"""A run over a measured road profile (distance, elevation; or distance, left and right elevation
+for a full car's two tracks) crossed at constant speed v0: peaks,
+HIC15 (eq. (9)), contact loss, ISO 2631-1 ride comfort at every seat after the fade-in, the
+profile's roughness class (eq. (10), ISO 8608) and the same road through the linearized model
+(eq. (1)).
+
+:func:`plan_profile_run` reads and checks (nothing is run), :func:`run_profile` runs the plan;
+:func:`profile_comfort` is the one reduction to ISO 2631-1 scalars that a study case over a
+profile (:func:`exudyn_models.studies.cases.run_case`) uses too.
+"""
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from exudyn_models.analyses.transient import MAX_STEPS, TransientResult, check_run_grid, default_step_s, run_transient
+from exudyn_models.analyses.transient_scalars import transient_scalars
+from exudyn_models.model.linearization import linearized
+from exudyn_models.roads.inputs import TRACKS
+from exudyn_models.roads.profile import (
+    RAMP_S,
+    elevation_in_metres,
+    profile_road,
+    profile_warnings,
+    read_profile,
+    require_two_tracks,
+    roughness,
+)
+from postprocess.datasets.described import ACCELERATION_UNITS, describe, scalar_attributes
+from postprocess.iso2631.part1 import comfort_scalars
+from postprocess.measures.summary import transient_summary
+
+
+@dataclass(frozen=True)
+class ProfilePlan:
+    """A checked run over a profile: the profile's points [m] (``elevation_m`` (n,), or (n, 2):
+    left and right track), the road the model crosses at
+    ``speed_kmh`` [km/h], the time step [s] and the step limit. ``file`` is None for arrays;
+    ``elevation_scale`` is the factor the elevations were read with (None: read as metres)."""
+    model: object
+    distance_m: np.ndarray
+    elevation_m: np.ndarray
+    file: Path | None
+    speed_kmh: float
+    detrend: str
+    road: object
+    step_s: float
+    max_steps: int
+    elevation_scale: float | None = None
+
+    @property
+    def duration_s(self) -> float:
+        """The time to cross the profile [s]."""
+        return float(self.road.end_s)
+
+    @property
+    def steps(self) -> int:
+        return round(self.duration_s / self.step_s)
+
+
+def plan_profile_run(profile, speed_kmh: float, model, detrend: str = "linear", step_s: float | None = None,
+                     max_steps: int = MAX_STEPS, elevation_scale: float | None = None) -> ProfilePlan:
+    """Read ``profile`` (a file of distance [m], elevation [m] or distance, left and right
+    elevation [m], or a (distance, elevation) pair of arrays, elevation (n,) or (n, 2)), build the
+    road at v0 = ``speed_kmh`` [km/h] (two tracks only on a model that has them: the full car)
+    and check the time grid (``step_s`` [s],
+    None: :func:`exudyn_models.analyses.transient.default_step_s`) for the road, the model's highest mode
+    and the ISO 2631-1 Wk band, at most ``max_steps`` steps. The elevations are multiplied by
+    ``elevation_scale`` (0.001 for mm); without one, elevations evidently not in metres are
+    refused (:func:`exudyn_models.roads.profile.elevation_in_metres`)."""
+    if isinstance(profile, (str, Path)):
+        file = Path(profile)
+        distance, elevation = read_profile(file)
+        description = f"profile {file.name}"
+    else:
+        file, description = None, "measured profile"
+        distance, elevation = (np.asarray(a, dtype=float) for a in profile)
+    elevation = elevation_in_metres(distance, elevation, elevation_scale,
+                                    f"profile file {file}" if file is not None else "profile")
+    road = profile_road(distance, elevation, speed_kmh / 3.6, detrend, description)
+    require_two_tracks(model, road)
+    step = default_step_s(road, model) if step_s is None else step_s
+    delays = model.base_delays_s(road.speed_m_s)
+    check_run_grid(road, float(road.end_s), step, float(max(delays)), model=model, comfort=True, max_steps=max_steps)
+    return ProfilePlan(model, distance, elevation, file, speed_kmh, detrend, road, step, max_steps, elevation_scale)
+
+
+def linear_comparison(model, result, calibration: str = "tangent") -> dict:
+    """The run against the linear theory of eq. (1) on the same road: the model linearized at
+    static equilibrium (contacts bilateral) driven by the same profile through Exudyn, and the
+    RMS accelerations of both after the fade-in. For one road sample this is what eq. (11)
+    gives on average, without estimating the road's spectral density."""
+    linear = run_transient(linearized(model, calibration), result.road, float(result.t[-1]),
+                           float(result.settings["step_s"]))
+    keep = result.t >= RAMP_S
+    rms = lambda r: {m: float(np.sqrt(np.mean(r.a[keep, i] ** 2))) for i, m in enumerate(model.mass_names)}
+    return {"calibration": calibration, "rms_acceleration_m_s2": rms(result),
+            "linear_rms_acceleration_m_s2": rms(linear)}
+
+
+def profile_comfort(model, result: TransientResult) -> dict:
+    """The ISO 2631-1 scalars (``iso2631_<place>_<measure>``) of a run over a profile, the first
+    RAMP_S [s] (the fade-in) left out: :func:`postprocess.iso2631.part1.comfort_scalars`."""
+    return comfort_scalars(model, result, RAMP_S)
+
+
+@dataclass(frozen=True)
+class ProfileRun:
+    """What :func:`run_profile` gives: the plan, the transient result, the roughness fit (with
+    its spectra, for the figure; ``{"error": ...}`` for a profile too short or coarse to
+    classify) and the summary (``ridebio profile --json``)."""
+    plan: ProfilePlan
+    result: TransientResult
+    roughness: dict
+    summary: dict
+
+    def to_dataset(self):
+        """The run as an xarray Dataset (``ridebio profile --out``: histories.nc): the histories on
+        ``time`` [s] (:meth:`TransientResult.to_dataset`), the profile as read on ``distance``
+        [m], per ``mass`` the peak and RMS absolute accelerations (after the fade-in; nonlinear and
+        linearized model), the run's scalars (HIC15, loads, ISO 2631-1, ... named as in a study's
+        results.nc), the roughness spectra on ``wavenumber`` [rad/m] if the profile was
+        classified; units and long names on everything, the roughness fit, the profile's
+        description and the warnings (JSON) in the attributes."""
+        s, masses = self.summary, self.result.mass_names
+        scalars = {k: v for k, v in transient_scalars(s).items() if not k.startswith("peak_abs_acceleration_")}
+        scalars.update({f"iso2631_{k}": v for k, v in s["iso2631"].items()})
+        ds = self.result.to_dataset()
+        elevation = self.plan.elevation_m
+        ds = ds.assign(
+            profile_elevation=(("distance", "track") if elevation.ndim == 2 else "distance", elevation),
+            peak_abs_acceleration=("mass", [s["peak_abs_acceleration_m_s2"][m] for m in masses]),
+            rms_acceleration=("mass", [s["linear"]["rms_acceleration_m_s2"][m] for m in masses]),
+            linear_rms_acceleration=("mass", [s["linear"]["linear_rms_acceleration_m_s2"][m] for m in masses]),
+            **{k: float(v) for k, v in scalars.items()})
+        ds = ds.assign_coords(distance=self.plan.distance_m)
+        if elevation.ndim == 2:
+            ds = ds.assign_coords(track=list(TRACKS))
+        if "omega_rad_m" in self.roughness:
+            ds = ds.assign(roughness_density=("wavenumber", self.roughness["density_m2_per_rad_m"]),
+                           roughness_fit=("wavenumber", self.roughness["fitted_m2_per_rad_m"]))
+            ds = ds.assign_coords(wavenumber=self.roughness["omega_rad_m"])
+        describe(ds, {k: scalar_attributes(k) for k in scalars})
+        describe(ds, {
+            "profile_elevation": ("m", "elevation of the profile as read (before detrending and the fade-in)"),
+            "distance": ("m", "distance along the profile"),
+            "track": (None, "road track: under the left or the right wheels"),
+            "peak_abs_acceleration": (ACCELERATION_UNITS, "peak absolute acceleration"),
+            "rms_acceleration": (ACCELERATION_UNITS, f"RMS of the absolute acceleration after t = {RAMP_S:g} s"),
+            "linear_rms_acceleration": (ACCELERATION_UNITS, f"RMS of the absolute acceleration after t = "
+                                                            f"{RAMP_S:g} s, model linearized at static equilibrium"),
+            "roughness_density": ("m^2/(rad/m)", "Welch spectral density of the elevation the car sees (after the detrend)"),
+            "roughness_fit": ("m^2/(rad/m)", "eq. (10) fitted to the spectral density"),
+            "wavenumber": ("rad/m", "angular spatial frequency Omega"),
+        })
+        ds.attrs.update(profile=json.dumps(s["road"]), roughness=json.dumps(s["roughness"]),
+                        warnings=json.dumps(s["warnings"]), linear_calibration=s["linear"]["calibration"])
+        return ds
+
+
+def run_profile(plan: ProfilePlan) -> ProfileRun:
+    """Run ``plan`` (:func:`plan_profile_run`); the summary is the transient summary with the
+    road, the roughness class (of a two-track profile: the left track's, and the right one's
+    as ``right_track_roughness``), the warnings (profile and run), ISO 2631-1 per seat and the
+    RMS accelerations against the linearized model on the same road."""
+    p = plan
+    tracks = p.elevation_m.T if p.elevation_m.ndim == 2 else [p.elevation_m]
+    rough, *right = [_roughness(p.distance_m, track, p.detrend) for track in tracks]
+    result = run_transient(p.model, p.road, p.duration_s, p.step_s, max_steps=p.max_steps, comfort=True)
+    summary = transient_summary(result)
+    summary["road"] = {"file": None if p.file is None else str(p.file), "points": len(p.distance_m),
+                       "length_m": float(p.distance_m[-1] - p.distance_m[0]), "speed_kmh": p.speed_kmh,
+                       "detrend": p.detrend, "ramp_s": RAMP_S}
+    if p.elevation_scale is not None:
+        summary["road"]["elevation_scale"] = p.elevation_scale
+    summary["roughness"] = _without_spectra(rough)
+    if right:
+        summary["road"]["tracks"] = list(TRACKS)
+        summary["right_track_roughness"] = _without_spectra(right[0])
+    summary["warnings"] = profile_warnings(p.distance_m, p.elevation_m, p.road.speed_m_s, p.detrend) + \
+        summary.get("warnings", [])
+    summary["iso2631"] = {k.removeprefix("iso2631_"): v for k, v in profile_comfort(p.model, result).items()}
+    summary["linear"] = linear_comparison(p.model, result)
+    return ProfileRun(plan, result, rough, summary)
+
+
+def _roughness(distance_m, elevation_m, detrend: str) -> dict:
+    """:func:`~exudyn_models.roads.profile.roughness` of one track, or {"error": ...} for a
+    profile too short or too coarse to classify (the run goes on)."""
+    try:
+        return roughness(distance_m, elevation_m, detrend)
+    except ValueError as err:
+        return {"error": str(err)}
+
+
+def _without_spectra(rough: dict) -> dict:
+    """A roughness fit without its spectra (arrays), for the JSON summary."""
+    return {k: v for k, v in rough.items() if not isinstance(v, np.ndarray)}

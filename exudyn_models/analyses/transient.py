@@ -1,0 +1,391 @@
+"""Transient runs: the model starts at static equilibrium and the base follows a road input.
+
+The equations of motion (2) are integrated by Exudyn's implicit generalized-alpha solver with a
+fixed step. Displacements, velocities and absolute accelerations of every mass are read from
+Exudyn sensors on a uniform grid; element deformations and forces are evaluated from them with
+the same force laws the connectors use.
+"""
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.linalg as sla
+
+from exudyn_models.core.checks import ParameterError, check_positive
+from exudyn_models.model.compositions import ChainModel
+from exudyn_models.model.linearization import tangent_matrices
+from exudyn_models.model.statics import static_equilibrium
+from exudyn_models.roads.inputs import Delayed, HarmonicRoad, IsolatedIrregularity, TabulatedRoad, TwoTrackRoad
+from exudyn_models.solver.exudyn_system import build_exudyn_system
+from exudyn_models.solver.integration import (
+    DEFAULT_SPECTRAL_RADIUS,
+    DEFAULT_STEP_S,
+    NEWTON_ABSOLUTE_TOLERANCE,
+    NEWTON_RELATIVE_TOLERANCE,
+    NewtonTolerance,
+    case_context,
+    road_name,
+    solve,
+)
+from postprocess.measures.contact import zero_force_intervals
+
+STEPS_PER_CROSSING = 25
+"""Steps per crossing time tau of the default step (the 20 Hz case of the study has 25)."""
+
+MIN_STEPS_PER_CROSSING = 20
+"""A step given explicitly must leave at least this many steps per crossing time tau."""
+
+STEPS_PER_MODE_PERIOD = 8
+"""A step must leave at least this many steps per period of the model's highest natural
+frequency (linearized at static equilibrium, :func:`highest_frequency_hz`). From the
+amplification matrix of the generalized-alpha scheme at spectral radius 0.9, the numerical
+frequency of a mode with N steps per period is low by 36 % at N = 2 (the sampling limit,
+below which the mode aliases), 15 % at N = 4, 4.8 % at N = 8 and 2.5 % at N = 11.3 (the
+88.7 Hz mode of the paper's models at 1 ms). N = 8 keeps the error of the stiffest mode below
+5 %: it allows up to 1.41 ms for the paper's models, so every step of
+scripts/step_convergence.py (<= 1 ms) passes, while a step that aliases the mode is refused.
+The default step leaves more (:data:`DEFAULT_STEPS_PER_MODE_PERIOD`)."""
+
+MAX_STEPS = 1_000_000
+"""Default ``max_steps`` of a run (cost limit). A 10 km profile at 60 km/h at 1 ms, 600,000
+steps, runs (coupled model: 16 s wall, 0.58 GB peak resident memory with the summary and ISO
+2631-1 values, tests/test_run_guards.py, slow); 1e6 steps keep the histories near 0.7 GB
+(coupled) or 1.4 GB (half car) by :func:`history_bytes_per_step`. A request beyond, like the
+1e9 steps of a 3 s run at 3 ns, is refused before any work: raise max_steps if you mean it."""
+
+BYTES_PER_VALUE = 8
+"""A stored history value is a float64."""
+
+GRID_TOLERANCE = 0.01
+"""A stored sample within this fraction of a step of a grid time k step_s is that grid point
+(:func:`grid_indices`)."""
+
+MAX_DISPLACEMENT_M = 1e3
+"""A displacement beyond this [m] is not a motion of a car on a road but a diverged solver
+(a 1 m bump that throws the car 32 m stays well inside)."""
+
+
+@dataclass
+class TransientResult:
+    """Histories on a uniform grid t [s] (first axis), masses and elements on the second.
+
+    x, v, a: displacement [m], velocity [m/s], absolute acceleration [m/s^2] of each mass;
+    d, d_dot, F: deformation [m] (compression positive), its rate [m/s] and force [N] of each
+    element; x_base, v_base: the prescribed base motion (at the front-most road contact).
+    """
+
+    model: ChainModel
+    road: object
+    t: np.ndarray
+    x: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    d: np.ndarray
+    d_dot: np.ndarray
+    F: np.ndarray
+    x_base: np.ndarray
+    v_base: np.ndarray
+    settings: dict = field(default_factory=dict)
+    contact_loss: dict = field(default_factory=dict)
+    """Zero-force intervals [[start, end], ...] [s] of each contact, keyed by element number
+    (1: tyre lift-off, 4: pelvis-seat separation)."""
+
+    @classmethod
+    def from_states(cls, model: ChainModel, road, t, x, v, a, settings: dict) -> "TransientResult":
+        """Complete a run from mass states on the grid t: base motion, deformations, forces, contact loss."""
+        t = np.asarray(t, dtype=float)
+        x_base = np.asarray(road.position(t), dtype=float) * np.ones_like(t)
+        v_base = np.asarray(road.velocity(t), dtype=float) * np.ones_like(t)
+        xb, vb = model.base_inputs(road, t)           # at each contact, with its delay
+        d = model.deformations(x, xb)
+        d_dot = model.deformations(v, vb)
+        F = model.forces(d, d_dot)
+        contact_loss = {e.number: zero_force_intervals(t, F[:, i])
+                        for i, e in enumerate(model.elements) if e.unilateral}
+        return cls(model, road, t, x, v, a, d, d_dot, F, x_base, v_base, settings, contact_loss)
+
+    @property
+    def mass_names(self) -> list[str]:
+        return self.model.mass_names
+
+    def of_mass(self, quantity: str, name: str) -> np.ndarray:
+        """History of 'x', 'v' or 'a' of the named mass."""
+        return getattr(self, quantity)[:, self.model.mass_index(name)]
+
+    def of_element(self, quantity: str, number: int) -> np.ndarray:
+        """History of 'd', 'd_dot' or 'F' of element number n (paper's numbering)."""
+        for i, e in enumerate(self.model.elements):
+            if e.number == number:
+                return getattr(self, quantity)[:, i]
+        raise KeyError(f"model {self.model.name} has no element {number}")
+
+    def to_dataset(self):
+        """The histories as an xarray Dataset on ``time`` [s], ``mass`` and ``element``, units and
+        long names on every variable (:func:`postprocess.datasets.histories.to_dataset`)."""
+        from postprocess.datasets.histories import to_dataset  # xarray: only when a Dataset is asked for
+
+        return to_dataset(self)
+
+
+def _base_roads(road) -> list[tuple[object, float]]:
+    """(road, delay [s]) behind each track: a :class:`~exudyn_models.roads.inputs.Delayed` road is the
+    road it delays (its limits are the same), a two-track road gives its two tracks."""
+    out = []
+    for track in ((road.left, road.right) if isinstance(road, TwoTrackRoad) else (road,)):
+        delay = 0.0
+        while isinstance(track, Delayed):
+            track, delay = track.road, delay + track.delay_s
+        out.append((track, delay))
+    return out
+
+
+def _irregularities(road) -> list[tuple[IsolatedIrregularity, float]]:
+    """(irregularity of eq. (8), its delay [s]) on each track that has one."""
+    return [(base, delay) for base, delay in _base_roads(road) if isinstance(base, IsolatedIrregularity)]
+
+
+@functools.lru_cache(maxsize=1024)
+def highest_frequency_hz(model: ChainModel) -> float:
+    """Highest undamped natural frequency [Hz] of the model linearized at static equilibrium
+    (K phi = omega^2 M phi, :mod:`exudyn_models.analyses.modes`); cached per model (models are
+    immutable). The stoppers and contacts are taken as at equilibrium: an engaged stopper of
+    the paper's car adds a wheel mode near sqrt((k1 + k2c) / m1) / 2 pi = 19.5 Hz, far below
+    the 88.7 Hz pelvis mode."""
+    system = tangent_matrices(model)
+    w2 = sla.eigh(system.K, system.M, eigvals_only=True)
+    return float(np.sqrt(max(float(np.max(w2)), 0.0)) / (2 * np.pi))
+
+
+def road_step_limit(road) -> tuple[float, str]:
+    """(largest step [s], reason) that resolves the road's shortest wavelength at its speed:
+    tau / MIN_STEPS_PER_CROSSING for an irregularity of eq. (8), period / MIN_STEPS_PER_CROSSING
+    for a harmonic road, the median point spacing in time (dz / v0) for a tabulated road or
+    profile (linear between points: a longer step skips points, aliasing the shortest waves
+    of the table, 2 dz / v0 long). inf for a road at rest. On two tracks, the tighter track's."""
+    return min((_track_step_limit(base) for base, _ in _base_roads(road)), key=lambda limit: limit[0])
+
+
+def _track_step_limit(base) -> tuple[float, str]:
+    if isinstance(base, IsolatedIrregularity):
+        return base.tau_s / MIN_STEPS_PER_CROSSING, (f"the road's crossing time tau = {base.tau_s:.3g} s needs at "
+                                                     f"least {MIN_STEPS_PER_CROSSING} steps")
+    if isinstance(base, HarmonicRoad):
+        return base.period_s / MIN_STEPS_PER_CROSSING, (f"the road's period {base.period_s:.3g} s needs at least "
+                                                        f"{MIN_STEPS_PER_CROSSING} steps")
+    if isinstance(base, TabulatedRoad):
+        t = np.asarray(base.t_s, dtype=float)
+        spacing = float(np.median(np.diff(t)))
+        speed = base.speed_m_s
+        at = f" ({spacing * speed:.3g} m at {speed * 3.6:.3g} km/h)" if speed else ""
+        # the table's own rounding (t = k dt in floating point) must not refuse a step equal to dt
+        return spacing * (1 + 1e-6), f"the road's point spacing in time, {spacing:.3g} s{at}, needs one step per point"
+    return math.inf, "the road is at rest"
+
+
+def mode_step_limit(model: ChainModel) -> tuple[float, str]:
+    """(largest step [s], reason): STEPS_PER_MODE_PERIOD steps per period of the highest natural frequency."""
+    f = highest_frequency_hz(model)
+    if not f > 0:
+        return math.inf, "the model has no elastic mode"
+    return 1.0 / (STEPS_PER_MODE_PERIOD * f), (f"the model's highest natural frequency, {f:.4g} Hz, needs at least "
+                                               f"{STEPS_PER_MODE_PERIOD} steps per period")
+
+
+def max_step_s(model: ChainModel | None, road, comfort: bool = False) -> tuple[float, str]:
+    """(largest allowed step [s], its reason): the tightest of the road's shortest wavelength
+    (:func:`road_step_limit`), the model's highest mode (:func:`mode_step_limit`, skipped for
+    ``model`` None) and, if ``comfort``, the ISO 2631-1 Wk band
+    (:data:`postprocess.iso2631.part1.WK_MAX_STEP_S`)."""
+    limits = [road_step_limit(road)]
+    if model is not None:
+        limits.append(mode_step_limit(model))
+    if comfort:
+        # scipy.signal (the Wk filter) takes 0.3 s to import: only where comfort values are reported
+        from postprocess.iso2631.part1 import WK_BAND_EDGE_HZ, WK_MAX_ERROR, WK_MAX_STEP_S
+
+        limits.append((WK_MAX_STEP_S, f"the ISO 2631-1 Wk filter is within {WK_MAX_ERROR:.0%} of the analog Wk up to "
+                                      f"{WK_BAND_EDGE_HZ:g} Hz only at sampling rates >= {1 / WK_MAX_STEP_S:.4g} Hz"))
+    return min(limits, key=lambda limit: limit[0])
+
+
+def history_bytes_per_step(model: ChainModel) -> int:
+    """Estimated memory [bytes] per step of a run: Exudyn's sensors (time and value of x, v, a
+    of every coordinate) and the result's t, x, v, a, d, d', F, x_base, v_base."""
+    n, e = model.dofs, len(model.elements)
+    return BYTES_PER_VALUE * (3 * 2 * n + 1 + 3 * n + 3 * e + 2)
+
+
+def check_steps(model: ChainModel | None, duration_s: float, step_s: float, max_steps: int = MAX_STEPS) -> int:
+    """The number of steps of the run, duration_s / step_s; ParameterError (with the estimate
+    and the memory of the histories) if it exceeds ``max_steps``. Computed in floating point
+    first: step_s = 1e-320 gives inf steps, not an OverflowError."""
+    if not (isinstance(max_steps, (int, np.integer)) and not isinstance(max_steps, bool) and max_steps >= 1):
+        raise ParameterError(f"max_steps = {max_steps!r} is out of range: allowed an integer >= 1")
+    estimate = duration_s / step_s
+    if not estimate <= max_steps:
+        per_step = history_bytes_per_step(model) if model is not None else 0
+        memory = f" (about {estimate * per_step / 1e9:.3g} GB of histories, {per_step} bytes per step)" \
+            if per_step and math.isfinite(estimate) else ""
+        count = f"{estimate:.3g}" if math.isfinite(estimate) else "more than 1e+308"
+        raise ParameterError(f"step_s = {step_s} for duration_s = {duration_s} would take {count} steps{memory}: "
+                             f"allowed max_steps = {max_steps}; raise max_steps if you mean it")
+    return int(round(estimate))
+
+
+def check_run_grid(road, duration_s: float, step_s: float, rear_delay_s: float = 0.0, model: ChainModel | None = None,
+                   comfort: bool = False, max_steps: int = MAX_STEPS) -> None:
+    """Raise ParameterError unless 0 < step_s <= duration_s, the run takes at most ``max_steps``
+    steps (:func:`check_steps`) and step_s <= :func:`max_step_s` (the road's shortest
+    wavelength, the model's highest mode if ``model`` is given, the Wk band if ``comfort``);
+    and, for an irregularity reaching a rear axle ``rear_delay_s`` later, unless the run lasts
+    until the rear wheel has crossed it (duration_s >= rear_delay_s + tau)."""
+    check_positive("duration_s", duration_s)
+    check_positive("step_s", step_s)
+    for irregularity, track_delay in _irregularities(road):
+        tau, delay = irregularity.tau_s, rear_delay_s + track_delay
+        if delay > 0 and duration_s < delay + tau:
+            which = "rear axle" if not track_delay else "last wheel"
+            raise ParameterError(f"duration_s = {duration_s} is out of range: allowed >= {delay + tau:.3g} s (the "
+                                 f"{which} meets the irregularity {delay:.3g} s after the first one, and takes "
+                                 f"{tau:.3g} s to cross it)")
+    if step_s > duration_s:
+        raise ParameterError(f"step_s = {step_s} is out of range: allowed 0 < step_s <= {duration_s:.3g} s (the duration)")
+    check_steps(model, duration_s, step_s, max_steps)           # before the modes: cheap, and catches 1e-320
+    limit, reason = max_step_s(model, road, comfort)
+    if step_s > limit:
+        raise ParameterError(f"step_s = {step_s} is out of range: allowed <= {limit:.3g} s ({reason})")
+
+
+DEFAULT_STEPS_PER_MODE_PERIOD = 20
+"""The default step leaves at least this many steps per period of the model's highest natural
+frequency: over 68 bumps and potholes (quarter, half and full car, both dampers, stopper
+impacts, lift-off, one-sided on the full car; scripts/step_convergence.py) it keeps every
+peak but the wheels' within 0.44 % of a 0.05 ms reference, where 1 ms (11 steps per period
+of the 88.7 Hz torso mode) missed the 1 % target by up to 1.68 %."""
+
+
+def default_step_s(road, model: ChainModel | None = None) -> float:
+    """The default step [s]: DEFAULT_STEP_S halved until it leaves DEFAULT_STEPS_PER_MODE_PERIOD
+    steps per period of the model's highest mode (0.5 ms for every model with a passenger, whose
+    torso mode is at 88.7 Hz; 1 ms for the quarter car alone), or tau / STEPS_PER_CROSSING for
+    an irregularity crossed faster; no longer than :func:`max_step_s` of the road (a finely
+    tabulated road: its point spacing). Without ``model``, the road alone decides."""
+    tau = min((irregularity.tau_s for irregularity, _ in _irregularities(road)), default=np.inf)
+    step = DEFAULT_STEP_S
+    if model is not None and highest_frequency_hz(model) > 0:
+        while step * DEFAULT_STEPS_PER_MODE_PERIOD * highest_frequency_hz(model) > 1.0 + 1e-12:
+            step /= 2.0
+    return min(step, tau / STEPS_PER_CROSSING, max_step_s(model, road)[0])
+
+
+def grid_indices(t_stored: np.ndarray, step_s: float, steps: int, output_every: int = 1) -> tuple[np.ndarray, int]:
+    """(indices of the stored samples at t = k step_s, k = 0, output_every, ..., steps; the
+    number of samples off that grid).
+
+    Exudyn writes a sensor sample after every step, and again at the end time; its time is the
+    sum of the steps, so the last one may repeat the previous sample a rounding error later
+    (from about 300 s at 1 ms, when the error exceeds the uniformity tolerance of HIC, eq. (9)).
+    A step that Exudyn halved after a Newton failure adds samples between grid points. Both
+    are dropped here, keeping per grid time the sample nearest to it; a grid point without a
+    sample raises RuntimeError naming its time. A sample within 1 % of a step of k step_s
+    counts as on the grid: the summed times drift by up to about n^2 h eps (2e-4 h after 1e6
+    steps), while a halved step lands at least h / 2^m off (m halvings, 1 % for m = 6)."""
+    t_stored = np.asarray(t_stored, dtype=float)
+    k = np.rint(t_stored / step_s)
+    offset = np.abs(t_stored - k * step_s)
+    on_grid = offset <= GRID_TOLERANCE * step_s
+    wanted = np.flatnonzero(on_grid & (k % output_every == 0) & (k >= 0) & (k <= steps))
+    order = wanted[np.lexsort((offset[wanted], k[wanted]))]     # by grid time, nearest first
+    _, first = np.unique(k[order], return_index=True)
+    indices = order[first]
+    expected = steps // output_every + 1
+    if len(indices) != expected:
+        have = set(k[indices].astype(np.int64).tolist())
+        missing = next(j for j in range(0, steps + 1, output_every) if j not in have)
+        raise RuntimeError(f"Exudyn's output has no sample at t = {missing * step_s:.6g} s (step_s = {step_s}): "
+                           f"the solver left the uniform grid ({int(np.sum(~on_grid))} samples off it, the first at "
+                           f"t = {t_stored[np.argmax(~on_grid)]:.6g} s; it halves "
+                           "its step when Newton does not converge: the step is too long for the stiffest element "
+                           "or a parameter is extreme)")
+    return indices, int(np.sum(~on_grid))
+
+
+def check_finite_states(model: ChainModel, road, t: np.ndarray, x: np.ndarray, v: np.ndarray, a: np.ndarray,
+                        step_s: float) -> None:
+    """RuntimeError at the first time the states are non-finite or a displacement exceeds
+    MAX_DISPLACEMENT_M: the solver diverged (it is not a grid problem)."""
+    bad = ~(np.isfinite(x).all(axis=1) & np.isfinite(v).all(axis=1) & np.isfinite(a).all(axis=1))
+    bad |= np.nan_to_num(np.abs(x), nan=np.inf).max(axis=1) > MAX_DISPLACEMENT_M
+    if bad.any():
+        i = int(np.argmax(bad))
+        raise RuntimeError(f"Exudyn's solver diverged at t = {t[i]:.6g} s for {model.name} ({model.variant}) with "
+                           f"{road_name(road)} at step_s = {step_s}: the states became non-finite or larger than "
+                           f"{MAX_DISPLACEMENT_M:g} m; likely the step is too long for the stiffest element (highest "
+                           f"natural frequency {highest_frequency_hz(model):.4g} Hz) or a parameter is extreme")
+
+
+def run_transient(model: ChainModel, road, duration_s: float = 3.0, step_s: float | None = None,
+                  user_functions: str = "symbolic", spectral_radius: float = DEFAULT_SPECTRAL_RADIUS,
+                  output_every: int = 1, initial_state=None, max_steps: int = MAX_STEPS,
+                  comfort: bool = False) -> TransientResult:
+    """Integrate the model over ``duration_s`` with the base following ``road``.
+
+    It starts from static equilibrium, or from ``initial_state`` = (x0 [m], v0 [m/s]) at t = 0.
+    ``step_s`` None takes :func:`default_step_s`. Before any work the grid is checked
+    (:func:`check_run_grid`: the road, the highest mode, the Wk band if ``comfort`` (the run's
+    accelerations will be Wk-weighted), at most ``max_steps`` steps); after the run, that the
+    solver kept the uniform grid and did not diverge.
+    """
+    import exudyn as exu  # Exudyn on first use: the command line starts without it
+
+    given = step_s
+    step_s = default_step_s(road, model) if step_s is None else step_s
+    if not 0.0 <= spectral_radius <= 1.0:
+        raise ValueError(f"spectral_radius = {spectral_radius} is out of range: allowed 0 .. 1")
+    if isinstance(output_every, bool) or int(output_every) != output_every or int(output_every) < 1:
+        raise ValueError(f"output_every = {output_every} is out of range: allowed an integer >= 1")
+    output_every = int(output_every)
+    try:
+        check_run_grid(road, duration_s, step_s, float(np.max(model.base_delays_s(road.speed_m_s))),
+                       model=model, comfort=comfort, max_steps=max_steps)
+    except ParameterError as err:
+        if given is None and step_s < DEFAULT_STEP_S:    # say why the default step became so short
+            raise ParameterError(f"{err} (the default step, shortened because {max_step_s(model, road)[1]})") from None
+        raise
+    steps = int(round(duration_s / step_s))
+    x0, v0 = (static_equilibrium(model).x, None) if initial_state is None else initial_state
+    with build_exudyn_system(model, x0, v0, base_motion=road, user_functions=user_functions,
+                             base_grid=(step_s, steps)) as system:
+        mbs = system.mbs
+        kinds = {"x": exu.OutputVariableType.Coordinates, "v": exu.OutputVariableType.Coordinates_t,
+                 "a": exu.OutputVariableType.Coordinates_tt}
+        sensors = {q: [mbs.AddSensor(exu.itemInterface.SensorNode(nodeNumber=n, storeInternal=True,
+                                                                  writeToFile=False, outputVariableType=kind))
+                       for n in system.nodes] for q, kind in kinds.items()}
+        columns = [(system.nodes.index(n), 1 + i) for n, i in system.coordinates]   # column 0 is the time
+        mbs.Assemble()
+        # the tolerance is read here, not bound at import, so that a study can tighten
+        # transient.NEWTON_RELATIVE_TOLERANCE (tests/test_half_car.py compares two systems to round-off)
+        wall = solve(mbs, steps * step_s, steps, spectral_radius=spectral_radius, adaptive_step=True,
+                     newton=NewtonTolerance(NEWTON_RELATIVE_TOLERANCE, NEWTON_ABSOLUTE_TOLERANCE),
+                     context=f"{case_context(model, road)} (highest natural frequency "
+                             f"{highest_frequency_hz(model):.4g} Hz)")
+        t_stored = mbs.GetSensorStoredData(sensors["x"][0])[:, 0]
+        data = {}
+        for q, sl in sensors.items():
+            stored = [mbs.GetSensorStoredData(s) for s in sl]
+            data[q] = np.stack([stored[k][:, c] for k, c in columns], axis=1)
+            del stored
+    data["x"] += system.offsets
+    check_finite_states(model, road, t_stored, data["x"], data["v"], data["a"], step_s)
+    keep, off_grid = grid_indices(t_stored, step_s, steps, output_every)
+    t = np.arange(0, steps + 1, output_every) * step_s            # the exact grid of the kept samples
+    return TransientResult.from_states(
+        model, road, t, data["x"][keep], data["v"][keep], data["a"][keep],
+        {"step_s": step_s, "user_functions": user_functions, "solver": "Exudyn GeneralizedAlpha",
+         "spectral_radius": spectral_radius, "wall_time_s": wall, "steps": steps,
+         "solver_reduced_steps": off_grid})
+

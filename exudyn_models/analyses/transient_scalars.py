@@ -1,0 +1,98 @@
+"""The scalar results of a transient case: their names, and their values from a run's summary.
+
+Names are the command line's ``--json`` keys and the variables of a study's ``results.nc``:
+peak absolute accelerations by mass, peak loads, HIC15 (eq. (9)), suspension
+deflection range, seat travel, contact-loss times and counts; on a half car per axle, on a full
+car per corner (``front_left_tyre_liftoff_s``), and per passenger (``driver_hic15``), prefixed by
+its name; over a measured profile also ISO 2631-1 comfort values at every seat.
+
+The peak of a body's angular coordinate (``body_pitch``, ``body_roll``) is an angular
+acceleration and says so: ``peak_abs_acceleration_body_roll_rad_s2``, in rad/s^2
+(:func:`peak_acceleration_name`).
+"""
+from __future__ import annotations
+
+from postprocess.iso2631.part1 import COMFORT_KEYS
+
+MASSES = ("wheel", "body", "seat", "pelvis", "torso", "viscera", "head")
+SCALARS = tuple(f"peak_abs_acceleration_{m}_m_s2" for m in MASSES) + (
+    "peak_load_pelvis_N", "peak_load_torso_N", "peak_load_viscera_N", "hic15", "d2_max_m", "d2_min_m",
+    "seat_travel_m", "tyre_liftoff_s", "seat_separation_s", "tyre_liftoff_count", "seat_separation_count")
+"""The scalar results a transient case of the quarter-car models can give (a model without some
+masses gives fewer); with ``run.check_accuracy`` also ``estimated_error_<measure>``
+(:mod:`exudyn_models.analyses.accuracy`). A model with named passengers (the half car) gives
+:func:`scalar_names`."""
+AXLE_SCALARS = ("d2_max_m", "d2_min_m", "tyre_liftoff_s", "tyre_liftoff_count", "compression_stop_s",
+                "extension_stop_s")
+"""Per axle of a half car and per corner of a full car, as ``<axle>_<scalar>``
+(front_tyre_liftoff_s, rear_left_compression_stop_s, ...): the suspension's deflection range
+[m], the tyre's lift-off time [s] and intervals, and the time [s] the suspension spends on its
+compression and its extension stopper (eq. (3))."""
+ANGLE_SUFFIXES = ("_pitch", "_roll")
+"""Endings of the angular coordinates of a body (:class:`~exudyn_models.model.components.PitchBody`,
+:class:`~exudyn_models.model.components.RigidBody3D`): their accelerations are in rad/s^2."""
+
+
+def acceleration_unit(coordinate: str) -> str:
+    """The unit of a coordinate's acceleration: m/s^2, or rad/s^2 for a body's pitch or roll."""
+    return "rad/s^2" if coordinate.endswith(ANGLE_SUFFIXES) else "m/s^2"
+
+
+def peak_acceleration_name(coordinate: str) -> str:
+    """The scalar of a coordinate's peak absolute acceleration: ``..._m_s2`` [m/s^2] for a vertical
+    coordinate, ``..._rad_s2`` [rad/s^2] for a body's pitch or roll (:func:`acceleration_unit`)."""
+    return f"peak_abs_acceleration_{coordinate}_{acceleration_unit(coordinate).replace('/', '_').replace('^', '')}"
+
+PASSENGER_SCALARS = ("hic15", "peak_load_pelvis_N", "peak_load_torso_N", "peak_load_viscera_N", "seat_travel_m",
+                     "seat_separation_s", "seat_separation_count")
+"""Per named passenger, as ``<passenger>_<scalar>`` (driver_hic15, rear_peak_load_pelvis_N, ...)."""
+
+
+def comfort_names(model) -> tuple[str, ...]:
+    """The ISO 2631-1 scalars of a run over a measured profile
+    (:func:`postprocess.iso2631.part1.comfort_scalars`)."""
+    if not model.passenger_names():                               # a car without passenger: its floor only
+        return tuple(f"iso2631_floor_{k}" for k in COMFORT_KEYS) if "body" in model.mass_names else ()
+    prefixes = [f"{n}_" if n else "" for n in model.passenger_names()]
+    return tuple(f"iso2631_{p}{place}_{k}" for p in prefixes for place in ("seat", "floor") for k in COMFORT_KEYS) + \
+        tuple(f"iso2631_{p}seat_percent" for p in prefixes)
+
+
+def scalar_names(model, road_type: str | None = None) -> tuple[str, ...]:
+    """The scalars a transient case of ``model`` gives (the names ``output.quantities`` takes);
+    over a measured profile (``road_type = "profile"``) also the ISO 2631-1 ones."""
+    named = [n for n in model.passenger_names() if n]
+    comfort = comfort_names(model) if road_type == "profile" else ()
+    axles = [a for a in model.axles() if a]
+    if not named and not axles:
+        return SCALARS + comfort
+    return (tuple(peak_acceleration_name(m) for m in model.mass_names)
+            + tuple(f"{a}_{k}" for a in axles for k in AXLE_SCALARS)
+            + tuple(f"{p}_{k}" for p in named for k in PASSENGER_SCALARS) + comfort)
+
+
+def _measures(summary: dict) -> dict:
+    """Scalar measures of a transient summary (or of one axle's or passenger's part of it):
+    peak loads, HIC15, d2 range, seat travel, contact-loss times and interval counts."""
+    out = {f"peak_load_{k}_N": v for k, v in summary.get("peak_load_N", {}).items()}
+    for key in ("hic15", "d2_max_m", "d2_min_m", "seat_travel_m", "tyre_liftoff_s", "seat_separation_s",
+                "compression_stop_s", "extension_stop_s"):
+        if key in summary:
+            out[key] = summary[key]
+    for key in ("tyre_liftoff", "seat_separation"):
+        if f"{key}_intervals" in summary:
+            out[f"{key}_count"] = len(summary[f"{key}_intervals"])
+    return out
+
+
+def transient_scalars(summary: dict) -> dict:
+    """The scalars of a transient case from :func:`postprocess.measures.summary.transient_summary`: peak
+    absolute accelerations by coordinate (:func:`peak_acceleration_name`), then the measures of
+    the whole run and, on a half or full car, of each axle or corner and passenger, prefixed by
+    its name."""
+    scalars = {peak_acceleration_name(k): v for k, v in summary["peak_abs_acceleration_m_s2"].items()}
+    scalars.update(_measures(summary))
+    for group in ("axles", "passengers"):
+        for name, part in summary.get(group, {}).items():
+            scalars.update({f"{name}_{k}": v for k, v in _measures(part).items()})
+    return scalars

@@ -1,0 +1,3 @@
+"""Studies: typed cases with stable keys, the study file (TOML) reader, journeys, and the
+resumable dask engine with its store.
+"""

@@ -1,0 +1,335 @@
+"""Journeys: a day's driving as a sequence of road segments, each simulated by a few records
+whose seat exposures compose into one per seat (:mod:`postprocess.exposure.journey`).
+
+A segment is one of
+
+- ``type = "random"``: a random road (eq. (12); ``road_class`` or ``sg_ref``, ``speed_kmh``,
+  ``f_max_hz``, on the full car ``coherence`` and ``track_width_m``, ``ramp_s``) driven for
+  ``duration_s`` or ``distance_m``, simulated by ``records`` phase samples of ``record_s``
+  simulated seconds each, of which the first DISCARD_S (the fade-in and the start transient) are
+  left out. A stationary road's exposure sums grow in proportion to the time driven, so each
+  record counts duration / (records x (record_s - DISCARD_S)) times.
+- ``type = "bump"`` or ``"pothole"``: an eq. (8) event (``amplitude_m``, ``speed_kmh`` with
+  ``length_m``, or ``frequency_hz``; on the full car ``side`` and ``right_delay_s``) met
+  ``count`` times, each simulated over ``run_s`` from static equilibrium. With ``during =
+  "<segment>"`` the events happen within that segment's time (potholes on a town road) and add
+  no time of their own; the random record does not contain them, so their doses add to it.
+- ``type = "profile"``: a measured profile (``file``, ``speed_kmh``, ``detrend``,
+  ``elevation_scale``, as ``[road]`` of a transient study) crossed ``count`` times; its first
+  RAMP_S (the fade-in) is left out.
+
+:func:`journey_segments` checks a study file's ``[[segment]]`` tables (every error names
+``segment[i].key``) and gives the :class:`Segment` list, whose records are
+:class:`~exudyn_models.studies.cases.JourneyRecordCase`; :class:`ExposurePattern` is ``[exposure]``.
+"""
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import xarray as xr
+
+from exudyn_models.analyses.random_ensemble import (
+    DISCARD_S,
+    ROAD_KEYS,
+    check_random_road,
+    check_road_tracks,
+    check_sample_step,
+    sample_seeds,
+)
+from exudyn_models.analyses.transient import MAX_STEPS, check_run_grid, default_step_s
+from exudyn_models.core.checks import ParameterError, is_finite_number
+from exudyn_models.roads.profile import RAMP_S as PROFILE_RAMP_S
+from exudyn_models.studies.case_spec import named_model, with_profile_points
+from exudyn_models.studies.cases import JourneyRecordCase, RandomRoadCase, TransientCase, build_road, case_duration_s
+from postprocess.exposure.journey import SegmentRecords, seat_journey
+from postprocess.exposure.seat import records_from_store
+from postprocess.iso2631.part5 import AGE_RANGE_YEARS
+
+SEGMENT_TYPES = ("random", "bump", "pothole", "profile")
+"""Kinds of road segment of a journey."""
+JOURNEY_MODELS = ("coupled", "half-car", "full-car")
+"""Models with a seated passenger that a journey can drive (the quarter car has no seat)."""
+DEFAULT_RECORD_S = 60.0
+"""Simulated length [s] of each random-road record: 55 s counted after DISCARD_S."""
+DEFAULT_EVENT_RUN_S = 3.0
+"""Simulated time [s] after an event's start: the seat's response to a bump at 10 Hz has decayed
+below 1 % of its peak within 2 s (the paper's Figs. 5-8 span 3 s)."""
+DAY_S = 86400.0
+"""A day [s]: no segment, and no day of journeys, lasts longer."""
+DEFAULT_F_MAX_HZ = 25.0
+"""Highest road frequency [Hz] of a random segment, as in the paper's Section 3.3."""
+
+_COMMON = {"name": str, "type": SEGMENT_TYPES}
+_RANDOM = {**_COMMON, "duration_s": float, "distance_m": float, "records": int, "record_s": float, "seed": int,
+           **{k: v for k, v in ROAD_KEYS.items() if k != "length_m"}}
+_EVENT = {**_COMMON, "count": int, "during": str, "amplitude_m": float, "speed_kmh": float, "length_m": float,
+          "frequency_hz": float, "side": ("left", "right", "both"), "right_delay_s": float, "run_s": float}
+_PROFILE = {**_COMMON, "count": int, "file": str, "speed_kmh": float, "detrend": ("linear", "none"),
+            "elevation_scale": float, "side": ("left", "right", "both"), "right_delay_s": float}
+SEGMENT_KEYS = {"random": _RANDOM, "bump": _EVENT, "pothole": _EVENT, "profile": _PROFILE}
+"""The keys of a ``[[segment]]`` table, by its type (types as the study file checks them)."""
+
+
+@dataclass(frozen=True)
+class ExposurePattern:
+    """``[exposure]``: how often the journey is driven, and the person of ISO 2631-5's risk factor.
+
+    ``journeys_per_day`` (the daily exposure is that many journeys), ``days_per_year`` N
+    (ISO 2631-5 default for work: 240), ``exposure_years`` n and ``start_age_years`` b (the age
+    at which the exposure starts; ISO 2631-5 Annex B's S_ui = 6.75 - 0.066 (b + i) MPa); b + n at most
+    the last age the risk factor takes (:data:`postprocess.iso2631.part5.AGE_RANGE_YEARS`)."""
+
+    journeys_per_day: float = 1.0
+    days_per_year: int = 240
+    exposure_years: int = 20
+    start_age_years: int = 20
+
+    KEYS = {"journeys_per_day": float, "days_per_year": int, "exposure_years": int, "start_age_years": int}
+
+    @classmethod
+    def from_table(cls, table: dict) -> "ExposurePattern":
+        """The pattern of an ``[exposure]`` table (ParameterError naming a key out of range)."""
+        unknown = sorted(set(table) - set(cls.KEYS))
+        if unknown:
+            raise ParameterError(f"exposure.{unknown[0]}: unknown key; allowed: {', '.join(cls.KEYS)}")
+        ranges = {"journeys_per_day": (0.0, 100.0), "days_per_year": (1, 366), "exposure_years": (1, 60),
+                  "start_age_years": (14, 65)}
+        for key, (low, high) in ranges.items():
+            value = table.get(key, getattr(cls, key))
+            integer = cls.KEYS[key] is int
+            ok = (isinstance(value, int) if integer else is_finite_number(value)) and not isinstance(value, bool) \
+                and (low < value if key == "journeys_per_day" else low <= value) and value <= high
+            if not ok:
+                kind = "an integer" if integer else "a number"
+                low_text = f"> {low:g}" if key == "journeys_per_day" else f">= {low}"
+                raise ParameterError(f"exposure.{key} = {value!r} is out of range: allowed {kind} {low_text} and "
+                                     f"<= {high}")
+        pattern = cls(**{k: cls.KEYS[k](table[k]) for k in cls.KEYS if k in table})
+        if pattern.start_age_years + pattern.exposure_years > AGE_RANGE_YEARS[1]:
+            raise ParameterError(f"exposure.exposure_years = {pattern.exposure_years} is out of range with "
+                                 f"exposure.start_age_years = {pattern.start_age_years}: allowed start_age_years + "
+                                 f"exposure_years <= {AGE_RANGE_YEARS[1]} (ISO 2631-5's risk factor: working ages)")
+        return pattern
+
+    def as_dict(self) -> dict:
+        return {k: getattr(self, k) for k in self.KEYS}
+
+
+@dataclass(frozen=True)
+class Segment:
+    """One road segment of a journey: its ``records`` (typed cases), the time it adds to the
+    journey ``duration_s`` [s] (0 for events ``during`` another segment), the time its records
+    stand for ``driven_s`` [s] and ``count``, its events or crossings (None for a random road,
+    whose records count driven_s over their own counted time:
+    :class:`postprocess.exposure.journey.SegmentRecords`)."""
+
+    name: str
+    kind: str
+    records: tuple
+    duration_s: float
+    driven_s: float
+    count: int | None = None
+    during: str | None = None
+    table: dict = field(default_factory=dict)
+
+    def describe(self) -> str:
+        """One line for the progress and the report."""
+        where = f" during {self.during}" if self.during else f", {self.duration_s / 60:.4g} min"
+        times = "" if self.count is None else f", {self.count} x"
+        return f"{self.name} ({self.kind}{where}{times}): {len(self.records)} simulated record(s)"
+
+
+def journey_segments(tables, model_name: str, parameters: dict, vehicle: dict, base_dir: Path,
+                     step_s: float | None = None, max_steps: int | None = None) -> list[Segment]:
+    """The journey's :class:`Segment` list from its ``[[segment]]`` tables; ParameterError (or
+    ValueError) naming ``segment[i].key``, its value and the allowed range for any problem."""
+    if model_name not in JOURNEY_MODELS:
+        raise ParameterError(f"model.name = {model_name!r} is out of range for a journey: allowed "
+                             f"{', '.join(JOURNEY_MODELS)} (a journey's verdicts are per seated passenger)")
+    if not isinstance(tables, list) or not tables or not all(isinstance(t, dict) for t in tables):
+        raise ParameterError("segment: expected one or more [[segment]] tables (an array of tables)")
+    names = [t.get("name", f"segment{i}") for i, t in enumerate(tables)]
+    for i, name in enumerate(names):
+        if not isinstance(name, str) or not name or name in names[:i]:
+            raise ParameterError(f"segment[{i}].name = {name!r} is out of range: allowed a non-empty name that no "
+                                 "other segment has")
+    segments = []
+    for i, table in enumerate(tables):
+        try:
+            segments.append(_segment(i, table, names[i], model_name, parameters, vehicle, base_dir, step_s, max_steps))
+        except (ParameterError, ValueError) as err:
+            text = str(err)
+            raise ParameterError(text if text.startswith(f"segment[{i}]") else f"segment[{i}] ({names[i]}): {text}") \
+                from None
+    for i, s in enumerate(segments):
+        if s.during is not None and s.during not in [o.name for o in segments if o.during is None]:
+            raise ParameterError(f"segment[{i}].during = {s.during!r} is out of range: allowed the name of a random "
+                                 f"or profile segment of this journey ({', '.join(o.name for o in segments if o.during is None)})")
+    return segments
+
+
+def _segment(i, table, name, model_name, parameters, vehicle, base_dir, step_s, max_steps) -> Segment:
+    kind = table.get("type")
+    if kind not in SEGMENT_TYPES:
+        raise ParameterError(f"segment[{i}].type = {kind!r} is out of range: allowed {', '.join(SEGMENT_TYPES)}")
+    keys = SEGMENT_KEYS[kind]
+    unknown = sorted(set(table) - set(keys))
+    if unknown:
+        raise ParameterError(f"segment[{i}].{unknown[0]}: unknown key for a {kind} segment; allowed: "
+                             f"{', '.join(sorted(keys))}")
+    for key, value in table.items():
+        expected = keys[key]
+        ok = (value in expected) if isinstance(expected, tuple) else \
+            (isinstance(value, int) and not isinstance(value, bool)) if expected is int else \
+            is_finite_number(value) if expected is float else isinstance(value, expected)
+        if not ok:
+            allowed = ", ".join(expected) if isinstance(expected, tuple) else {int: "an integer", float: "a finite number",
+                                                                                 str: "a string"}[expected]
+            raise ParameterError(f"segment[{i}].{key} = {value!r} is out of range: allowed {allowed}")
+    builder = {"random": _random_segment, "bump": _event_segment, "pothole": _event_segment,
+               "profile": _profile_segment}[kind]
+    return builder(i, dict(table), name, model_name, dict(parameters), dict(vehicle), base_dir, step_s, max_steps)
+
+
+def _positive(i: int, table: dict, key: str, integer: bool = False):
+    value = table[key]
+    if not value > 0:
+        raise ParameterError(f"segment[{i}].{key} = {value!r} is out of range: allowed "
+                             f"{'an integer >= 1' if integer else 'a number > 0'}")
+    return value
+
+
+def _driven_s(i: int, table: dict, speed_kmh: float | None) -> float:
+    """The segment's driving time [s]: ``duration_s``, or ``distance_m`` at its speed."""
+    if ("duration_s" in table) == ("distance_m" in table):
+        raise ParameterError(f"segment[{i}]: give duration_s or distance_m, exactly one of them")
+    key = "duration_s" if "duration_s" in table else "distance_m"
+    driven = float(_positive(i, table, key)) / (1.0 if key == "duration_s" else speed_kmh / 3.6)
+    if driven > DAY_S:
+        raise ParameterError(f"segment[{i}].{key} = {table[key]!r} is out of range: allowed a segment of at most "
+                             f"{DAY_S:g} s (a day) of driving, here {driven:.4g} s")
+    return driven
+
+
+def _random_segment(i, table, name, model_name, parameters, vehicle, base_dir, step_s, max_steps) -> Segment:
+    for key in ("speed_kmh",):
+        if key not in table:
+            raise ParameterError(f"segment[{i}].{key}: missing")
+    speed = float(_positive(i, table, "speed_kmh"))
+    driven = _driven_s(i, table, speed)
+    records = int(_positive(i, table, "records", integer=True)) if "records" in table else 1
+    record_s = float(table.get("record_s", DEFAULT_RECORD_S))
+    if not record_s > DISCARD_S:
+        raise ParameterError(f"segment[{i}].record_s = {record_s!r} is out of range: allowed > {DISCARD_S:g} s "
+                             f"(the first {DISCARD_S:g} s of each record are left out)")
+    road = {k: table[k] for k in ROAD_KEYS if k in table and k != "length_m"}
+    road.setdefault("f_max_hz", DEFAULT_F_MAX_HZ)
+    road["length_m"] = record_s * speed / 3.6
+    check_random_road(road, step_s, max_steps)
+    seed = int(table.get("seed", i))
+    if seed < 0:
+        raise ParameterError(f"segment[{i}].seed = {seed} is out of range: allowed an integer >= 0")
+    cases = tuple(JourneyRecordCase(RandomRoadCase(road, k, s, model_name, parameters, vehicle, step_s, max_steps),
+                                    DISCARD_S) for k, s in enumerate(sample_seeds(seed, records)))
+    model = cases[0].model()
+    check_sample_step(model, step_s)
+    check_road_tracks(model, road)
+    return Segment(name, "random", cases, driven, driven, None, None, table)
+
+
+def _event_segment(i, table, name, model_name, parameters, vehicle, base_dir, step_s, max_steps) -> Segment:
+    count = int(_positive(i, table, "count", integer=True)) if "count" in table else 1
+    run_s = float(_positive(i, table, "run_s")) if "run_s" in table else DEFAULT_EVENT_RUN_S
+    if "amplitude_m" not in table:
+        raise ParameterError(f"segment[{i}].amplitude_m: missing")
+    road = {"type": table["type"], **{k: table[k] for k in ("amplitude_m", "speed_kmh", "length_m", "frequency_hz",
+                                                          "side", "right_delay_s") if k in table}}
+    case = TransientCase(model_name, parameters=parameters, vehicle=vehicle, road=road, duration_s=run_s,
+                         step_s=step_s, max_steps=max_steps)
+    _check_transient(case)
+    during = table.get("during")
+    return Segment(name, table["type"], (JourneyRecordCase(case, 0.0),), 0.0 if during else count * run_s,
+                   count * run_s, count, during, table)
+
+
+def _profile_segment(i, table, name, model_name, parameters, vehicle, base_dir, step_s, max_steps) -> Segment:
+    for key in ("file", "speed_kmh"):
+        if key not in table:
+            raise ParameterError(f"segment[{i}].{key}: missing")
+    count = int(_positive(i, table, "count", integer=True)) if "count" in table else 1
+    road = {"type": "profile", **{k: table[k] for k in ("file", "speed_kmh", "detrend", "elevation_scale", "side",
+                                                       "right_delay_s") if k in table}}
+    road = with_profile_points(road, Path(base_dir))
+    case = TransientCase(model_name, parameters=parameters, vehicle=vehicle, road=road, duration_s=None,
+                         step_s=step_s, max_steps=max_steps)
+    crossing_s = _check_transient(case)
+    counted = crossing_s - PROFILE_RAMP_S
+    return Segment(name, "profile", (JourneyRecordCase(case, PROFILE_RAMP_S),), count * counted, count * counted,
+                   count, None, table)
+
+
+def _check_transient(case: TransientCase) -> float:
+    """Build the case's model and road and check its time grid (resolving the Wk band); its duration [s]."""
+    spec = case.to_dict()
+    model = case.model()
+    road = build_road(spec["road"], model)
+    delays = model.base_delays_s(road.speed_m_s)
+    duration = case_duration_s(spec["run"], road)
+    step = default_step_s(road, model) if case.step_s is None else case.step_s
+    check_run_grid(road, duration, step, float(delays.max()), model=model, comfort=True,
+                   max_steps=int(case.max_steps or MAX_STEPS))
+    return float(duration)
+
+
+def journey_duration_s(segments: list[Segment]) -> float:
+    """The journey's driving time [s]: the segments' own times (events during others add none)."""
+    return float(sum(s.duration_s for s in segments))
+
+
+def check_daily_time(segments: list[Segment], pattern: ExposurePattern) -> None:
+    """A day of ``journeys_per_day`` journeys must fit in 24 h."""
+    day = pattern.journeys_per_day * journey_duration_s(segments)
+    if not (math.isfinite(day) and day <= DAY_S):
+        raise ParameterError(f"exposure.journeys_per_day = {pattern.journeys_per_day:g} is out of range: allowed "
+                             f"<= {DAY_S / journey_duration_s(segments):.4g} (a day of {day / 3600:.4g} h of "
+                             "driving is more than 24 h)")
+
+
+def journey_verdicts(journey: dict, cases: list, out: Path) -> dict:
+    """Every seat's verdicts (:func:`postprocess.exposure.journey.seat_journey`) of one journey of
+    a study (``journey``: an entry of :attr:`~exudyn_models.studies.study_file.Study.journeys`, ``cases``
+    the study's cases) from the records finished in the study folder ``out``. A record that failed
+    or has not run is listed and its seat's verdicts are marked incomplete; a segment without
+    any finished record is left out of them."""
+    model = named_model(journey["model"], journey["parameters"], journey["vehicle"])
+    pattern = journey["pattern"]
+    per_seat = {name: [] for name in model.passenger_names()}
+    missing = []
+    for segment, indices in zip(journey["segments"], journey["cases"]):
+        finished = {name: [] for name in per_seat}
+        for k, i in enumerate(indices):
+            case = cases[i]
+            record = Path(out) / "cases" / f"{case.case_id}.json"
+            if not record.exists():
+                missing.append({"segment": segment.name, "record": k, "case_id": case.case_id})
+                continue
+            with xr.open_dataset(Path(out) / "cases" / f"{case.case_id}.nc") as ds:
+                seats = records_from_store(model, json.loads(record.read_text())["scalars"], ds.load())
+            for seat in seats:
+                finished[seat.passenger].append(seat)
+        for name, records in finished.items():
+            if records:
+                per_seat[name].append(SegmentRecords(segment.name, segment.kind, segment.duration_s, segment.driven_s,
+                                                     segment.count, segment.during, tuple(records)))
+    journey_s = journey_duration_s(journey["segments"])
+    return {"label": journey["label"], "coordinates": journey["coordinates"], "model": model.name,
+            "journey_s": journey_s, "pattern": pattern.as_dict(),
+            "segments": [{"name": s.name, "type": s.kind, "duration_s": s.duration_s, "driven_s": s.driven_s,
+                          "count": s.count, "during": s.during, "records": len(s.records), "table": s.table}
+                         for s in journey["segments"]],
+            "missing_records": missing,
+            "seats": [seat_journey(name, segments, journey_s, pattern.as_dict(), missing) for name, segments in
+                      per_seat.items() if segments]}

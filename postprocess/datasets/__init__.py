@@ -1,0 +1,2 @@
+"""Self-describing xarray Datasets and the history data files (NetCDF, CSV).
+"""

@@ -1,0 +1,877 @@
+"""Figures of the command line and of the paper's reproduction: transient histories (Figs. 3-6),
+natural frequencies (Fig. 2), seat sweeps and the seat map (Figs. 7-9), harmonic sweeps and
+orbits (Figs. 10-13), random-road spectra (Figs. 14-16), a measured-profile run and a study's
+grid of scalars. Every figure states its case in its title, units on both axes, one legend
+entry per line style."""
+from __future__ import annotations
+
+import json
+import math
+import re
+import textwrap
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
+from matplotlib.patches import Patch  # noqa: E402
+from matplotlib.ticker import FuncFormatter, NullLocator  # noqa: E402
+
+# the one import from the model package (tests/test_layers.py allows exactly this): the paper's
+# road-class levels and eq. (10), drawn as reference lines; random_road needs only numpy
+from postprocess.iso2631.part1 import wk_weighting  # noqa: E402
+
+STYLE = {"figure.dpi": 110, "savefig.dpi": 200, "font.size": 9, "axes.grid": True, "grid.alpha": 0.3,
+         "legend.fontsize": 8, "axes.titlesize": 9, "figure.titlesize": 10, "hatch.linewidth": 0.7}
+
+LIFTOFF_COLOR, SEPARATION_COLOR, HIC_COLOR = "0.45", "C4", "C3"
+"""Shading of tyre lift-off and pelvis-seat separation intervals, and of the HIC15 window."""
+PSD_DECADES = 6
+"""A log-scaled spectrum shows this many decades below its largest value in the road's band."""
+
+
+def _figure(rows: int, cols: int, figsize, **kwargs):
+    """A figure of rows x cols panels (a 2-D array), laid out by constrained layout so that
+    titles, colour bars and a legend below the panels never overlap."""
+    return plt.subplots(rows, cols, figsize=figsize, layout="constrained", squeeze=False, **kwargs)
+
+
+TITLE_WIDTH = 90
+"""Characters per line of a figure title (a longer one wraps instead of running off the page)."""
+
+
+def _save(fig, path: Path, title: str | None = None) -> Path:
+    if title:
+        fig.suptitle(textwrap.fill(title, TITLE_WIDTH))
+    fig.savefig(path)
+    plt.close(fig)
+    return Path(path)
+
+
+def _legend_below(fig, axes, ncol: int = 4, handles=None) -> None:
+    """One legend for the figure, below its panels: every labelled artist of ``axes`` once (or ``handles``)."""
+    if handles is None:
+        pairs = [pair for ax in np.ravel(axes) for pair in zip(*ax.get_legend_handles_labels())]
+    else:
+        pairs = [(handle, handle.get_label()) for handle in handles]
+    entries = {}
+    for handle, label in pairs:
+        entries.setdefault(label, handle)
+    if entries:
+        fig.legend(list(entries.values()), list(entries.keys()), loc="outside lower center",
+                   ncol=min(ncol, len(entries)))
+
+
+def _shade(ax, intervals, scale: float, color, label: str, alpha: float = 0.2) -> None:
+    """Shade time intervals [(start, end)] [s] (divided by ``scale``: 1 for seconds, tau for t/tau)."""
+    for i, (start, end) in enumerate(intervals):
+        ax.axvspan(start / scale, end / scale, color=color, alpha=alpha, lw=0, label=label if i == 0 else None)
+
+
+def _log_limits(ax, curves, decades: float = PSD_DECADES) -> None:
+    """y limits of a log axis from the curves drawn: a factor 3 above their largest value, down
+    to their smallest or ``decades`` below the largest, whichever is higher."""
+    values = np.concatenate([np.ravel(c) for c in curves])
+    values = values[np.isfinite(values) & (values > 0)]
+    if values.size:
+        top = 3.0 * values.max()
+        ax.set_ylim(max(values.min() / 2.0, top * 10.0 ** -decades), top)
+
+
+def _plain_log_labels(ax, axis: str = "y") -> None:
+    """Plain numbers (0.2, 0.5, 1, 2) instead of 2 x 10^-1 on a log axis spanning less than three
+    decades: every tick labelled below 30:1, else the decades and their 2 and 5 multiples."""
+    lo, hi = ax.get_ylim() if axis == "y" else ax.get_xlim()
+    if not (lo > 0 and hi / lo < 1e3):
+        return
+    target = ax.yaxis if axis == "y" else ax.xaxis
+
+    def minor(v, _):
+        return f"{v:g}" if hi / lo < 30 or round(v / 10 ** math.floor(math.log10(v) + 1e-9)) in (2, 5) else ""
+    target.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+    target.set_minor_formatter(FuncFormatter(minor))
+
+
+HISTORY_PANELS = (
+    ("a", "pelvis", "(a) pelvis", r"$\ddot{x}_4$ [m/s$^2$]"),
+    ("a", "torso", "(b) upper torso", r"$\ddot{x}_5$ [m/s$^2$]"),
+    ("a", "viscera", "(c) viscera", r"$\ddot{x}_6$ [m/s$^2$]"),
+    ("a", "head", "(d) head", r"$\ddot{x}_7$ [m/s$^2$]"),
+    ("a", "wheel", "(e) wheel", r"$\ddot{x}_1$ [m/s$^2$]"),
+    ("d", 2, "(f) suspension deflection", r"$\delta_2$ [m]"),
+    ("F", 1, "(g) wheel-ground force", r"$F_1$ [kN]"),
+    ("F", 4, "(h) pelvis-seat force", r"$F_4$ [kN]"),
+)
+"""(quantity, mass or element, title, y label) of the eight panels of Figs. 3-4, column by column."""
+
+
+def plot_transient_histories(results, labels, path: Path, title: str, t_over_tau_max: float = 6.0,
+                             t_max_s: float | None = None, summaries=None) -> Path:
+    """Eight panels as in Figs. 3-4 for several runs overlaid.
+
+    Time is normalised by each run's tau (the paper's t/tau, up to ``t_over_tau_max``), or in
+    seconds up to ``t_max_s`` when it is given. ``summaries`` (one
+    :func:`~postprocess.measures.summary.transient_summary` per run) shade the tyre lift-off intervals
+    (panels e, g), the pelvis-seat separation intervals (a, h) and the HIC15 window (d).
+    """
+    seconds = t_max_s is not None
+    summaries = list(summaries or ())
+    with plt.rc_context(STYLE):
+        fig, axes = _figure(4, 2, (7.2, 9.6), sharex=True)
+        panels = dict(zip("abcdefgh", axes.T.ravel()))
+        for res, label in zip(results, labels):
+            scale = 1.0 if seconds else res.road.tau_s
+            keep = res.t <= (t_max_s if seconds else t_over_tau_max * scale) * (1 + 1e-12)
+            for ax, (q, key, name, ylabel) in zip(panels.values(), HISTORY_PANELS):
+                y = res.of_mass(q, key) if q == "a" else res.of_element(q, key)
+                y = y / 1e3 if q == "F" else y
+                ax.plot(res.t[keep] / scale, y[keep], lw=0.9, label=label)
+                ax.set_title(name, loc="left")
+                ax.set_ylabel(ylabel)
+        panels["f"].axhline(results[0].model.parameters.d2c, color="k", lw=0.7, ls=":",
+                            label=r"compression stopper clearance $\delta_{2c}$")
+        for res, summary in zip(results, summaries):
+            scale = 1.0 if seconds else res.road.tau_s
+            for key in "eg":
+                _shade(panels[key], summary.get("tyre_liftoff_intervals", []), scale, LIFTOFF_COLOR, "tyre lift-off")
+            for key in "ah":
+                _shade(panels[key], summary.get("seat_separation_intervals", []), scale, SEPARATION_COLOR,
+                       "pelvis-seat separation")
+            if "hic15_window_s" in summary:
+                t1, t2 = summary["hic15_window_s"]
+                panels["d"].axvspan(t1 / scale, t2 / scale, color=HIC_COLOR, alpha=0.45, lw=0, label="HIC15 window")
+        if len(summaries) == 1 and "hic15" in summaries[0]:
+            t1, t2 = summaries[0]["hic15_window_s"]
+            panels["d"].set_title(f"(d) head: HIC15 = {summaries[0]['hic15']:.3g} over {t1:.3f}-{t2:.3f} s", loc="left")
+        for ax in axes[-1]:
+            ax.set_xlabel("time [s]" if seconds else r"time over crossing time, $t/\tau$ [-]")
+        _legend_below(fig, axes, ncol=3)
+        return _save(fig, path, title)
+
+
+def plot_frequencies_versus(values, frequencies_hz, path: Path, xlabel: str, title: str,
+                            marker_value=None, paper_hz=None) -> Path:
+    """Natural frequencies against one parameter (Fig. 2), log axes, one curve per mode."""
+    with plt.rc_context(STYLE):
+        fig, axes = _figure(1, 1, (6.4, 3.8))
+        ax = axes[0, 0]
+        for i in range(frequencies_hz.shape[1]):
+            ax.loglog(values, frequencies_hz[:, i], lw=1.2, label=f"mode {i + 1}")  # modes numbered by ascending frequency
+        if marker_value is not None:
+            ax.axvline(marker_value, color="k", lw=0.7, ls=":", label=f"default, {marker_value:.3g}")
+        if paper_hz is not None and marker_value is not None:
+            ax.plot([marker_value] * len(paper_hz), paper_hz, "kx", ms=5, label="paper's table")
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel("natural frequency [Hz]")
+        ax.set_title(title, loc="left")
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0))
+        return _save(fig, path)
+
+
+COMPARISON_PANELS = (
+    ("a", "pelvis", "(a) pelvis acceleration", r"$\ddot{x}_4$ [m/s$^2$]"),
+    ("d", 2, "(b) suspension deflection", r"$\delta_2$ [m]"),
+    ("F", 1, "(c) wheel-ground force", r"$F_1$ [kN]"),
+    ("F", 4, "(d) pelvis-seat force", r"$F_4$ [kN]"),
+)
+
+
+def plot_history_comparison(runs, path: Path, title: str, t_max_s: float) -> Path:
+    """Four panels as in Figs. 5-6; ``runs`` is a list of (result, label, matplotlib style dict)."""
+    with plt.rc_context(STYLE):
+        fig, axes = _figure(2, 2, (7.2, 5.8), sharex=True)
+        for res, label, style in runs:
+            keep = res.t <= t_max_s
+            for ax, (q, key, name, ylabel) in zip(axes.ravel(), COMPARISON_PANELS):
+                y = res.of_mass(q, key) if q == "a" else res.of_element(q, key)
+                y = y / 1e3 if q == "F" else y
+                ax.plot(res.t[keep], y[keep], label=label, **style)
+                ax.set_title(name, loc="left")
+                ax.set_ylabel(ylabel)
+        for ax in axes[-1]:
+            ax.set_xlabel("time [s]")
+        _legend_below(fig, axes, ncol=2)
+        return _save(fig, path, title)
+
+
+def plot_passenger_histories(runs, path: Path, title: str, summaries=None) -> Path:
+    """Half or full car: wheel accelerations, the body's pitch (and, on a full car, roll)
+    acceleration, and pelvis and head accelerations of every passenger. ``runs``: (result,
+    label, matplotlib style dict). ``summaries`` (one
+    :func:`~postprocess.measures.summary.transient_summary` per run) shade each axle's or corner's tyre
+    lift-off (a), each passenger's separation from the seat (c) and HIC15 window (d), in the
+    colour of its line."""
+    linestyles = ("-", "--", ":", "-.")
+    with plt.rc_context(STYLE):
+        fig, axes = _figure(2, 2, (7.8, 6.4), sharex=True)
+        for res, label, style in runs:
+            tag = f"{label}, " if label else ""
+            for k, axle in enumerate(a for a in res.model.axles() if a):
+                wheel = f"{axle}_wheel"
+                axes[0, 0].plot(res.t, res.of_mass("a", wheel), linestyles[k % 4],
+                                label=f"{tag}{wheel.replace('_', ' ')}", **{"color": f"C{k}", **style})
+            angles = [n for n in ("body_pitch", "body_roll") if n in res.mass_names]
+            for k, angle in enumerate(angles):
+                axes[0, 1].plot(res.t, res.of_mass("a", angle), linestyles[k % 4],
+                                label=f"{tag}{angle.removeprefix('body_')}" if len(angles) > 1 else (label or None),
+                                **{"color": f"C{k}", **style})
+            for k, name in enumerate(res.model.passenger_names()):
+                ls = linestyles[k % 4]
+                for ax, part in ((axes[1, 0], "pelvis"), (axes[1, 1], "head")):
+                    ax.plot(res.t, res.of_mass("a", f"{name}_{part}"), ls, label=f"{tag}{name.replace('_', ' ')}",
+                            **{"color": f"C{k}", **style})
+        for summary in summaries or ():
+            for k, (axle, q) in enumerate(summary.get("axles", {}).items()):
+                _shade(axes[0, 0], q["tyre_liftoff_intervals"], 1.0, f"C{k}", f"{axle.replace('_', ' ')} tyre lift-off",
+                       0.15)
+            for k, (name, q) in enumerate(summary.get("passengers", {}).items()):
+                _shade(axes[1, 0], q["seat_separation_intervals"], 1.0, f"C{k}", f"{name.replace('_', ' ')} off the seat",
+                       0.15)
+                t1, t2 = q["hic15_window_s"]
+                axes[1, 1].axvspan(t1, t2, color=f"C{k}", alpha=0.35, lw=0,
+                                   label=f"{name.replace('_', ' ')} HIC15 = {q['hic15']:.3g} ({t1:.3f}-{t2:.3f} s)")
+        body = "(b) body pitch and roll" if any("body_roll" in r.mass_names for r, *_ in runs) else "(b) body pitch"
+        for ax, (t, yl) in zip(axes.ravel(), (("(a) wheels", r"acceleration [m/s$^2$]"),
+                                              (body, r"angular acceleration [rad/s$^2$]"),
+                                              ("(c) pelvis", r"acceleration [m/s$^2$]"),
+                                              ("(d) head", r"acceleration [m/s$^2$]"))):
+            ax.set_title(t, loc="left")
+            ax.set_ylabel(yl)
+        for ax in axes[-1]:
+            ax.set_xlabel("time [s]")
+        for ax in axes.ravel():
+            if ax.get_legend_handles_labels()[0]:
+                ax.legend(loc="upper right", fontsize=7)
+        return _save(fig, path, title)
+
+
+SWEEP_PANELS = (("peak_load_pelvis_N", "(a) pelvis", "peak load [N]"),
+                ("peak_load_torso_N", "(b) torso", "peak load [N]"),
+                ("peak_load_viscera_N", "(c) viscera", "peak load [N]"),
+                ("hic15", "(d) head", "HIC15 [-]"))
+
+
+def plot_seat_sweep(x, curves, path: Path, xlabel: str, title: str, marker_x=None, marker_label=None,
+                    xscale: str = "linear") -> Path:
+    """Peak loads and HIC15 against one seat parameter (Figs. 7-9); ``curves`` maps label -> {quantity: values}."""
+    with plt.rc_context(STYLE):
+        fig, axes = _figure(2, 2, (7.2, 6.0), sharex=True)
+        for label, values in curves.items():
+            for ax, (key, name, ylabel) in zip(axes.ravel(), SWEEP_PANELS):
+                ax.plot(x, values[key], marker=".", ms=3, lw=1.0, label=label)
+                ax.set_title(name, loc="left")
+                ax.set_ylabel(ylabel)
+        for ax in axes.ravel():
+            if marker_x is not None:
+                ax.axvline(marker_x, color="k", lw=0.7, ls=":", label=marker_label)
+            ax.set_xscale(xscale)
+        if xscale == "log":
+            _plain_log_labels(axes[-1, 0], "x")
+            _plain_log_labels(axes[-1, 1], "x")
+        for ax in axes[-1]:
+            ax.set_xlabel(xlabel)
+        _legend_below(fig, axes, ncol=5)
+        return _save(fig, path, title)
+
+
+def plot_seat_map(kappa3, zeta3, hic, pelvis_load, seat_travel_m, feasible, best, path: Path, title: str,
+                  limits=(None, None, None), k_s_N_m: float = 500e3) -> Path:
+    """HIC15, pelvis peak load [N] and seat suspension travel max d3 - min d3 [mm] over (kappa3,
+    zeta3), kappa3 = sqrt(k3 / k_s): each with its own limit as a red contour (``limits``: HIC15,
+    load [N], travel [m]; None: no limit), the region within every limit hatched, the best
+    point starred and the grid's points dotted; a top axis gives k3 [kN/m]."""
+    K, Z = np.meshgrid(kappa3, zeta3, indexing="ij")
+    inside = np.asarray(feasible, dtype=float)
+    quantities = ((hic, 1.0, "HIC15 [-]", "(a) head injury criterion HIC15"),
+                  (pelvis_load, 1.0, "pelvis peak load [N]", "(b) pelvis peak load"),
+                  (seat_travel_m, 1e3, r"seat travel max $d_3$ - min $d_3$ [mm]", "(c) seat suspension travel"))
+    k_s_kN = k_s_N_m / 1e3
+    with plt.rc_context(STYLE):
+        fig, axes = _figure(1, 3, (12.6, 4.6), sharey=True)
+        for ax, (values, scale, label, name), limit in zip(axes[0], quantities, limits):
+            v = scale * np.asarray(values, dtype=float)
+            fig.colorbar(ax.contourf(K, Z, v, levels=12, cmap="viridis"), ax=ax, label=label)
+            if limit is not None and np.nanmin(v) < scale * limit < np.nanmax(v):
+                ax.contour(K, Z, v, levels=[scale * limit], colors="r", linewidths=1.6)
+            if inside.any() and any(lim is not None for lim in limits):
+                # the feasible cells, interpolated: hatched, outlined in white over black to read on any colour
+                ax.contourf(K, Z, inside, levels=[0.5, 1.5], colors="none", hatches=["////"])
+                if not inside.all():
+                    for color, width in (("k", 2.2), ("w", 1.0)):
+                        ax.contour(K, Z, inside, levels=[0.5], colors=color, linewidths=width)
+            ax.plot(K.ravel(), Z.ravel(), "k.", ms=2.0, alpha=0.6, clip_on=False)
+            if best is not None:
+                ax.plot(best[0], best[1], "*", color="r", ms=14, mec="k", clip_on=False, zorder=5)
+            ax.set_yscale("log")
+            _plain_log_labels(ax)
+            ax.set_xlabel(rf"$\kappa_3 = \sqrt{{k_3/k_s}}$, $k_s$ = {k_s_kN:g} kN/m [-]")
+            ax.set_title(name, loc="left")
+            top = ax.secondary_xaxis("top", functions=(lambda k: k ** 2 * k_s_kN,
+                                                       lambda k3: np.sqrt(np.maximum(k3, 0.0) / k_s_kN)))
+            top.set_xlabel(r"seat suspension stiffness $k_3$ [kN/m]", fontsize=8)
+        axes[0, 0].set_ylabel(r"seat damping ratio $\zeta_3$ [-]")
+        limited = any(lim is not None for lim in limits)
+        handles = ([Patch(facecolor="none", edgecolor="k", hatch="////", label="within every limit"),
+                    Line2D([], [], color="r", lw=1.6, label="the panel's limit")] if limited else []) + \
+            ([Line2D([], [], ls="none", marker="*", color="r", mec="k", ms=12,
+                     label="best point (smallest pelvis load" + (" within the limits)" if limited else ")"))]
+             if best is not None else []) + \
+            [Line2D([], [], ls="none", marker=".", color="k", label="grid point (one run)")]
+        _legend_below(fig, axes, handles=handles)
+        return _save(fig, path, title)
+
+
+NOT_PERIODIC = Line2D([], [], ls="none", marker="x", color="0.3", ms=5, label="x: not periodic")
+"""Legend entry of the x marks on the sweeps' non-periodic points."""
+
+
+def _sweep_axes_plot(ax, ds, variable, mass, label, color, ls):
+    f = ds.frequency.values
+    order = np.argsort(f)
+    y = ds[variable].sel(mass=mass).values
+    ax.plot(f[order], y[order], color=color, ls=ls, lw=1.1, label=label)
+    irregular = ds.classification.values != "periodic"
+    if irregular.any():
+        ax.plot(f[irregular], y[irregular], "x", color=color, ms=4)
+
+
+def plot_sweep_response(sweeps, linear, variable, masses, titles, ylabels, path: Path, title: str,
+                        log=False) -> Path:
+    """Frequency-response panels (Figs. 10-12) of ``variable`` (a Dataset variable on
+    (frequency, mass)), one per mass: nonlinear sweeps (x: non-periodic points) and linear curves.
+
+    ``sweeps``: (Dataset, label, color, linestyle); ``linear``: (Dataset, label, color) or
+    (Dataset, label, color, linestyle), dotted by default.
+    """
+    cols = 2
+    rows = (len(masses) + 1) // 2
+    with plt.rc_context(STYLE):
+        fig, axes = _figure(rows, cols, (7.4, 3.0 * rows + 1.0))
+        for ax, mass, name, ylabel in zip(axes.ravel(), masses, titles, ylabels):
+            for lin, label, color, *ls in linear:
+                ax.plot(lin.frequency.values, lin[variable].sel(mass=mass).values, color=color, lw=0.8,
+                        ls=ls[0] if ls else ":", label=label)
+            for ds, label, color, ls in sweeps:
+                _sweep_axes_plot(ax, ds, variable, mass, label, color, ls)
+            ax.set_title(name, loc="left")
+            ax.set_ylabel(ylabel)
+            ax.set_xlabel("forcing frequency [Hz]")
+            if log:
+                ax.set_yscale("log")
+                _plain_log_labels(ax)
+        for ax in axes.ravel()[len(masses):]:
+            ax.set_axis_off()
+        entries = {}
+        for handle, label in zip(*axes.ravel()[0].get_legend_handles_labels()):
+            entries.setdefault(label, handle)
+        _legend_below(fig, axes, ncol=3, handles=list(entries.values()) + [NOT_PERIODIC])
+        return _save(fig, path, title)
+
+
+DIRECTION_STYLE = {"up": ({"marker": "^", "color": "C0", "mfc": "none", "ms": 4.0, "mew": 0.7},
+                          "sweep up (ascending frequency)"),
+                   "down": ({"marker": "v", "color": "C3", "ms": 2.4, "mew": 0, "alpha": 0.8},
+                            "sweep down (descending frequency)")}
+"""Marker style and legend label of each sweep direction in the bifurcation diagram: where the
+two sweeps reach the same orbit, the hollow up marker rings the filled down one."""
+
+
+def plot_bifurcation(sweeps, path: Path, title: str, static_m: float = 0.0, coordinate: str = "x_4") -> Path:
+    """Stroboscopic displacement (``strobe_position``, once per forcing period, of the pelvis
+    x4 by default) from its static equilibrium ``static_m`` [m], against the forcing frequency;
+    one panel per road amplitude, up and down sweeps in their own colour and marker.
+    ``sweeps``: sweep Datasets (with ``amplitude`` and ``direction`` coordinates)."""
+    by_amplitude = {}
+    for ds in sweeps:
+        by_amplitude.setdefault(float(ds.amplitude), []).append(ds)
+    with plt.rc_context(STYLE):
+        fig, axes = _figure(len(by_amplitude), 1, (7.0, 1.0 + 2.6 * len(by_amplitude)), sharex=True)
+        for ax, (amplitude, group) in zip(axes[:, 0], sorted(by_amplitude.items())):
+            for ds in sorted(group, key=lambda d: list(DIRECTION_STYLE).index(str(d.direction.values))):
+                style, label = DIRECTION_STYLE[str(ds.direction.values)]
+                f = np.repeat(ds.frequency.values, ds.sizes["sample"])
+                ax.plot(f, 1e3 * (ds.strobe_position.values.ravel() - static_m), ls="none", label=label, **style)
+            ax.set_title(rf"road amplitude $\hat{{x}}_g$ = {1e3 * amplitude:g} mm", loc="left")
+            ax.set_ylabel(rf"${coordinate}$ - static ${coordinate}$" + "\nat phase 0 [mm]")
+        axes[-1, 0].set_xlabel("forcing frequency [Hz]")
+        entries = {}
+        for handle, label in zip(*axes[0, 0].get_legend_handles_labels()):
+            entries.setdefault(label, handle)
+        fig.legend(list(entries.values()), list(entries.keys()), loc="outside lower center", ncol=2, markerscale=2)
+        return _save(fig, path, title)
+
+
+def plot_poincare(sections, path: Path, title: str, static_m: float = 0.0) -> Path:
+    """Poincare sections in the (x4, x4') plane (Fig. 13): one point per forcing period, x4 from
+    its static equilibrium ``static_m`` [m]."""
+    with plt.rc_context(STYLE):
+        fig, axes = _figure(1, 1, (5.6, 4.6))
+        ax = axes[0, 0]
+        for label, x4, v4 in sections:
+            ax.plot(1e3 * (np.asarray(x4) - static_m), np.asarray(v4), ".", ms=2.0, label=label)
+        ax.set_xlabel(r"pelvis $x_4$ - static $x_4$ [mm]")
+        ax.set_ylabel(r"pelvis velocity $\dot{x}_4$ [m/s]")
+        ax.set_title(title, loc="left")
+        ax.legend(markerscale=4, fontsize=7, title="forcing frequency", title_fontsize=7)
+        return _save(fig, path)
+
+
+BRANCH_PANELS = (("wheel", "(a) wheel"), ("pelvis", "(b) pelvis"))
+"""(mass, title) of the branch's RMS-acceleration panels."""
+
+
+def plot_branch(ds, path: Path, title: str, sweeps=(), panels=BRANCH_PANELS) -> Path:
+    """A continued branch (a Dataset on (point, mass)): RMS accelerations (``panels``: (mass, title)
+    pairs; wheel and pelvis by default), stable (solid) and unstable (dashed), bifurcations
+    marked; optional sequential-continuation sweeps (Dataset on (frequency, mass), label, color)
+    behind it."""
+    with plt.rc_context(STYLE):
+        fig, axes = _figure(1, len(panels), (4.2 * len(panels), 4.0))
+        axes = axes.ravel()
+        f = ds.frequency.values
+        stable = ds.stable.values.astype(bool)
+        for ax, (mass, name) in zip(axes, panels):
+            if mass not in ds.mass:
+                continue
+            for sw, label, color in sweeps:
+                ax.plot(sw.frequency.values, sw.rms_acceleration.sel(mass=mass).values, ".", ms=2.5, color=color,
+                        label=label)
+            y = ds.rms_acceleration.sel(mass=mass).values
+            ax.plot(np.where(stable, f, np.nan), np.where(stable, y, np.nan), "k-", lw=1.3, label="stable orbit")
+            ax.plot(np.where(~stable, f, np.nan), np.where(~stable, y, np.nan), "r--", lw=1.0, label="unstable orbit")
+            marks = {"saddle-node": "s", "period-doubling": "^", "Neimark-Sacker": "o"}
+            for kind, marker in marks.items():
+                sel = ds.bifurcation.values == kind
+                if sel.any():
+                    ax.plot(f[sel], y[sel], marker, mfc="none", mec="b", ms=7, label=f"{kind} bifurcation")
+            ax.set_xlabel("forcing frequency [Hz]")
+            ax.set_ylabel(r"RMS acceleration [m/s$^2$]")
+            ax.set_title(name, loc="left")
+        _legend_below(fig, axes, ncol=4)
+        return _save(fig, path, title)
+
+
+def _psd_unit(mass: str) -> str:
+    return r"(rad/s$^2$)$^2$/Hz" if mass.endswith("_pitch") else r"(m/s$^2$)$^2$/Hz"
+
+
+def _road_band(ds) -> np.ndarray:
+    """The frequencies of an ensemble Dataset inside the road's band v0 / L .. f_max: where eq. (11) is defined."""
+    return np.isfinite(ds.psd_linear.values).any(axis=0) & (ds.frequency.values > 0)
+
+
+def _finish_psd_axis(ax, mass: str, curves, f_low_hz: float, f_high_hz: float) -> None:
+    """Limits, labels and title of a log-log acceleration PSD panel of ``mass``."""
+    _log_limits(ax, curves)
+    ax.set_xlim(f_low_hz, f_high_hz)
+    _plain_log_labels(ax, "x")
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel(f"acceleration PSD [{_psd_unit(mass)}]")
+    ax.set_title(mass.replace("_", " "), loc="left")
+
+
+def plot_ensemble_psd(ds, panels, path: Path, title: str, weighted=()) -> Path:
+    """Ensemble-mean acceleration PSD with its band of +-2 standard errors against eq. (11)
+    (Figs. 14, 16), log-log over the road's band v0 / L .. f_max.
+
+    ``panels``: mass names, or rows of them (None: an empty place), one panel each; a mass in
+    ``weighted`` (a seat) also gets its Wk-weighted mean PSD abs(Wk(f))^2 PSD (ISO 2631-1), the
+    spectrum whose integral is the weighted RMS of the comfort measures.
+    """
+    rows = [list(panels)] if panels and isinstance(panels[0], str) else [list(r) for r in panels]
+    cols = max(len(r) for r in rows)
+    f, band = ds.frequency.values, _road_band(ds)
+    fb = f[band]
+    with plt.rc_context(STYLE):
+        fig, axes = _figure(len(rows), cols, (3.9 * cols, 3.2 * len(rows) + 0.9))
+        for ax_row, row in zip(axes, rows):
+            for ax, m in zip(ax_row, row + [None] * (cols - len(row))):
+                if m is None:
+                    ax.set_axis_off()
+                    continue
+                mean = ds.psd_mean.sel(mass=m).values[band]
+                se = ds.psd_standard_error.sel(mass=m).values[band]
+                linear = ds.psd_linear.sel(mass=m).values[band]
+                curves = [mean, linear]
+                ax.fill_between(fb, np.maximum(mean - 2 * se, mean * 1e-3), mean + 2 * se, color="C0", alpha=0.25,
+                                lw=0, label="$\\pm$2 standard errors of the mean")
+                ax.loglog(fb, mean, "C0-", lw=1.1, label=f"nonlinear, mean of {ds.attrs.get('samples', '?')} samples")
+                ax.loglog(fb, linear, "k--", lw=1.0, label="linear, eq. (11)")
+                if m in weighted:
+                    w = wk_weighting(fb) ** 2 * mean
+                    ax.loglog(fb, w, "C2-", lw=1.1, label=r"nonlinear, Wk-weighted $|W_k(f)|^2$ PSD (ISO 2631-1)")
+                    curves.append(w)
+                _finish_psd_axis(ax, m, curves, fb[0], fb[-1])
+        _legend_below(fig, axes, ncol=2)
+        return _save(fig, path, title)
+
+
+def plot_psd_family(ensembles, masses, path: Path, title: str) -> Path:
+    """Ensemble-mean acceleration PSDs of several ensembles, (label, Dataset) or (label, Dataset,
+    matplotlib style dict), against eq. (11) of each road (dashed; one per distinct road, its
+    speed in the label when there are several), log-log over the roads' band."""
+    roads = list(dict.fromkeys(e[1].attrs.get("road", "") for e in ensembles))
+    with plt.rc_context(STYLE):
+        fig, axes = _figure(1, len(masses), (4.4 * len(masses), 4.4))
+        for ax, m in zip(axes[0], masses):
+            curves, lows, highs = [], [], []
+            for label, ds, *style in ensembles:
+                band = _road_band(ds)
+                f = ds.frequency.values[band]
+                y = ds.psd_mean.sel(mass=m).values[band]
+                ax.loglog(f, y, label=label, **{"lw": 1.0, **(style[0] if style else {})})
+                curves.append(y)
+                lows.append(f[0])
+                highs.append(f[-1])
+            for k, road in enumerate(roads):
+                ds = next(e[1] for e in ensembles if e[1].attrs.get("road", "") == road)
+                band = _road_band(ds)
+                speed = json.loads(road).get("speed_kmh") if road and len(roads) > 1 else None
+                ax.loglog(ds.frequency.values[band], ds.psd_linear.sel(mass=m).values[band], "--", lw=0.9,
+                          color=("k", "0.45", "0.7")[k % 3],
+                          label="linear, eq. (11)" + (f", {speed:g} km/h" if speed is not None else ""))
+            _finish_psd_axis(ax, m, curves, min(lows), max(highs))
+        _legend_below(fig, axes, ncol=4)
+        return _save(fig, path, title)
+
+
+def plot_cumulative_rms(ensembles, masses, path: Path, title: str) -> Path:
+    """Cumulative RMS sqrt(int_0^f PSD df) of the ensemble means and of eq. (11) (Fig. 15)."""
+    with plt.rc_context(STYLE):
+        fig, axes = _figure(1, len(masses), (4.4 * len(masses), 4.0))
+        for ax, m in zip(axes[0], masses):
+            for label, ds in ensembles:
+                f = ds.frequency.values
+                df = f[1] - f[0]
+                ax.plot(f, np.sqrt(np.cumsum(ds.psd_mean.sel(mass=m).values) * df), lw=1.0, label=label)
+            lin = np.nan_to_num(ds.psd_linear.sel(mass=m).values)
+            ax.plot(f, np.sqrt(np.cumsum(lin) * df), "k--", lw=0.9, label="linear, eq. (11)")
+            ax.set_xlim(0, f[_road_band(ds)][-1])
+            ax.set_xlabel("frequency [Hz]")
+            ax.set_ylabel(r"cumulative RMS acceleration [m/s$^2$]")
+            ax.set_title(m.replace("_", " "), loc="left")
+        _legend_below(fig, axes, ncol=4)
+        return _save(fig, path, title)
+
+
+PROFILE_WINDOW_S = 2.0
+"""Length [s] of the window of a profile run's wheel panel: a wheel hop of 10-15 Hz over 30 s
+fills the panel solid; the window is centred on the largest wheel acceleration."""
+
+
+def plot_profile_run(result, rough: dict, path: Path, title: str, window_s: float = PROFILE_WINDOW_S,
+                     class_densities=None) -> Path:
+    """A run over a measured profile: (a) the road under the front contact (each front wheel's
+    track on a full car) and (c) the pelvis
+    accelerations over the run, (b) the wheel accelerations over ``window_s`` around the largest
+    (shaded in a and c), (d) the profile's spectral density against eq. (10) fitted to it over
+    the fit band, and the road classes' lines of eq. (10): ``class_densities(omega_rad_m)``
+    returns {class: G(Omega) [m^2/(rad/m)]} (:func:`exudyn_models.roads.random.road_class_densities`
+    gives the paper's A-H); None draws none."""
+    names = result.mass_names
+    wheels = [n for n in names if n.endswith("wheel")]
+    t = result.t
+    peak = int(np.argmax(np.max(np.abs(np.column_stack([result.of_mass("a", m) for m in wheels])), axis=1)))
+    start = float(np.clip(t[peak] - window_s / 2, t[0], max(t[0], t[-1] - window_s)))
+    window = (t >= start) & (t <= start + window_s)
+    with plt.rc_context(STYLE):
+        fig, axes = _figure(2, 2, (9.0, 7.6))
+        model = result.model
+        if len(model.tracks()) > 1:               # a full car: the road under each front wheel
+            roads = model.element_roads(result.road)
+            for track in model.tracks():
+                under = roads[model.elements.index(model.element_of("tyre", f"front_{track}"))]
+                axes[0, 0].plot(t, 1e3 * np.asarray(under.position(t)), lw=0.7, label=f"{track} track")
+        else:
+            road = np.asarray(result.x_base)
+            axes[0, 0].plot(t, 1e3 * (road[:, 0] if road.ndim > 1 else road), lw=0.7)
+        axes[0, 0].set_ylabel("elevation [mm]")
+        for m in wheels:
+            axes[0, 1].plot(t[window], result.of_mass("a", m)[window], lw=0.8, label=m.replace("_", " "))
+        for m in [n for n in names if n.endswith("pelvis")]:
+            axes[1, 0].plot(t, result.of_mass("a", m), lw=0.6, label=m.replace("_", " "))
+        for ax in (axes[0, 0], axes[1, 0]):
+            ax.axvspan(start, start + window_s, color="C1", alpha=0.15, lw=0, label="window of (b)")
+        front = "front wheels" if len(result.model.tracks()) > 1 else "front wheel"
+        for ax, name in ((axes[0, 0], f"(a) road under the {front}"),
+                         (axes[0, 1], f"(b) wheel, the {window_s:g} s around its peak (t = {t[peak]:.2f} s)"),
+                         (axes[1, 0], "(c) pelvis, the whole run")):
+            ax.set_title(name, loc="left")
+            ax.set_xlabel("time [s]")
+        for ax in (axes[0, 1], axes[1, 0]):
+            ax.set_ylabel(r"acceleration [m/s$^2$]")
+        for ax in axes.ravel()[:3]:
+            ax.legend(fontsize=7, loc="upper right")
+        ax = axes[1, 1]
+        if "error" in rough:                      # a profile too short or coarse to classify
+            ax.text(0.5, 0.5, "not classified:\n" + rough["error"], ha="center", va="center", wrap=True,
+                    fontsize=7, transform=ax.transAxes)
+            ax.set_axis_off()
+            return _save(fig, path, title)
+        w, g = np.asarray(rough["omega_rad_m"][1:]), np.asarray(rough["density_m2_per_rad_m"][1:])
+        fitted = np.asarray(rough["fitted_m2_per_rad_m"][1:])
+        lo, hi = rough["fit_band_rad_m"]
+        fit = (w >= lo) & (w <= hi)
+        # limits from the data in the fit band: the Welch estimate falls by orders of magnitude
+        # beyond the profile's own resolution, which would squash the band into a corner
+        bottom, top = min(g[fit].min(), fitted[fit].min()) / 10, max(g[fit].max(), fitted[fit].max()) * 10
+        ax.axvspan(lo, hi, color="C2", alpha=0.1, lw=0, label=f"fit band {lo:.2g}-{hi:.2g} rad/m")
+        ax.loglog(w, g, lw=0.8, label="profile (Welch estimate)")
+        ax.loglog(w, fitted, "k--", lw=1.0,
+                  label=rf"eq. (10) fit: $S_g(\Omega_{{ref}})$ = {rough['sg_ref_m2_per_cycle_m']:.3g} "
+                        rf"m$^2$/(cycle/m), class {rough['paper_class']}")
+        ax.set_xlim(w[0], w[-1])
+        ax.set_ylim(bottom, top)
+        label = "road classes A-H (paper), eq. (10)"
+        for c, line in (class_densities(w) if class_densities else {}).items():
+            inside = np.nonzero((line >= bottom) & (line <= top))[0]
+            if not inside.size:
+                continue
+            ax.loglog(w, line, ":", lw=0.8, color="0.5", label=label)
+            label = None
+            j = inside[-1]
+            ax.annotate(c, (w[j], line[j]), xytext=(-3, 1), textcoords="offset points", fontsize=7, color="0.3",
+                        ha="right", va="bottom")
+        ax.set_xlabel(r"spatial frequency $\Omega$ [rad/m]")
+        ax.set_ylabel(r"G($\Omega$) [m$^2$/(rad/m)]")
+        ax.set_title("(d) profile spectral density", loc="left")
+        _legend_below(fig, [ax], ncol=2)
+        return _save(fig, path, title)
+
+
+MAIN_SCALARS = (("", "hic15"), ("", "peak_load_pelvis_N"), ("", "seat_travel_m"),
+                ("peak_abs_acceleration_", "pelvis_m_s2"), ("peak_abs_acceleration_", "head_m_s2"),
+                ("peak_abs_acceleration_", "wheel_m_s2"))
+"""The scalars a transient grid's figure shows unless the study names its own: (prefix, suffix)
+of the results.nc names, so that a passenger's (``driver_hic15``) and an axle's
+(``peak_abs_acceleration_front_wheel_m_s2``) share their quantity's panel."""
+LINE_STYLES = ("-", "--", ":", "-.")
+MAX_ANNOTATED_CELLS = 64
+MAX_ROW_CHARACTERS = 40
+"""A map of at most this many cells, and whose values fit in a row of this many characters,
+prints each cell's value."""
+MAX_VALUE_TICKS = 6
+"""A log grid axis of at most this many values is ticked at them."""
+
+
+def _units_text(units) -> str:
+    """A units attribute (UDUNITS spelling) as an axis label shows it: 1 -> -, m/s^2 -> m/s$^{2}$."""
+    if units in (None, ""):
+        return ""
+    return "-" if units == "1" else re.sub(r"\^(-?[\d.]+)", r"$^{\1}$", str(units))
+
+
+def _with_units(text: str, units) -> str:
+    u = _units_text(units)
+    return f"{text} [{u}]" if u else text
+
+
+def _axis_label(ds, name: str) -> str:
+    """A grid axis as the study file names it, with its meaning and units: "seat suspension stiffness (k3) [N/m]"."""
+    long_name = str(ds[name].attrs.get("long_name", ""))
+    short = long_name.split(",")[0].split(":")[0].strip()
+    return _with_units(f"{short} ({name})" if short and short != name else name, ds[name].attrs.get("units"))
+
+
+def _value_text(ds, name: str, value) -> str:
+    units = ds[name].attrs.get("units")
+    text = f"{value:g}" if isinstance(value, (float, int, np.floating, np.integer)) else str(value)
+    return f"{name} = {text}" + (f" {_units_text(units)}" if units not in (None, "", "1") else "")
+
+
+def _is_geometric(values) -> bool:
+    """Numeric grid values spread over a decade or more and more evenly in log than in linear spacing."""
+    v = np.asarray(values)
+    if v.dtype.kind not in "fiu" or len(v) < 3 or np.any(v <= 0) or v.max() / v.min() < 10:
+        return False
+    v = np.sort(v.astype(float))
+
+    def spread(d):
+        return np.std(d) / np.mean(d)
+    return bool(spread(np.diff(np.log(v))) < spread(np.diff(v)))
+
+
+def _axis_positions(ds, name: str):
+    """(positions, tick labels or None, log) of a grid axis: a text axis (a damper law) by index."""
+    values = ds[name].values
+    if values.dtype.kind not in "fiu":
+        return np.arange(len(values), dtype=float), [str(v) for v in values], False
+    return values.astype(float), None, _is_geometric(values)
+
+
+def _edges(positions, log: bool) -> np.ndarray:
+    """Cell edges around grid positions (midpoints; geometric on a log axis) for pcolormesh."""
+    p = np.log(positions) if log else np.asarray(positions, dtype=float)
+    if len(p) == 1:
+        e = np.array([p[0] - 0.5, p[0] + 0.5])
+    else:
+        mid = 0.5 * (p[1:] + p[:-1])
+        e = np.concatenate([[2 * p[0] - mid[0]], mid, [2 * p[-1] - mid[-1]]])
+    return np.exp(e) if log else e
+
+
+def _set_grid_axis(ax, ds, name: str, which: str) -> None:
+    """Scale, ticks and label of a grid axis: a text axis ticked by its values, a log axis of up to
+    :data:`MAX_VALUE_TICKS` values ticked at them (its decades would say little)."""
+    positions, ticks, log = _axis_positions(ds, name)
+    if log:
+        (ax.set_xscale if which == "x" else ax.set_yscale)("log")
+        if len(positions) <= MAX_VALUE_TICKS:
+            ticks = [f"{v:g}" for v in positions]
+        else:
+            _plain_log_labels(ax, which)
+    if ticks is not None:
+        (ax.set_xticks if which == "x" else ax.set_yticks)(positions, ticks)
+        (ax.xaxis if which == "x" else ax.yaxis).set_minor_locator(NullLocator())
+    (ax.set_xlabel if which == "x" else ax.set_ylabel)(_axis_label(ds, name))
+
+
+def grid_quantities(ds, names=None) -> list[str]:
+    """The scalars of a study's results (Dataset) a grid figure shows: ``names`` (a study's
+    ``[output] quantities``) if given, else :data:`MAIN_SCALARS` that it holds, else every
+    numeric variable on the grid."""
+    numeric = [str(v) for v in ds.data_vars if ds[v].dtype.kind in "fiu" and ds[v].ndim == len(ds.dims)
+               and np.isfinite(ds[v].values).any()]       # a quantity of failed cases only has nothing to draw
+    if names:
+        return [n for n in names if n in numeric]
+    picked = [v for prefix, suffix in MAIN_SCALARS for v in numeric if _is_main(v, prefix, suffix)]
+    return picked or numeric
+
+
+def _is_main(name: str, prefix: str, suffix: str) -> bool:
+    if not (name.startswith(prefix) and name.endswith(suffix)):
+        return False
+    middle = name[len(prefix):len(name) - len(suffix)]
+    return middle == "" or middle.endswith("_")
+
+
+def _panels(ds, names) -> dict:
+    """{panel title: [(variable, line label)]}: a main scalar's passengers or axles share a panel,
+    as do variables whose long names differ only after ': ' (the passenger, the axle) and whose units agree."""
+    panels = {}
+    for name in names:
+        long_name = str(ds[name].attrs.get("long_name", name))
+        quantity, _, member = long_name.rpartition(": ")
+        if not quantity:
+            quantity, member = long_name, ""
+        main = next((s for p, s in MAIN_SCALARS if _is_main(name, p, s)), None)
+        key = (main or quantity, ds[name].attrs.get("units"))
+        panels.setdefault(key, []).append((name, quantity, member))
+    return {_with_units(group[0][1] + (f": {group[0][2]}" if len(group) == 1 and group[0][2] else ""), key[1]):
+            sorted(((n, member) for n, _, member in group), key=lambda item: item[1]) for key, group in panels.items()}
+
+
+def _study_title(ds) -> str:
+    """The study's name and description, and its base road and model without the swept keys."""
+    attrs = ds.attrs
+    head = ": ".join(str(attrs[k]) for k in ("study_name", "description") if attrs.get(k))
+    try:
+        base = json.loads(attrs.get("base_case", "{}"))
+    except (TypeError, ValueError):
+        base = {}
+    road = {k: v for k, v in base.get("road", {}).items() if k not in ds.dims}
+    case = " ".join(str(p) for p in (road.get("type", ""), _road_text(road, "file", "{}"),
+                                     _road_text(road, "amplitude_m", "x_g = {:g} m")) if p)
+    case = ", ".join(p for p in (case, _road_text(road, "length_m", "l = {:g} m")) if p)
+    case = " ".join(p for p in (case, _road_text(road, "frequency_hz", "at {:g} Hz"),
+                                _road_text(road, "speed_kmh", "at {:g} km/h")) if p)
+    model = base.get("model", {}).get("name")
+    case = ", ".join(p for p in (case, _road_text(road, "phase_rad", "phi = {:.3g} rad"),
+                                 f"{model} model" if model else "") if p)
+    return "\n".join(p for p in (head, case) if p)
+
+
+def _road_text(road: dict, key: str, form: str) -> str:
+    return form.format(road[key]) if key in road else ""
+
+
+
+def plot_study_grid(ds, path: Path, quantities=None, title: str | None = None) -> Path | None:
+    """The natural figure of a transient study's results (a Dataset on its grid axes, with units
+    and long names): over one axis, lines of its scalars (:func:`grid_quantities` of
+    ``quantities``) against it; over two, a map of each; over more, lines over the first axis,
+    one per value of the second, at the first value of the others (the title says which).
+    None (nothing written) if no scalar has a value."""
+    axes_names = list(ds.dims)
+    names = grid_quantities(ds, quantities)
+    if not names or not axes_names:
+        return None
+    fixed = {a: ds[a].values[0] for a in axes_names[2:]}
+    view = ds.isel({a: 0 for a in fixed})
+    title = title or _study_title(ds)
+    if fixed:
+        title += "\n" + ", ".join(_value_text(ds, a, v) for a, v in fixed.items()) + \
+            f" (the first of {', '.join(str(ds.sizes[a]) for a in fixed)} values)"
+    with plt.rc_context(STYLE):
+        if len(axes_names) == 2:
+            return _grid_maps(view, axes_names, names, path, title)
+        return _grid_lines(view, axes_names[:2], names, path, title)
+
+
+def _panel_grid(count: int, width: float, height: float):
+    cols = min(3, count)
+    rows = math.ceil(count / cols)
+    fig, axes = _figure(rows, cols, (width * cols, height * rows + 1.2))
+    for ax in axes.ravel()[count:]:
+        ax.set_axis_off()
+    return fig, axes
+
+
+def _grid_lines(ds, axes_names, names, path, title):
+    """Lines over the first axis; one per value of the second (colours, the figure's legend) if
+    there is one; a panel's passengers or axles in their own colour (one axis) or line style
+    (two), told apart by the panel's legend."""
+    x_name = axes_names[0]
+    x = _axis_positions(ds, x_name)[0]
+    series = [None] if len(axes_names) == 1 else list(ds[axes_names[1]].values)
+    panels = _panels(ds, names)
+    fig, axes = _panel_grid(len(panels), 3.8, 2.9)
+    for ax, (panel_title, group) in zip(axes.ravel(), panels.items()):
+        members = []
+        for i, (name, member) in enumerate(group):
+            ls = LINE_STYLES[i % len(LINE_STYLES)] if series != [None] else "-"
+            for k, value in enumerate(series):
+                y = ds[name].values if value is None else ds[name].sel({axes_names[1]: value}).values
+                color = f"C{(i if value is None else k) % 10}"
+                ax.plot(x, y, ls, color=color, marker="o", ms=3, lw=1.1)
+            members.append(Line2D([], [], color="k" if series != [None] else f"C{i % 10}", ls=ls,
+                                  marker="o" if series == [None] else None, ms=3, label=member or name))
+        if len(group) > 1:
+            ax.legend(handles=members, fontsize=7)
+        ax.set_title("\n".join(textwrap.wrap(panel_title, 44)), loc="left", fontsize=8)
+        short = re.split(r",|:| \[| \(", panel_title)[0]
+        ax.set_ylabel("\n".join(textwrap.wrap(_with_units(short, ds[group[0][0]].attrs.get("units")), 32)))
+        _set_grid_axis(ax, ds, x_name, "x")
+    if series != [None]:
+        _legend_below(fig, axes, ncol=4, handles=[
+            Line2D([], [], color=f"C{k % 10}", marker="o", ms=3, label=_value_text(ds, axes_names[1], value))
+            for k, value in enumerate(series)])
+    return _save(fig, path, title)
+
+
+def _grid_maps(ds, axes_names, names, path, title):
+    x_name, y_name = axes_names
+    x, _, x_log = _axis_positions(ds, x_name)
+    y, _, y_log = _axis_positions(ds, y_name)
+    fig, axes = _panel_grid(len(names), 4.2, 3.4)
+    for ax, name in zip(axes.ravel(), names):
+        values = ds[name].transpose(y_name, x_name).values.astype(float)
+        mesh = ax.pcolormesh(_edges(x, x_log), _edges(y, y_log), np.ma.masked_invalid(values), cmap="viridis",
+                             shading="flat")
+        fig.colorbar(mesh, ax=ax, label=_with_units("", ds[name].attrs.get("units")).strip() or None)
+        digits, size = (3, 6) if len(x) <= 6 else (2, 5.5)       # narrower cells: shorter numbers
+        texts = np.vectorize(lambda v: "n/a" if not np.isfinite(v) else f"{v:.0f}" if abs(v) >= 10 ** digits
+                             else f"{v:.{digits}g}", otypes=[str])(values)
+        if values.size <= MAX_ANNOTATED_CELLS and max(len(t) for t in texts.ravel()) * len(x) <= MAX_ROW_CHARACTERS:
+            lo, hi = np.nanmin(values), np.nanmax(values)
+            for (i, j), v in np.ndenumerate(values):
+                dark = not np.isfinite(v) or (hi > lo and (v - lo) / (hi - lo) < 0.55)
+                ax.text(x[j], y[i], texts[i, j], ha="center", va="center", fontsize=size, color="w" if dark else "k")
+        ax.set_title("\n".join(textwrap.wrap(str(ds[name].attrs.get("long_name", name)), 46)), loc="left", fontsize=8)
+        _set_grid_axis(ax, ds, x_name, "x")
+        _set_grid_axis(ax, ds, y_name, "y")
+        ax.grid(False)
+    return _save(fig, path, title)

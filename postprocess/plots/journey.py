@@ -1,0 +1,76 @@
+"""Figures of a journey's verdicts (:func:`exudyn_models.studies.journey.journey_verdicts`)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from postprocess.exposure.daily import EVDV_FACTOR, HGCZ_FIGURE_RANGE_S, estimated_vdv, health_guidance_zone  # noqa: E402
+
+
+def _seat_name(seat: dict) -> str:
+    return seat["passenger"] or "passenger"
+
+
+def plot_health_zone(verdicts: dict, path: Path, title: str) -> Path:
+    """ISO 2631-1 Figure B.1: the health guidance caution zone of eq. (B.1) and of eq. (B.2) over
+    the daily exposure time, with each seat's day (its Wk-weighted equivalent RMS)."""
+    durations = np.geomspace(*HGCZ_FIGURE_RANGE_S, 200)
+    zones = [health_guidance_zone(1.0, float(t)) for t in durations]
+    fig, ax = plt.subplots(figsize=(7.5, 5.2))
+    styles = {"B.1": ("tab:orange", "eq. (B.1): a_w T^1/2"), "B.2": ("tab:blue", "eq. (B.2): a_w T^1/4")}
+    for line, (colour, label) in styles.items():
+        lower = [z[line]["lower_m_s2"] for z in zones]
+        upper = [z[line]["upper_m_s2"] for z in zones]
+        ax.fill_between(durations / 3600, lower, upper, color=colour, alpha=0.18, lw=0)
+        ax.plot(durations / 3600, lower, color=colour, lw=1.2, label=f"caution zone, {label}")
+        ax.plot(durations / 3600, upper, color=colour, lw=1.2)
+    day_h = verdicts["pattern"]["journeys_per_day"] * verdicts["journey_s"] / 3600
+    for k, seat in enumerate(verdicts["seats"]):
+        iso = seat["iso2631_1"]
+        a, b2 = iso["equivalent_rms_m_s2"], iso["health_guidance"]["B.2"]
+        colour = f"C{k + 2}"
+        ax.plot(day_h, a, "o", ms=8, color=colour, mec="k",
+                label=f"{_seat_name(seat)}: a_w {a:.3f} m/s^2 over {day_h:.3g} h (A(8) {iso['a8_m_s2']:.3f}), "
+                      f"B.1 {iso['health_guidance']['B.1']['zone']}")
+        # eq. (B.2) compares the day's VDV: drawn as the a_w whose eVDV = 1.4 a_w T^(1/4) it equals
+        vdv = b2["compared_vdv_m_s1_75"]
+        ax.plot(day_h, vdv / (EVDV_FACTOR * (day_h * 3600) ** 0.25), "D", ms=7, mfc="none", mec=colour, mew=1.8,
+                label=f"{_seat_name(seat)}: VDV {vdv:.2f} m/s^1.75 (eVDV {estimated_vdv(a, day_h * 3600):.2f}), "
+                      f"B.2 {b2['zone']}")
+    ax.set(xscale="log", yscale="log", xlabel="daily exposure time [h]",
+           ylabel="Wk-weighted equivalent RMS acceleration a_w [m/s^2]",
+           title=f"{title}\nISO 2631-1 Annex B health guidance caution zone, seat surface z")
+    ax.set_xticks([1 / 6, 0.5, 1, 2, 4, 8, 24], ["10 min", "30 min", "1", "2", "4", "8", "24"])
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7, loc="upper right")
+    fig.tight_layout()
+    fig.savefig(path, dpi=150)
+    plt.close(fig)
+    return path
+
+
+def plot_spine_peaks(verdicts: dict, path: Path, title: str) -> Path:
+    """Per seat, the number of shocks per journey whose peak exceeds a level: ISO 2631-5's
+    lumbar response A_z,i beside the model's own spinal load over the mass it carries."""
+    seats = verdicts["seats"]
+    fig, axes = plt.subplots(1, len(seats), figsize=(4.2 * len(seats) + 1, 4.6), squeeze=False, sharey=True)
+    for ax, seat in zip(axes[0], seats):
+        for key, colour, label in (("iso2631_5", "tab:red", "ISO 2631-5 lumbar response A_z,i"),
+                                   ("model_spine", "tab:green", "model spine: dF5 / (m5 + m6 + m7)")):
+            curve = seat[key]["peaks"]["exceedance"]
+            ax.step(curve["level_m_s2"], curve["per_journey"], where="post", color=colour,
+                    label=f"{label}, D = {seat[key]['acceleration_dose_m_s2']:.3g} m/s^2")
+        ax.set(xlabel="peak level [m/s^2]", yscale="log", title=_seat_name(seat))
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=7, loc="upper right")
+    axes[0][0].set_ylabel("peaks above the level, per journey")
+    fig.suptitle(f"{title}: per-shock peaks, ISO 2631-5 against the paper's spine (element 5)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=150)
+    plt.close(fig)
+    return path

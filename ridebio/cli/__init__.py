@@ -1,0 +1,11 @@
+"""``ridebio`` command line: it parses (:mod:`~ridebio.cli.options`), runs a command
+(:mod:`~ridebio.cli.commands`, which builds a request and calls the library) and prints
+(:mod:`~ridebio.cli.render`); :mod:`~ridebio.cli.program` ties them together.
+
+Each command imports what it runs inside its own function, so that ``ridebio --help``, a
+``--dry-run`` and every refused input answer without loading Exudyn, xarray, matplotlib or
+dask (about 2 s of imports); ``tests/test_public_api.py`` checks that the start loads none.
+"""
+from ridebio.cli.program import main
+
+__all__ = ["main"]

@@ -1,0 +1,6 @@
+"""``python -m ridebio.cli``."""
+import sys
+
+from ridebio.cli.program import main
+
+sys.exit(main())

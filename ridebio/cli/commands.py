@@ -1,0 +1,586 @@
+"""The commands: each builds its request from the parsed options, calls the library and returns its result
+(a dict, printed as text by :mod:`ridebio.cli.render` or as JSON)."""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from exudyn_models.analyses.transient import (
+    DEFAULT_STEP_S,
+    check_run_grid,
+    default_step_s,
+)
+from exudyn_models.core import json_output
+from exudyn_models.core.limits import MAX_CASES
+from exudyn_models.model.parameters import ParameterError
+from exudyn_models.studies.case_spec import named_model
+from ridebio.cli import render
+from ridebio.cli.status import EXIT_CASES_FAILED
+
+
+def _vehicle(args) -> dict:
+    """The ``--vehicle KEY=VALUE`` changes of a half or full car, as a ``[vehicle]`` table."""
+    return dict(getattr(args, "vehicle", None) or [])
+
+
+def _model(args):
+    """The model of ``--model``, ``--damper`` and ``--vehicle`` (checked: a vehicle only on the half and full cars)."""
+    return named_model(args.model, {"damper": args.damper}, _vehicle(args))
+
+
+def dry_run_plan(command: str, **items) -> dict:
+    """What ``--dry-run`` prints: the checked request and its size, nothing run."""
+    return {"command": command, "dry_run": True, **items}
+
+
+def modes_command(args) -> dict:
+    from exudyn_models.analyses.modes import modes
+    from exudyn_models.model.linearization import linearized
+    from exudyn_models.model.statics import static_equilibrium
+    from exudyn_models.solver.exudyn_system import exudyn_natural_frequencies_hz
+    from ridebio.paper.reproduction import PAPER_FREQUENCIES_HZ
+
+    model = _model(args)
+    if args.dry_run:
+        return dry_run_plan("modes", model=model.name, coordinates=model.dofs)
+    md = modes(model, args.calibration)
+    state = static_equilibrium(model)
+    exudyn_hz = exudyn_natural_frequencies_hz(linearized(model, args.calibration, state=state), state.x)
+    out = {
+        "model": args.model, "calibration": args.calibration, "damper": args.damper,
+        "frequencies_hz": [float(f) for f in md.frequencies_hz],
+        "exudyn_frequencies_hz": [float(f) for f in exudyn_hz],
+        "damped_frequencies_hz": [float(f) for f in md.damped_frequencies_hz],
+        "damping_ratios": [float(z) for z in md.damping_ratios],
+        "dominant_mass": md.dominant_mass(),
+        "mode_shapes": {n: [float(v) for v in row] for n, row in zip(md.mass_names, md.shapes)},
+        "paper_frequencies_hz": PAPER_FREQUENCIES_HZ.get(args.model),
+        "static_deformation_m": {e.deformation_label: float(d) for e, d in zip(model.elements, state.d)},
+    }
+    if not args.json:
+        print(f"{args.model} model, {args.calibration} calibration, natural frequencies [Hz]")
+        print(f"{'mode':>4} {'undamped':>9} {'Exudyn':>9} {'paper':>7} {'damped':>8} {'zeta':>6}  dominant")
+        print(f"{'':>4} {'[Hz]':>9} {'[Hz]':>9} {'[Hz]':>7} {'[Hz]':>8} {'[-]':>6}  mass")
+        for i, f in enumerate(md.frequencies_hz):
+            paper = PAPER_FREQUENCIES_HZ.get(args.model)
+            print(f"{i + 1:>4} {f:9.3f} {exudyn_hz[i]:9.3f} {f'{paper[i]:7.2f}' if paper else '      -'} "
+                  f"{md.damped_frequencies_hz[i]:8.3f} {md.damping_ratios[i]:6.3f}  {md.dominant_mass()[i]}")
+    return out
+
+
+def _tracks(args) -> dict:
+    """The ``--side`` and ``--right-delay-s`` of ``ridebio bump`` as a ``[road]`` table's keys
+    (none at their defaults: both sides, no delay)."""
+    tracks = {"side": args.side} if args.side != "both" else {}
+    if args.right_delay_s is not None:
+        tracks["right_delay_s"] = args.right_delay_s
+    return tracks
+
+
+def bump_command(args) -> dict:
+    from exudyn_models.analyses.transient import run_transient
+    from exudyn_models.analyses.transient_scalars import transient_scalars
+    from exudyn_models.roads.inputs import IsolatedIrregularity
+    from exudyn_models.roads.profile import require_two_tracks
+    from exudyn_models.studies.case_spec import two_track_road
+    from postprocess.measures.summary import transient_summary
+
+    if args.frequency is not None and (args.speed_kmh is not None or args.length is not None):
+        raise ValueError("give either --frequency or --speed-kmh with --length, not both")
+    if args.frequency is not None:
+        road = IsolatedIrregularity(args.amplitude, args.frequency, args.phase)
+    elif args.speed_kmh is not None and args.length is not None:
+        road = IsolatedIrregularity.from_speed(args.amplitude, args.speed_kmh / 3.6, args.length, args.phase)
+    else:
+        raise ValueError("give --frequency, or --speed-kmh and --length (omega = pi v0 / l)")
+    args.frequency = road.frequency_hz
+    model = _model(args)
+    road = two_track_road(_tracks(args), road)
+    require_two_tracks(model, road)
+    delays = model.base_delays_s(road.speed_m_s)       # a half or full car needs --speed-kmh with --length
+    step = default_step_s(road, model) if args.step is None else args.step
+    steps_factor = 3 if args.check_accuracy else 1     # the half-step run doubles the steps
+    check_run_grid(road, args.duration, step, float(max(delays)), model=model,
+                   max_steps=max(1, args.max_steps // steps_factor))
+    if args.dry_run:
+        return dry_run_plan("bump", model=model.name, road=road.describe(), duration_s=args.duration, step_s=step,
+                     steps=steps_factor * round(args.duration / step))
+    if args.check_accuracy:
+        from exudyn_models.analyses.accuracy import step_halving_estimate
+
+        result, accuracy = step_halving_estimate(model, road, args.duration, args.step,
+                                                 user_functions=args.user_functions, max_steps=args.max_steps)
+    else:
+        result = run_transient(model, road, args.duration, args.step, user_functions=args.user_functions,
+                               max_steps=args.max_steps)
+    summary = transient_summary(result)
+    summary["scalars"] = transient_scalars(summary)
+    render.print_warnings(summary.get("warnings", []))
+    if args.check_accuracy:
+        summary["accuracy"] = accuracy
+    if args.out:
+        from postprocess.datasets.histories import write_histories
+        from postprocess.plots.figures import plot_transient_histories
+
+        files = write_histories(result, args.out)
+        # the case as the user gave it: the speed and length, or the frequency
+        shape = {0.0: "bump", math.pi: "pothole"}.get(args.phase, f"irregularity (phi = {args.phase:.3g} rad)")
+        crossing = (f", l = {args.length:g} m at {args.speed_kmh:g} km/h (omega / 2 pi = {args.frequency:.3g} Hz)"
+                    if args.speed_kmh is not None else f" at {args.frequency:.3g} Hz")
+        case = f"{shape} x_g = {args.amplitude:g} m{crossing}{render.side_text(args)}, {args.damper} damper"
+        if any(model.passenger_names()):
+            from postprocess.plots.figures import plot_passenger_histories
+
+            files.append(plot_passenger_histories([(result, "", {})], args.out / "histories.png",
+                                                  f"{model.name.replace('-', ' ')}: {case}", summaries=[summary]))
+        else:
+            files.append(plot_transient_histories(
+                [result], [f"{model.name} model"], args.out / "histories.png", f"{model.name} model: {case}",
+                t_max_s=args.duration, summaries=[summary]))
+        (args.out / "summary.json").write_text(json_output.dumps(summary, indent=2))
+        summary["files"] = [str(f) for f in files] + [str(args.out / "summary.json")]
+    if not args.json:
+        kind = {0.0: "bump", math.pi: "pothole"}.get(args.phase, "irregularity")
+        print(f"{kind} x_g = {args.amplitude:g} m at {args.frequency:.4g} Hz, phi = {args.phase:.3g} rad"
+              f"{render.side_text(args)}, {args.damper} damper")
+        for line in render.per_unit("peak |acceleration|", summary["peak_abs_acceleration_m_s2"]):
+            print(line)
+        if summary["peak_load_N"]:                 # a half car reports them per passenger below
+            print("peak load [N]: " + ", ".join(f"{k} {v:.0f}" for k, v in summary["peak_load_N"].items()))
+        if "axles" in summary:                         # a half or full car, with or without passengers
+            for axle, q in summary["axles"].items():
+                print(f"{axle.replace('_', ' ')} {'axle' if '_' not in axle else 'corner'}: d2 range [m] "
+                      f"{q['d2_min_m']:.4f} .. {q['d2_max_m']:.4f}, tyre lift-off {q['tyre_liftoff_s'] * 1e3:.1f} ms, "
+                      f"on the stoppers {q['compression_stop_s'] * 1e3:.1f} ms (compression), "
+                      f"{q['extension_stop_s'] * 1e3:.1f} ms (extension)")
+            for name, q in summary["passengers"].items():
+                t1, t2 = q["hic15_window_s"]
+                print(f"{name}: pelvis {q['peak_abs_acceleration_m_s2']['pelvis']:.2f} m/s^2 "
+                      f"({q['peak_load_N']['pelvis']:.0f} N), HIC15 {q['hic15']:.4g} over [{t1:.4f}, {t2:.4f}] s, "
+                      f"seat separation {q['seat_separation_s'] * 1e3:.1f} ms")
+        else:
+            print(f"d2 range [m]: {summary['d2_min_m']:.4f} .. {summary['d2_max_m']:.4f}")
+            t1, t2 = summary["hic15_window_s"]
+            print(f"HIC15: {summary['hic15']:.4g} over [{t1:.4f}, {t2:.4f}] s")
+            print(f"tyre lift-off: {summary['tyre_liftoff_s'] * 1e3:.1f} ms in "
+                  f"{render.plural(len(summary['tyre_liftoff_intervals']), 'interval')}; seat separation: "
+                  f"{summary['seat_separation_s'] * 1e3:.1f} ms in "
+                  f"{render.plural(len(summary['seat_separation_intervals']), 'interval')}")
+        print(f"wall time {summary['settings']['wall_time_s']:.3f} s at step {summary['settings']['step_s'] * 1e3:g} ms")
+        if args.check_accuracy:
+            a = summary["accuracy"]
+            pelvis = ", ".join(f"peak {k[5:-4].replace('_', ' ')} {v * 100:.3f} %" for k, v in a.items()
+                               if k.endswith("pelvis_rel"))
+            times = ", ".join(f"{k[:-7].replace('_', ' ')} times {v * 1e3:.3f} ms" for k, v in a.items()
+                              if k.endswith("_time_s"))
+            print(f"estimated error (step halving): {pelvis}, {times}")
+        for f in summary.get("files", []):
+            print(f"wrote {f}")
+    return summary
+
+
+def run_command(args) -> dict:
+    import contextlib
+
+    from exudyn_models.analyses.harmonic import sweep_frequencies
+    from exudyn_models.studies.cases import run_case
+    from exudyn_models.studies.engine import run_study
+    from exudyn_models.studies.progress_files import ProgressFiles
+    from exudyn_models.studies.study_file import load_study
+
+    study = load_study(args.study, max_cases=args.max_cases)
+    render.print_warnings(study.attributes.get("warnings", []))
+    if args.dry_run:
+        journeys = {"segments": [s.describe() for s in study.journeys[0]["segments"]],
+                    "exposure": study.journeys[0]["pattern"].as_dict()} if study.journeys else {}
+        return dry_run_plan("run", study=study.name, cases=len(study.cases), grid_axes=study.grid_axes,
+                     analysis=study.cases[0].spec["analysis"] if study.cases else None, **journeys)
+    (args.out / "study.toml").write_text(study.attributes["study_file"])
+    sweeps = [c for c in study.cases if c.spec["analysis"] == "harmonic-sweep"]
+    per_frequency = bool(sweeps) and not (args.quiet or args.json)
+    # a sweep is one case: count its frequencies, as `ridebio sweep` does, not the sweeps
+    bar = ProgressFiles(args.out, {c.case_id: len(sweep_frequencies(**{k: c.spec["sweep"][k] for k in
+                                                                       ("fmin_hz", "fmax_hz", "df_hz", "direction")}))
+                                   for c in sweeps}, study.name, unit="frequency") if per_frequency \
+        else contextlib.nullcontext()
+    with bar:
+        summary = run_study(study.cases, args.out, run_case, workers=args.workers, scheduler=args.scheduler,
+                            progress=not (args.quiet or per_frequency), name=study.name, attributes=study.attributes,
+                            grid_axes=study.grid_axes,
+                            case_timeout_s=study.case_timeout_s if args.case_timeout is None else args.case_timeout)
+    if summary.failed:
+        args.exit_status = EXIT_CASES_FAILED
+    if not args.json:
+        print(f"{study.name}: {render.plural(summary.total, 'case')}, {summary.skipped} already done, {summary.computed} computed, "
+              f"{len(summary.failed)} failed, {summary.wall_time_s:.1f} s ({summary.workers})")
+        for f in summary.failed:
+            print(f"  failed {f['case_id']} {f['coordinates']}: {f['error']}")
+        for q in summary.quarantined:
+            print(f"  quarantined {q['file']} ({q['reason']}): recomputed; the file is kept as {q['moved_to']}")
+        for w in summary.warned:
+            print(f"  warning {w['case_id']} {w['coordinates']}: " + "; ".join(w["warnings"]))
+        if summary.results_file:
+            print(f"wrote {summary.results_file}")
+    result = summary.as_dict()
+    if study.ensembles:
+        result["ensembles"] = _study_ensembles(study, args.out, quiet=args.json)
+    if study.journeys:
+        result["journeys"] = _study_journeys(study, args.out, quiet=args.json)
+    if study.cases and study.cases[0].spec["analysis"] == "harmonic-sweep":
+        from ridebio.designs.sweeps import study_sweep_figures
+
+        result["figures"] = [str(f) for f in study_sweep_figures(study, args.out)]
+    elif study.cases and study.cases[0].spec["analysis"] == "transient" and study.grid_axes and summary.results_file:
+        import xarray as xr
+
+        from postprocess.plots.figures import plot_study_grid
+
+        with xr.open_dataset(summary.results_file) as ds:
+            figure = plot_study_grid(ds.load(), args.out / "results.png", study.cases[0].spec["output"].get("quantities"))
+        result["figures"] = [str(figure)] if figure else []
+    if not args.json:
+        for f in result.get("figures", []):
+            print(f"wrote {f}")
+    return result
+
+
+def _study_ensembles(study, out: Path, quiet: bool) -> list:
+    """Reduce each ensemble of a random-road study (mean PSDs against eq. (11), large-amplitude
+    samples, ISO 2631-1) into ``out/<label>.*``; an ensemble without finished samples is skipped."""
+    from ridebio.paper.section33 import write_ensemble
+
+    reports = []
+    for e in study.ensembles:
+        cases = [study.cases[i] for i in e["cases"]]
+        model = named_model(e["model"], e["parameters"], e["vehicle"])
+        title = f"{study.name}: " + (", ".join(f"{k} = {v}" for k, v in e["coordinates"].items()) or "ensemble")
+        try:
+            ensemble, files = write_ensemble(out, cases, model, e["road"], e["label"], title)
+        except RuntimeError as err:               # no finished sample (all failed)
+            reports.append({"label": e["label"], "coordinates": e["coordinates"], "error": str(err)})
+            continue
+        summary = ensemble.as_dict()
+        reports.append({"label": e["label"], "coordinates": e["coordinates"], **summary,
+                        "files": [str(f) for f in files]})
+        if not quiet:
+            rms, lin = summary["rms_acceleration_m_s2"], summary["linear_rms_acceleration_m_s2"]
+            masses = [m for m in rms if m.endswith(("wheel", "pelvis"))]
+            print(f"{e['label']}: {render.plural(summary['samples'], 'sample')}, {summary['large_amplitude_samples']} of large amplitude; "
+                  + ", ".join(f"RMS {m} {rms[m]:.3f} (eq. (11) {lin[m]:.3f}) m/s^2" for m in masses))
+            for f in files:
+                print(f"  wrote {f}")
+    return reports
+
+
+def _study_journeys(study, out: Path, quiet: bool) -> list:
+    """Compose each journey of a journey study into its verdicts per seat, written to ``out/<label>.*``."""
+    from ridebio.designs.journey_report import write_journey
+
+    reports = []
+    for j in study.journeys:
+        title = f"{study.name}: " + (", ".join(f"{k} = {v}" for k, v in j["coordinates"].items()) or "journey")
+        try:
+            verdicts, files = write_journey(out, j, study.cases, title)
+        except RuntimeError as err:               # no finished record
+            reports.append({"label": j["label"], "coordinates": j["coordinates"], "error": str(err)})
+            continue
+        reports.append({"label": j["label"], "coordinates": j["coordinates"], "files": [str(f) for f in files],
+                        "missing_records": verdicts["missing_records"],
+                        "seats": [render.seat_headline(seat) for seat in verdicts["seats"]]})
+        if not quiet:
+            print(f"{j['label']}: {verdicts['journey_s'] / 60:.4g} min, x {verdicts['pattern']['journeys_per_day']:g} a day"
+                  + (f"; INCOMPLETE, {render.plural(len(verdicts['missing_records']), 'record')} missing"
+                     if verdicts["missing_records"] else ""))
+            for seat in reports[-1]["seats"]:
+                print("  " + render.headline_text(seat))
+            for f in files:
+                print(f"  wrote {f}")
+    return reports
+
+
+def journey_command(args) -> dict:
+    from exudyn_models.studies.study_file import StudyFileError, load_study
+
+    kind = load_study(args.study, max_cases=args.max_cases).cases[0].spec["analysis"]
+    if kind != "journey-record":
+        raise StudyFileError(f"{args.study}: [study] analysis is not \"journey\" (this file runs "
+                             f"{kind} cases: use ridebio run)")
+    return run_command(args)
+
+
+def road_start_command(args) -> dict:
+    from ridebio.paper.road_start import SAMPLES, configurations, run_road_start
+
+    dampers = tuple(args.dampers)
+    lengths = tuple(args.lengths)
+    samples = SAMPLES if args.samples is None else args.samples
+    if args.dry_run:
+        from exudyn_models.studies.cases import ensemble_cases
+
+        configs = configurations(dampers, lengths, not args.no_whole_record)
+        for c in configs:           # every road checked before anything runs
+            ensemble_cases("coupled", c["road"], samples, 0, {"damper": c["damper"]}, max_cases=args.max_cases or MAX_CASES)
+        return dry_run_plan("road-start", ensembles=len(configs), cases=len(configs) * samples,
+                     labels=[c["label"] for c in configs])
+    numbers = run_road_start(args.out, samples, dampers, lengths, not args.no_whole_record, args.workers,
+                             progress=not args.json, max_cases=args.max_cases or MAX_CASES)
+    if not args.json:
+        print(f"road-start study written to {args.out}: road_start.md, road_start.json, road_start_samples.csv")
+    return {"out": str(args.out), **{k: numbers[k] for k in ("samples", "wall_time_s", "paper_counts")},
+            "seat_separation_samples": {k: e["seat_separation_samples"] for k, e in numbers["ensembles"].items()},
+            "length_dependence": numbers["length_dependence"]}
+
+
+def seat_map_command(args) -> dict:
+    from ridebio.designs.seat_map import seat_grid, seat_map
+
+    grid = seat_grid(tuple(args.kappa3), tuple(args.zeta3), args.max_cases or MAX_CASES)
+    if args.dry_run:
+        return dry_run_plan("seat-map", cases=len(grid[0]) * len(grid[1]), kappa3=grid[0].tolist(), zeta3=grid[1].tolist())
+    report = seat_map(args.out, args.amplitude, args.frequency, tuple(args.kappa3), tuple(args.zeta3),
+                      args.hic_limit, args.pelvis_load_limit, args.seat_travel_limit, args.damper, args.workers,
+                      progress=not args.json, max_cases=args.max_cases or MAX_CASES).as_dict()
+    if report["failed"]:
+        args.exit_status = EXIT_CASES_FAILED
+    if not args.json:
+        limits = [f"{name} <= {value:g}{unit}" for name, value, unit in (
+            ("HIC15", args.hic_limit, ""), ("pelvis peak load", args.pelvis_load_limit, " N"),
+            ("seat travel", args.seat_travel_limit, " m")) if value is not None]
+        print(f"seat map: {report['feasible_points']} of {report['total_points']} grid points within the limits "
+              f"({', '.join(limits) or 'no limit given'}), {report['wall_time_s']:.1f} s")
+        b = report["best"]
+        if b is None:
+            print("no grid point meets all the limits")
+        else:
+            print(f"best point (smallest pelvis peak load): kappa3 = {b['kappa3']:.3g} (k3 = {b['k3_N_m'] / 1e3:.4g} kN/m), "
+                  f"zeta3 = {b['zeta3']:.3g}: pelvis {b['peak_load_pelvis_N']:.0f} N, HIC15 {b['hic15']:.3g}, "
+                  f"seat travel {b['seat_travel_m'] * 1e3:.0f} mm")
+            if b["on_grid_edge"]:
+                print("note: the best point lies on the edge of the grid; the optimum may lie outside it")
+        for f in report["files"]:
+            print(f"wrote {f}")
+    return report
+
+
+def sweep_command(args):
+    import tempfile
+
+    from exudyn_models.analyses.harmonic import sweep_frequencies
+    from ridebio.designs.sweeps import harmonic_sweep, sweep_cases
+
+    directions = ("up", "down") if args.direction == "both" else (args.direction,)
+    cases = sweep_cases([args.amplitude], args.fmin, args.fmax, args.df, directions, args.model, args.damper,
+                        args.speed_kmh, _vehicle(args), args.left_right_phase, args.settling)
+    per_direction = len(sweep_frequencies(args.fmin, args.fmax, args.df, "up"))
+    if args.dry_run:
+        return dry_run_plan("sweep", cases=len(cases), frequencies_per_direction=per_direction, directions=list(directions))
+    with tempfile.TemporaryDirectory() as tmp:
+        out = args.out or Path(tmp)
+        run = harmonic_sweep(out, args.amplitude, args.fmin, args.fmax, args.df, directions, args.model,
+                             args.calibration, args.damper, args.workers, progress=not args.json,
+                             speed_kmh=args.speed_kmh, vehicle=_vehicle(args),
+                             left_right_phase_rad=args.left_right_phase, settling=args.settling)
+    points = run.points
+    if not args.json:
+        for line in render.sweep_table(points):
+            print(line)
+        print(f"{render.plural(len(points), 'point')}, {run.summary.wall_time_s:.1f} s ({run.summary.workers}); "
+              f"damper {args.damper}")
+        if args.out:
+            for f in run.files:
+                print(f"wrote {f}")
+    return points
+
+
+def branch_command(args) -> dict:
+    from exudyn_models.analyses.shooting import check_branch, check_left_right_phase
+    from ridebio.designs.branches import follow_branch
+
+    check_branch(args.fstart, args.fstop, args.period, args.ds)
+    model = _model(args)
+    check_left_right_phase(model, args.left_right_phase)
+    if args.dry_run:
+        model.base_delays_s(None if args.speed_kmh is None else args.speed_kmh / 3.6)
+        return dry_run_plan("branch", fstart_hz=args.fstart, fstop_hz=args.fstop, period=args.period, ds=args.ds)
+    branch = follow_branch(args.out, args.amplitude, args.fstart, args.fstop, args.period, args.ds, args.model,
+                           args.damper, progress=not args.json, speed_kmh=args.speed_kmh, vehicle=_vehicle(args),
+                           left_right_phase_rad=args.left_right_phase)
+    out = branch.as_dict()
+    if not args.json:
+        print(f"{render.plural(len(out['points']), 'orbit')} in {branch.wall_time_s:.1f} s; "
+              + ("bifurcations:" if branch.bifurcations else "no bifurcation"))
+        for b in branch.bifurcations:
+            mu = b["crossing_multiplier"]
+            print(f"  {b['kind']:<16} at {b['frequency_hz']:.4f} Hz (multiplier {mu.real:+.4f}{mu.imag:+.4f}j, "
+                  f"|mu| = {abs(mu):.4f})")
+        for f in branch.files:
+            print(f"wrote {f}")
+    return out
+
+
+def random_command(args) -> dict:
+    import tempfile
+
+    from exudyn_models.analyses.random_ensemble import canonical_road
+    from exudyn_models.studies.cases import ensemble_cases, run_case
+    from exudyn_models.studies.engine import run_study
+    from ridebio.paper.section33 import write_ensemble
+
+    if (args.road_class is None) == (args.sg_ref is None):
+        raise ValueError("give --road-class or --sg-ref (one of them)")
+    road = {"speed_kmh": args.speed_kmh, "length_m": args.length, "f_max_hz": args.fmax}
+    road.update({"road_class": args.road_class} if args.road_class else {"sg_ref": args.sg_ref})
+    if args.sg_unit != "cycle":
+        road["sg_unit"] = args.sg_unit
+    road.update({key: value for key, value in (("coherence", args.coherence), ("track_width_m", args.track_width),
+                                               ("ramp_s", args.ramp_s), ("discard_s", args.discard_s))
+                 if value is not None})
+    road = canonical_road(road)
+    model = _model(args)
+    if args.sample is not None:
+        return _rerun_sample(args, road)
+    cases = ensemble_cases(args.model, road, args.samples, args.seed, {"damper": args.damper}, vehicle=_vehicle(args),
+                           max_steps=args.max_steps, max_cases=args.max_cases or MAX_CASES)
+    if args.dry_run:
+        return dry_run_plan("random", model=model.name, road=road, samples=len(cases),
+                     steps_per_sample=round(road["length_m"] / (road["speed_kmh"] / 3.6) / DEFAULT_STEP_S))
+    with tempfile.TemporaryDirectory() as tmp:
+        out = args.out or Path(tmp)
+        run = run_study(cases, out, run_case, workers=args.workers, progress=not args.json, name="random road",
+                        case_timeout_s=args.case_timeout)
+        if run.failed:
+            args.exit_status = EXIT_CASES_FAILED
+        title = f"road {args.road_class or args.sg_ref}, {args.speed_kmh:g} km/h, {args.model} model, {args.damper} damper"
+        ensemble, files = write_ensemble(out, cases, model, road, "ensemble", title)
+        summary = {**ensemble.as_dict(), "wall_time_s": run.wall_time_s, "failed": run.failed}
+        if args.out:
+            summary["files"] = [str(f) for f in files]
+            (out / "ensemble.json").write_text(json_output.dumps(summary, indent=1))
+    if not args.json:
+        large = summary["large_amplitude_indices"]
+        seat = summary["seat_separation_sample_indices"]
+        print(f"{render.plural(summary['samples'], 'sample')}, {summary['large_amplitude_samples']} of large amplitude"
+              + (f" (indices {', '.join(map(str, large))})" if large else "")
+              + f", {summary['seat_separation_samples']} with a pelvis off its seat"
+              + (f" (indices {', '.join(map(str, seat))})" if seat else "") + f", {run.wall_time_s:.1f} s ({run.workers})")
+        from exudyn_models.analyses.transient_scalars import acceleration_unit
+
+        width = max(len(m) for m in summary["rms_acceleration_m_s2"])
+        for m, v in summary["rms_acceleration_m_s2"].items():
+            unit = acceleration_unit(m)
+            print(f"  RMS {m:<{width}} {v:8.3f} {unit:<7}  linear, eq. (11): "
+                  f"{summary['linear_rms_acceleration_m_s2'][m]:8.3f} {unit}")
+        iso = summary["iso2631"]
+        for seat in [k.removesuffix("seat_weighted_rms_m_s2") for k in iso if k.endswith("seat_weighted_rms_m_s2")]:
+            print(f"  ISO 2631-1 {seat.replace('_', ' ')}seat: weighted RMS {iso[seat + 'seat_weighted_rms_m_s2']:.3f} m/s^2, "
+                  f"VDV {iso[seat + 'seat_vdv_m_s1_75']:.3f} m/s^1.75, SEAT {iso[seat + 'seat_percent']:.1f} %")
+        for f in summary.get("files", []):
+            print(f"wrote {f}")
+    return summary
+
+
+def _rerun_sample(args, road: dict) -> dict:
+    """One sample of the ensemble (``--sample K``) with its histories, road and harmonics."""
+    import numpy as np
+
+    from exudyn_models.analyses.random_ensemble import DISCARD_S
+    from exudyn_models.studies.cases import RandomRoadCase, ensemble_cases
+    from postprocess.datasets.histories import write_histories
+
+    if not 0 <= args.sample < args.samples:
+        raise ValueError(f"--sample = {args.sample} is out of range: allowed 0 .. {args.samples - 1} (--samples {args.samples})")
+    if args.out is None:
+        raise ValueError("--sample needs --out (it writes the sample's histories)")
+    case = ensemble_cases(args.model, road, args.samples, args.seed, {"damper": args.damper},
+                          vehicle=_vehicle(args), max_steps=args.max_steps,
+                          max_cases=args.max_cases or MAX_CASES)[args.sample]
+    if args.dry_run:
+        return dry_run_plan("random", road=road, sample=args.sample, seed=case.spec["sample"]["seed"])
+    model, result, harmonics = RandomRoadCase.from_dict(case.spec).simulate()
+    files = write_histories(result, args.out, stem=f"sample_{args.sample}_histories")
+    path = args.out / f"sample_{args.sample}_harmonics.csv"
+    columns = ["n", "omega_rad_s", "amplitude_m", "phase_rad", "phase2_rad", "cross_spectral_ratio"]   # two tracks: 6
+    np.savetxt(path, harmonics, delimiter=",", header=",".join(columns[:harmonics.shape[1]]))
+    files.append(path)
+    rms = {m: float(np.sqrt(np.mean(result.of_mass("a", m)[result.t >= DISCARD_S] ** 2))) for m in model.mass_names}
+    out = {"sample": args.sample, "seed": case.spec["sample"]["seed"], "road": road, "damper": args.damper,
+           "rms_acceleration_m_s2": rms, "contact_loss_s": {k: float(sum(e - s for s, e in v))
+                                                           for k, v in result.contact_loss.items()},
+           "files": [str(f) for f in files]}
+    if not args.json:
+        print(f"sample {args.sample} (seed {out['seed']})")
+        for line in render.per_unit("RMS acceleration", rms, ".3f"):
+            print(line)
+        for f in files:
+            print(f"wrote {f}")
+    return out
+
+
+def profile_command(args) -> dict:
+    """A run over a measured road profile: peaks, HIC15, contact loss, ISO 2631-1 per seat, and
+    the profile's roughness class."""
+    from exudyn_models.analyses.profile_run import plan_profile_run, run_profile
+
+    model = _model(args)
+    profile_plan = plan_profile_run(args.file, args.speed_kmh, model, args.detrend, args.step, args.max_steps,
+                            args.elevation_scale)
+    if args.dry_run:
+        return dry_run_plan("profile", model=model.name, file=str(args.file), points=len(profile_plan.distance_m),
+                     duration_s=profile_plan.duration_s, step_s=profile_plan.step_s, steps=profile_plan.steps)
+    run = run_profile(profile_plan)
+    summary, result, rough = run.summary, run.result, run.roughness
+    render.print_warnings(summary["warnings"])
+    if args.out:
+        from exudyn_models.roads.random import road_class_densities
+        from postprocess.datasets.histories import write_histories
+        from postprocess.plots.figures import plot_profile_run
+
+        files = write_histories(result, args.out, dataset=run.to_dataset())
+        files.append(plot_profile_run(result, rough, args.out / "profile_run.png",
+                                      f"{args.file.name} at {args.speed_kmh:g} km/h, {model.name} model, "
+                                      f"{args.damper} damper", class_densities=road_class_densities))
+        files.append(args.out / "summary.json")
+        summary["files"] = [str(f) for f in files]
+        (args.out / "summary.json").write_text(json_output.dumps(summary, indent=2))
+    if not args.json:
+        r = summary["roughness"]
+        print(f"{args.file.name}: {summary['road']['length_m']:.1f} m, {summary['road']['points']} points at "
+              f"{args.speed_kmh:g} km/h ({result.t[-1]:.1f} s); " + (
+                  f"eq. (10) fit S_g(Omega_ref) = {r['sg_ref_m2_per_cycle_m']:.3g} m^2/(cycle/m): class "
+                  f"{r['paper_class']} (paper), G_d(n0) = {r['gd_n0_m3']:.3g} m^3: ISO 8608 class {r['iso_8608_class']}"
+                  if "error" not in r else f"not classified: {r['error']}"))
+        if "right_track_roughness" in summary:
+            right = summary["right_track_roughness"]
+            print("right track: " + (f"S_g(Omega_ref) = {right['sg_ref_m2_per_cycle_m']:.3g} m^2/(cycle/m): class "
+                                     f"{right['paper_class']} (paper), ISO 8608 class {right['iso_8608_class']}"
+                                     if "error" not in right else f"not classified: {right['error']}"))
+        print("peak |acceleration| [m/s^2]: " + ", ".join(f"{k} {v:.2f}" for k, v in
+                                                         summary["peak_abs_acceleration_m_s2"].items()
+                                                         if k.endswith(("wheel", "pelvis", "head"))))
+        nonlinear, linear = summary["linear"]["rms_acceleration_m_s2"], summary["linear"]["linear_rms_acceleration_m_s2"]
+        print("RMS acceleration [m/s^2], nonlinear / linearized model: " + ", ".join(
+            f"{m} {nonlinear[m]:.3f} / {linear[m]:.3f}" for m in nonlinear if m.endswith(("wheel", "pelvis"))))
+        for seat in [k.removesuffix("seat_weighted_rms_m_s2") for k in summary["iso2631"]
+                     if k.endswith("seat_weighted_rms_m_s2")]:
+            iso = summary["iso2631"]
+            print(f"ISO 2631-1 {seat.replace('_', ' ')}seat: weighted RMS {iso[seat + 'seat_weighted_rms_m_s2']:.3f} "
+                  f"m/s^2, VDV {iso[seat + 'seat_vdv_m_s1_75']:.3f} m/s^1.75, SEAT {iso[seat + 'seat_percent']:.1f} %")
+        for f in summary.get("files", []):
+            print(f"wrote {f}")
+    return summary
+
+
+def reproduce_command(args) -> dict:
+    from ridebio.paper.report import reproduce, write_docs_page
+
+    if args.docs_page and args.docs_page.resolve() == args.out.resolve():
+        raise ParameterError(f"--docs-page {args.docs_page} is the --out folder: allowed another folder "
+                             "(the documentation's page, e.g. docs/report)")
+    if args.dry_run:
+        return dry_run_plan("reproduce", harmonic=not args.no_harmonic, random=not args.no_random,
+                     road_start=args.road_start, settling=args.settling)
+    done = reproduce(args.out, progress=not args.json, workers=args.workers, harmonic=not args.no_harmonic,
+                     random=not args.no_random, road_start=args.road_start, settling=args.settling)
+    if args.docs_page:
+        done["docs_page"] = [str(f) for f in write_docs_page(args.out, args.docs_page)]
+    return done

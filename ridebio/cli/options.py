@@ -1,0 +1,415 @@
+"""The command line's parser: every subcommand, its options, their types and checks, and their help."""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from pathlib import Path
+
+from exudyn_models.analyses.transient import (
+    DEFAULT_STEP_S,
+    MAX_STEPS,
+    STEPS_PER_CROSSING,
+)
+from exudyn_models.core.limits import MAX_CASES, SETTLING
+from exudyn_models.core.mathops import USER_FUNCTIONS
+from exudyn_models.model.compositions import MODELS
+from exudyn_models.model.linearization import CALIBRATIONS
+from exudyn_models.model.parameters import DAMPER_LAWS
+from exudyn_models.roads.inputs import SIDES
+from exudyn_models.roads.random import TRACK_COHERENCES
+from ridebio.cli import commands
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors (no usage dump) and exit status 2."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _vehicle_change(text: str):
+    """KEY=VALUE of ``--vehicle``: a number, or JSON (``passengers=[["driver", 0.35, 0.37]]``)."""
+    key, sep, value = text.partition("=")
+    if not sep or not key:
+        raise argparse.ArgumentTypeError(f"--vehicle {text!r}: expected KEY=VALUE, e.g. rear_x_m=-0.9")
+    try:
+        return key, float(value)
+    except ValueError:
+        try:
+            return key, json.loads(value)
+        except json.JSONDecodeError:
+            raise argparse.ArgumentTypeError(f"--vehicle {key}={value!r}: expected a number or JSON") from None
+
+
+VEHICLE_HELP = ("half or full car: change a vehicle value, KEY=VALUE (repeatable): any HalfCarParameters or "
+                "FullCarParameters field (body_mass_kg=750, front_anti_roll_N_m_rad=0), <passenger>_x_m=X to move "
+                "a seat forward [m], on a full car <passenger>_y_m=Y to move it left [m], or passengers as JSON: "
+                "'[[\"driver\", 0.35]]' (half car: name, x), '[[\"driver\", 0.35, 0.37]]' (full car: name, x, y)")
+
+
+def _writable_folder(path: str) -> Path:
+    folder = Path(path)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        probe = folder / ".ridebio-write-test"
+        probe.write_text("")
+        probe.unlink()
+    except OSError as err:
+        raise argparse.ArgumentTypeError(f"cannot write to folder {path!r}: {err.strerror or err}")
+    return folder
+
+
+def _number(name: str, strict: bool):
+    """argparse type: a finite number > 0 (strict) or >= 0, with the option's name in the error."""
+    allowed = "a finite number > 0" if strict else "a finite number >= 0"
+
+    def parse(text):
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be a number, got {text!r}")
+        if not (math.isfinite(value) and (value > 0 if strict else value >= 0)):
+            raise argparse.ArgumentTypeError(f"{name} = {text} is out of range: allowed {allowed}")
+        return value
+    return parse
+
+
+def _count(name: str, low: int = 1):
+    """argparse type: an integer >= low (written 12 or 1e6)."""
+    def parse(text):
+        try:
+            value = int(text)
+        except ValueError:
+            try:
+                number = float(text)
+            except ValueError:
+                number = math.nan
+            if not (math.isfinite(number) and number.is_integer()):
+                raise argparse.ArgumentTypeError(f"{name} must be an integer, got {text!r}") from None
+            value = int(number)
+        if value < low:
+            raise argparse.ArgumentTypeError(f"{name} = {text} is out of range: allowed an integer >= {low}")
+        return value
+    return parse
+
+
+def _finite(name: str):
+    """argparse type: any finite number."""
+    def parse(text):
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be a number, got {text!r}") from None
+        if not math.isfinite(value):
+            raise argparse.ArgumentTypeError(f"{name} = {text} is out of range: allowed a finite number")
+        return value
+    return parse
+
+
+def _add_limits(p, steps: bool = False, cases: bool = False, timeout: bool = False) -> None:
+    """The cost-limit options of a subcommand (:mod:`exudyn_models.core.limits`)."""
+    if steps:
+        p.add_argument("--max-steps", type=_count("--max-steps"), default=MAX_STEPS,
+                       help=f"refuse a run of more time steps than this (default {MAX_STEPS:,})")
+    if cases:
+        p.add_argument("--max-cases", type=_count("--max-cases"),
+                       help=f"refuse a study of more cases than this (default: a study file's [run] max_cases, "
+                            f"else {MAX_CASES:,})")
+    if timeout:
+        p.add_argument("--case-timeout", type=_number("--case-timeout", strict=True), metavar="S",
+                       help="record a case still running after S seconds [s] as failed (TimeoutError) and go on "
+                            "(default: a study file's [run] case_timeout_s, else none)")
+
+
+HARMONIC_MODELS = ("coupled", "biodynamic", "half-car", "full-car")
+"""Models with a passenger, whose steady state under a harmonic road the sweeps classify."""
+
+
+HARMONIC_MODEL_HELP = ("coupled passenger on a quarter car (default), the biodynamic model driven at its base "
+                       "(Fig. 11), the half car or the full car (both need --speed-kmh)")
+
+
+LEFT_RIGHT_PHASES = {"in": 0.0, "anti": math.pi}
+"""Named left-right phases of ``--left-right-phase`` [rad]: in phase, antiphase."""
+
+
+def _left_right_phase(text: str) -> float:
+    """argparse type of ``--left-right-phase``: ``in`` (0), ``anti`` (pi) or a finite number of
+    degrees, as radians."""
+    if text in LEFT_RIGHT_PHASES:
+        return LEFT_RIGHT_PHASES[text]
+    try:
+        degrees = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--left-right-phase must be in, anti or a number of degrees, got {text!r}") \
+            from None
+    if not math.isfinite(degrees):
+        raise argparse.ArgumentTypeError(f"--left-right-phase = {text} is out of range: allowed in, anti or a finite "
+                                         "number of degrees")
+    return math.radians(degrees)
+
+
+SETTLING_HELP = ("how each frequency's transient is settled: extrapolated (default; jumps to the limit the "
+                 "once-per-period samples extrapolate to) or integrated (integrates until they repeat, the paper's "
+                 "method; about 4x the forcing periods)")
+
+
+LEFT_RIGHT_PHASE_HELP = ("full car: the right track's sine ahead of the left one: in (in phase), anti (antiphase) or "
+                         "an angle [degrees] (default: one road under both sides, in phase)")
+
+
+def _shared_options() -> tuple[argparse.ArgumentParser, ...]:
+    """The options several subcommands share, as argparse parents: (output, vehicle, damper, workers)."""
+    output = argparse.ArgumentParser(add_help=False)
+    output.add_argument("--json", action="store_true", help="print the result as one JSON object on stdout")
+    output.add_argument("--dry-run", action="store_true",
+                        help="check the input and print what would run (cases, steps), without running it")
+    vehicle = argparse.ArgumentParser(add_help=False)
+    vehicle.add_argument("--vehicle", type=_vehicle_change, action="append", metavar="KEY=VALUE", help=VEHICLE_HELP)
+    damper = argparse.ArgumentParser(add_help=False)
+    damper.add_argument("--damper", choices=DAMPER_LAWS, default="constant",
+                        help="suspension damper: constant c2 (default) or bilinear, eq. (4): c2c in compression, "
+                             "c2e in extension")
+    workers = argparse.ArgumentParser(add_help=False)
+    workers.add_argument("--workers", type=_count("--workers"),
+                         help="worker processes of a local dask cluster (default: all cores); 1 runs serially")
+    return output, vehicle, damper, workers
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="ridebio", description="Nonlinear seated-passenger biodynamics on quarter and half cars "
+                     "(Exudyn): modes, bumps and potholes, harmonic sweeps and shooting, random roads, measured "
+                     "profiles, ISO 2631-1 comfort, and study files run by a resumable study engine.")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    OUTPUT, VEHICLE, DAMPER, WORKERS = _shared_options()
+
+    m = sub.add_parser("modes", help="natural frequencies of a linearized model",
+                       description="Natural frequencies and mode shapes of a model linearized at static equilibrium.", parents=[OUTPUT, VEHICLE, DAMPER])
+    m.add_argument("--model", choices=list(MODELS), default="coupled",
+                   help="coupled 7-DOF passenger on a quarter car (default), the biodynamic model alone (base "
+                        "fixed), the quarter car alone, or the half car with its passengers")
+    m.add_argument("--calibration", choices=CALIBRATIONS, default="tangent",
+                   help="tangent: static tangent of every element (default); paper: seat-pelvis "
+                        "stiffness 58.3 kN/m, which reproduces the paper's table")
+    m.set_defaults(run=commands.modes_command)
+
+    b = sub.add_parser("bump", help="one transient bump or pothole run (eq. (8))",
+                       description="Run a model (the coupled quarter car, or the half car with its passengers) "
+                                   "over an isolated road irregularity, eq. (8): a bump, a pothole or a phase "
+                                   "between.", parents=[OUTPUT, VEHICLE, DAMPER])
+    b.add_argument("--amplitude", type=_number("--amplitude", strict=False), required=True,
+                   help="height of the irregularity x_g [m]")
+    b.add_argument("--model", choices=["coupled", "half-car", "full-car"], default="coupled",
+                   help="coupled quarter car (default), the half car with a driver and a rear passenger, or the "
+                        "full car with a driver and a rear-left passenger (both need --speed-kmh and --length: "
+                        "the rear wheels meet the bump wheelbase / v0 later)")
+    b.add_argument("--side", choices=SIDES, default="both",
+                   help="full car: the irregularity under the left wheels only, the right ones only, or both "
+                        "(default)")
+    b.add_argument("--right-delay-s", type=_finite("--right-delay-s"), metavar="S",
+                   help="full car, both sides: the right wheels meet the irregularity S seconds after the left "
+                        "ones [s] (a crossing at an angle; negative: the right side first)")
+    b.add_argument("--frequency", type=_number("--frequency", strict=True),
+                   help="omega / 2 pi [Hz] of the irregularity (its duration tau = 1 / (2 f))")
+    b.add_argument("--speed-kmh", type=_number("--speed-kmh", strict=True),
+                   help="instead of --frequency: vehicle speed v0 [km/h], with --length")
+    b.add_argument("--length", type=_number("--length", strict=True),
+                   help="instead of --frequency: irregularity length l [m]; omega = pi v0 / l")
+    phase = b.add_mutually_exclusive_group()
+    phase.add_argument("--phase", type=_finite("--phase"), default=0.0, help="phi [rad]: 0 bump (default), pi pothole")
+    phase.add_argument("--pothole", action="store_const", dest="phase", const=math.pi, help="same as --phase pi")
+    b.add_argument("--duration", type=_number("--duration", strict=True), default=3.0, help="simulated time [s] (default 3)")
+    b.add_argument("--step", type=_number("--step", strict=True),
+                   help=f"time step [s] (default {DEFAULT_STEP_S:g}, or tau / {STEPS_PER_CROSSING} if shorter)")
+    b.add_argument("--check-accuracy", action="store_true",
+                   help="also run at half the step and report the estimated errors (key 'accuracy')")
+    b.add_argument("--user-functions", choices=USER_FUNCTIONS, default="symbolic",
+                   help="Exudyn user functions: compiled symbolic (default) or Python")
+    b.add_argument("--out", type=_writable_folder, help="folder for histories (.nc, .csv), plot and summary")
+    b.set_defaults(run=commands.bump_command)
+
+    s = sub.add_parser("run", help="run a study file (TOML) through the study engine",
+                       description="Run every case of a study file; resumes where a previous run stopped.", parents=[OUTPUT])
+    s.add_argument("study", type=Path, help="study file (TOML), see studies/")
+    s.add_argument("--out", type=_writable_folder, required=True, help="output folder (cases/, results.nc, summary.json)")
+    s.add_argument("--workers", type=_count("--workers"),
+                   help="worker processes of a local dask cluster (default: all cores); 1 runs serially in-process")
+    s.add_argument("--scheduler", help="address of an existing dask scheduler, e.g. tcp://host:8786")
+    s.add_argument("--quiet", action="store_true", help="no progress bar")
+    s.set_defaults(run=commands.run_command)
+
+    j = sub.add_parser("journey", help="a day's journeys: ISO 2631-1 and ISO 2631-5 verdicts per seat",
+                       description="Run a journey study file (analysis = \"journey\": [[segment]] tables of random "
+                                   "roads, events and profiles, and [exposure]) and write each seat's verdicts: "
+                                   "A(8), VDV, the ISO 2631-1 caution zone, comfort, EU 2002/44/EC, ISO 2631-5 S_ed "
+                                   "and R, and the model's own spine beside them.", parents=[OUTPUT])
+    j.add_argument("study", type=Path, help="journey study file (TOML), see studies/example_journey.toml")
+    j.add_argument("--out", type=_writable_folder, required=True,
+                   help="output folder (cases/, results.nc, journey.json, .md, .csv and figures)")
+    j.add_argument("--workers", type=_count("--workers"),
+                   help="worker processes of a local dask cluster (default: all cores); 1 runs serially in-process")
+    j.add_argument("--scheduler", help="address of an existing dask scheduler, e.g. tcp://host:8786")
+    j.add_argument("--quiet", action="store_true", help="no progress bar")
+    j.set_defaults(run=commands.journey_command)
+
+    r = sub.add_parser("reproduce", help="write every implemented figure of the paper and a report",
+                       description="Reproduce the paper's figures (Fig. 2, Figs. 3-16) and the seat map, and write "
+                                   "report.md: each statement of Sections 3.1-3.3 beside our number and its verdict.",
+                       parents=[OUTPUT])
+    r.add_argument("--out", type=_writable_folder, required=True, help="output folder")
+    r.add_argument("--workers", type=_count("--workers"), help="workers of the sweeps (default: all cores)")
+    r.add_argument("--no-harmonic", action="store_true",
+                   help="skip Figs. 10-13 (the harmonic sweeps take about 3 minutes on 2 cores)")
+    r.add_argument("--settling", choices=SETTLING, default="extrapolated", help=SETTLING_HELP)
+    r.add_argument("--no-random", action="store_true",
+                   help="skip Figs. 14-16 (the random-road ensembles take about 8 minutes on 2 cores)")
+    r.add_argument("--road-start", action="store_true",
+                   help="also run the road-start study (Section 3.3's excessive-amplitude samples: the abrupt start "
+                        "against the fade-in, constant damper, 3900 samples; about 20 minutes on 2 cores)")
+    r.add_argument("--docs-page", type=_writable_folder, metavar="DIR",
+                   help="also copy report.md and the figures it shows into DIR (the documentation's page of "
+                        "the generated report: docs/report)")
+
+    sw = sub.add_parser("sweep", help="harmonic road: steady state over a frequency range (sequential continuation)",
+                        description="Steady-state response to a harmonic road, frequency by frequency, each starting "
+                                    "from the previous one's final state (Section 3.2).", parents=[OUTPUT, VEHICLE, DAMPER, WORKERS])
+    sw.add_argument("--amplitude", type=_number("--amplitude", strict=True), required=True,
+                    help="amplitude of the sine road x_g [m]")
+    sw.add_argument("--fmin", type=_number("--fmin", strict=True), required=True, help="lowest frequency [Hz]")
+    sw.add_argument("--fmax", type=_number("--fmax", strict=True), required=True, help="highest frequency [Hz]")
+    sw.add_argument("--df", type=_number("--df", strict=True), required=True, help="frequency step [Hz]")
+    sw.add_argument("--direction", choices=["up", "down", "both"], default="both",
+                    help="sweep up, down, or both (default), each continued from its own end")
+    sw.add_argument("--model", choices=HARMONIC_MODELS, default="coupled", help=HARMONIC_MODEL_HELP)
+    sw.add_argument("--speed-kmh", type=_number("--speed-kmh", strict=True),
+                    help="v0 [km/h]: the road's wavelength is v0 / f; the half and full cars need it (rear axle delay)")
+    sw.add_argument("--left-right-phase", type=_left_right_phase, metavar="in|anti|DEG", help=LEFT_RIGHT_PHASE_HELP)
+    sw.add_argument("--settling", choices=SETTLING, default="extrapolated", help=SETTLING_HELP)
+    sw.add_argument("--calibration", choices=CALIBRATIONS, default="tangent",
+                    help="calibration of the linear comparison curves (the nonlinear model is not changed)")
+    sw.add_argument("--out", type=_writable_folder, help="folder for sweep_*.nc, the figures and sweep_points.json")
+    sw.set_defaults(run=commands.sweep_command)
+
+    br = sub.add_parser("branch", help="harmonic road: follow periodic orbits by shooting, with their stability",
+                        description="Shooting (Newton on the stroboscopic map) and pseudo-arclength continuation of a "
+                                    "period-n branch, with Floquet multipliers and bifurcations.", parents=[OUTPUT, VEHICLE, DAMPER])
+    br.add_argument("--amplitude", type=_number("--amplitude", strict=True), required=True,
+                    help="amplitude of the sine road x_g [m]")
+    br.add_argument("--fstart", type=_number("--fstart", strict=True), required=True,
+                    help="frequency [Hz] of the first orbit (taken from a settled integration)")
+    br.add_argument("--fstop", type=_number("--fstop", strict=True), required=True, help="frequency [Hz] to continue to")
+    br.add_argument("--period", type=_count("--period"), default=1, help="orbit period in forcing periods (default 1)")
+    br.add_argument("--ds", type=_number("--ds", strict=True), default=0.05,
+                    help="pseudo-arclength step in scaled units [-]: the frequency in Hz, each coordinate by its "
+                         "range, so about the frequency step [Hz] where the branch is flat (default 0.05)")
+    br.add_argument("--model", choices=HARMONIC_MODELS, default="coupled", help=HARMONIC_MODEL_HELP)
+    br.add_argument("--speed-kmh", type=_number("--speed-kmh", strict=True),
+                    help="v0 [km/h]: the road's wavelength is v0 / f; the half and full cars need it (rear axle delay)")
+    br.add_argument("--left-right-phase", type=_left_right_phase, metavar="in|anti|DEG", help=LEFT_RIGHT_PHASE_HELP)
+    br.add_argument("--out", type=_writable_folder, help="folder for branch.nc and branch.png")
+    br.set_defaults(run=commands.branch_command)
+
+    rd = sub.add_parser("random", help="random road: a Monte Carlo ensemble against linear theory (Section 3.3)",
+                        description="Ensemble of random road samples (eqs. (10), (12)) through the study engine; "
+                                    "acceleration PSDs against eq. (11), large-amplitude samples.", parents=[OUTPUT, VEHICLE, DAMPER, WORKERS])
+    rd.add_argument("--road-class", choices=list("ABCDEFGH"),
+                    help="road class: S_g(Omega_ref) = 4e-6 x 4^k [m^2/(cycle/m)] for class k = 0 (A) .. 7 (H)")
+    rd.add_argument("--sg-ref", type=_number("--sg-ref", strict=True), help="S_g(Omega_ref) [m^2/(cycle/m)] instead of a class")
+    rd.add_argument("--sg-unit", choices=["cycle", "rad"], default="cycle",
+                    help="read S_g(Omega_ref) (and the class values) per cycle/m, the paper's stated unit "
+                         "(default), or per rad/m (2 pi times rougher)")
+    rd.add_argument("--speed-kmh", type=_number("--speed-kmh", strict=True), required=True, help="v0 [km/h]")
+    rd.add_argument("--samples", type=_count("--samples"), default=10, help="number of samples (default 10)")
+    rd.add_argument("--seed", type=_count("--seed", low=0), default=0, help="ensemble seed (default 0)")
+    rd.add_argument("--length", type=_number("--length", strict=True), default=2000.0,
+                    help="road length L per sample [m] (default 2000)")
+    rd.add_argument("--fmax", type=_number("--fmax", strict=True), default=25.0,
+                    help="highest road frequency [Hz] (default 25)")
+    rd.add_argument("--model", choices=["coupled", "quarter-car", "half-car", "full-car"], default="coupled",
+                    help="coupled passenger on a quarter car (default), the quarter car alone, the half car, or the "
+                         "full car on two correlated tracks")
+    rd.add_argument("--coherence", choices=TRACK_COHERENCES,
+                    help="full car: the left-right coherence of the two tracks: isotropic (from the single-track "
+                         "spectrum and the track width, the default) or power-law")
+    rd.add_argument("--track-width", type=_number("--track-width", strict=True), metavar="B",
+                    help="full car: distance B between the two tracks [m] (default: the car's front track)")
+    rd.add_argument("--ramp-s", type=_number("--ramp-s", strict=False), metavar="S",
+                    help="fade-in of each sample's road [s] (raised cosine; default 2, a car already driving); 0 "
+                         "applies eq. (12) abruptly at t = 0 to the car at static equilibrium and at rest")
+    rd.add_argument("--discard-s", type=_number("--discard-s", strict=False), metavar="S",
+                    help="start of each sample left out of its PSD, RMS and ISO 2631-1 values [s] (default 5: the "
+                         "fade-in and its transient); 0 keeps the whole record")
+    rd.add_argument("--out", type=_writable_folder, help="folder for the samples, ensemble.nc, ensemble_psd.png")
+    rd.add_argument("--sample", type=_count("--sample", low=0), help="rerun only sample K of the ensemble (same --seed, --samples) "
+                    "and write its histories and road harmonics to --out")
+    rd.set_defaults(run=commands.random_command)
+
+    pr = sub.add_parser("profile", help="a measured road profile (distance, elevation file) crossed at constant speed",
+                        description="Run a model over a measured road profile: a two-column file of distance [m] and "
+                                    "elevation [m], or for the full car a three-column one of distance, left and "
+                                    "right elevation [m] (commas, semicolons, tabs or spaces; # comments; one header line). "
+                                    "The elevation is taken relative to the first point, detrended and faded in over "
+                                    "the first 2 s.", parents=[OUTPUT, VEHICLE, DAMPER])
+    pr.add_argument("file", type=Path, help="profile file: distance [m], elevation [m] per line (full car: also "
+                                            "distance, left elevation, right elevation [m])")
+    pr.add_argument("--speed-kmh", type=_number("--speed-kmh", strict=True), required=True, help="v0 [km/h]")
+    pr.add_argument("--model", choices=["coupled", "half-car", "full-car"], default="coupled",
+                    help="coupled passenger on a quarter car (default), or the half or full car with its passengers")
+    pr.add_argument("--detrend", choices=["linear", "none"], default="linear",
+                    help="remove the profile's linear trend (grade), default, or keep it")
+    pr.add_argument("--step", type=_number("--step", strict=True), help="time step [s] (default 1 ms)")
+    pr.add_argument("--elevation-scale", type=_number("--elevation-scale", strict=True), metavar="FACTOR",
+                    help="factor from the file's elevation unit to metres [m per unit]: 0.001 for a file in mm, "
+                         "1 to read values that look like mm as metres (default: the file is in m, and one "
+                         "evidently in mm is refused)")
+    pr.add_argument("--out", type=_writable_folder, help="folder for histories (.nc, .csv), profile_run.png, summary.json")
+    pr.set_defaults(run=commands.profile_command)
+
+    rs = sub.add_parser("road-start", help="random roads: the abrupt start against the fade-in, and the samples "
+                                           "that throw the passenger off the seat (issue 17)",
+                        description="Class C at 60 km/h, S_g = 32e-6 at 120 km/h and class A at 120 km/h, samples of "
+                                    "1000 m, with the road faded in (ramp_s = 2 s) and applied abruptly (ramp_s = 0), "
+                                    "both damper laws; the abrupt class C ensemble also at other lengths and with "
+                                    "statistics over the whole record. Writes road_start.md/.json/_samples.csv and "
+                                    "figures to --out.", parents=[OUTPUT, WORKERS])
+    rs.add_argument("--out", type=_writable_folder, required=True, help="output folder (resumes a killed study)")
+    rs.add_argument("--samples", type=_count("--samples"), help="samples per ensemble (default 300)")
+    rs.add_argument("--dampers", nargs="+", choices=("constant", "bilinear"), default=["constant", "bilinear"],
+                    help="damper laws (default both)")
+    rs.add_argument("--lengths", nargs="*", type=_number("--lengths", strict=True), default=[500.0, 2000.0],
+                    metavar="L", help="further road lengths L [m] of the abrupt class C ensemble (default 500 2000; "
+                                      "none: no length study)")
+    rs.add_argument("--no-whole-record", action="store_true",
+                    help="skip the abrupt ensembles whose statistics keep the whole record (discard_s = 0)")
+    rs.set_defaults(run=commands.road_start_command)
+
+    sm = sub.add_parser("seat-map", help="HIC15 and pelvis peak load over seat stiffness and damping",
+                        description="Map HIC15 and the pelvis peak load over (kappa3, zeta3) for one bump, shade the "
+                                    "region within the limits and report the best point (smallest pelvis load).", parents=[OUTPUT, DAMPER, WORKERS])
+    sm.add_argument("--amplitude", type=_number("--amplitude", strict=True), default=0.10,
+                    help="height of the bump x_g [m] (default 0.10)")
+    sm.add_argument("--frequency", type=_number("--frequency", strict=True), default=10.0,
+                    help="omega / 2 pi of the bump [Hz] (default 10)")
+    sm.add_argument("--kappa3", type=float, nargs=3, default=[0.1, 2.0, 20], metavar=("MIN", "MAX", "N"),
+                    help="grid of the normalised seat stiffness kappa3 = sqrt(k3 / 500 kN/m) [-], linear "
+                         "(default 0.1 2.0 20)")
+    sm.add_argument("--zeta3", type=float, nargs=3, default=[0.05, 2.0, 12], metavar=("MIN", "MAX", "N"),
+                    help="grid of the seat damping ratio zeta3 [-], logarithmic (default 0.05 2.0 12)")
+    sm.add_argument("--hic-limit", type=_number("--hic-limit", strict=True),
+                    help="largest acceptable HIC15 [-] (eq. (9), accelerations in g, time in s)")
+    sm.add_argument("--pelvis-load-limit", type=_number("--pelvis-load-limit", strict=True),
+                    help="largest acceptable pelvis peak load [N]")
+    sm.add_argument("--seat-travel-limit", type=_number("--seat-travel-limit", strict=True),
+                    help="largest acceptable seat suspension travel, max d3 - min d3 [m]")
+    sm.add_argument("--out", type=_writable_folder, required=True, help="output folder")
+    sm.set_defaults(run=commands.seat_map_command)
+    r.set_defaults(run=commands.reproduce_command)
+    _add_limits(b, steps=True)
+    _add_limits(s, cases=True, timeout=True)
+    _add_limits(j, cases=True, timeout=True)
+    _add_limits(rd, steps=True, cases=True, timeout=True)
+    _add_limits(pr, steps=True)
+    _add_limits(sm, cases=True)
+    _add_limits(rs, cases=True)
+    return parser

@@ -1,0 +1,90 @@
+"""What the command line prints: plans, tables and lines of results (text only; ``--json`` prints the result itself)."""
+from __future__ import annotations
+
+import sys
+
+
+def plan_text(plan: dict) -> str:
+    """A :func:`plan` on one line, for ``--dry-run`` without ``--json`` (units in the keys' names)."""
+    def text(value):
+        if isinstance(value, float):
+            return f"{value:.4g}"
+        if isinstance(value, dict):
+            return "{" + ", ".join(f"{k} = {text(v)}" for k, v in value.items()) + "}"
+        if isinstance(value, (list, tuple)):
+            return "[" + ", ".join(text(v) for v in value) + "]"
+        return str(value)
+    items = ", ".join(f"{k} = {text(v)}" for k, v in plan.items() if k not in ("command", "dry_run"))
+    return f"{plan['command']}, dry run (nothing run): {items}"
+
+
+def print_warnings(warnings: list) -> None:
+    """A result's warnings (the model left its meaningful range, ...) on stderr, where they never mix with --json."""
+    for w in warnings:
+        print(f"warning: {w}", file=sys.stderr)
+
+
+def plural(n: int, noun: str) -> str:
+    """``1 interval``, ``3 intervals``."""
+    return f"{n} {noun}{'' if n == 1 else 's'}"
+
+
+def per_unit(title: str, values: dict, fmt: str = ".2f") -> list[str]:
+    """Lines ``title [unit]: name value, ...``, one per unit of the accelerations of the
+    coordinates in ``values`` (m/s^2; rad/s^2 for a body's pitch and roll)."""
+    from exudyn_models.analyses.transient_scalars import acceleration_unit
+
+    groups = {}
+    for name, value in values.items():
+        groups.setdefault(acceleration_unit(name), []).append(f"{name} {value:{fmt}}")
+    return [f"{title} [{unit}]: " + ", ".join(items) for unit, items in groups.items()]
+
+
+def side_text(args) -> str:
+    """Where the bump is, for ``ridebio bump``'s output: nothing when under both sides at once."""
+    if args.side != "both":
+        return f", under the {args.side} wheels only"
+    if args.right_delay_s:
+        return f", under both sides, the right {args.right_delay_s:g} s later"
+    return ""
+
+
+def seat_headline(seat: dict) -> dict:
+    """A seat's main verdicts, for the terminal and ``--json``."""
+    i1, i5 = seat["iso2631_1"], seat["iso2631_5"]
+    return {"seat": seat["passenger"] or "passenger", "a8_m_s2": i1["a8_m_s2"], "vdv8_m_s1_75": i1["vdv8_m_s1_75"],
+            "caution_zone_b1": i1["health_guidance"]["B.1"]["zone"], "caution_zone_b2": i1["health_guidance"]["B.2"]["zone"],
+            "eu_a8": i1["eu_directive"]["a8"]["status"], "eu_vdv": i1["eu_directive"]["vdv8"]["status"],
+            "compression_dose_mpa": i5["compression_dose_mpa"], "risk_factor": i5["risk_factor"],
+            "spine_dose_over_iso2631_5": seat["model_spine"]["dose_over_iso2631_5"]}
+
+
+def headline_text(h: dict) -> str:
+    return (f"{h['seat']}: A(8) {h['a8_m_s2']:.3f} m/s^2, VDV(8) {h['vdv8_m_s1_75']:.2f} m/s^1.75, caution zone "
+            f"(B.1) {h['caution_zone_b1']} / (B.2) {h['caution_zone_b2']}, EU A(8) {h['eu_a8']} / VDV {h['eu_vdv']}; "
+            f"ISO 2631-5 S_ed {h['compression_dose_mpa']:.3f} MPa, R {h['risk_factor']:.3f}; model spine dose "
+            f"{h['spine_dose_over_iso2631_5']:.2f} x ISO 2631-5's")
+
+
+def sweep_table(points: list) -> list[str]:
+    """``ridebio sweep``'s table: a header with the units, then one row per (direction, frequency):
+    the motion (period n in forcing periods, or the 0-1 test's K), the pelvis transmissibilities,
+    the wheels' RMS accelerations and the contacts lost."""
+    if not points:
+        return []
+    trans = [m for m in points[0]["transmissibility"] if m.endswith("pelvis")]
+    wheels = [m for m in points[0]["rms_acceleration_m_s2"] if m.endswith("wheel")]
+    columns = [f"T {m} [-]" for m in trans] + [f"RMS {m} [m/s^2]" for m in wheels]
+    widths = [max(len(c), 8) for c in columns]
+    lines = [f"{'dir':>4} {'f [Hz]':>7}  {'motion':<26}" + "".join(f" {c:>{w}}" for c, w in zip(columns, widths))
+             + "  contact loss"]
+    for p in points:
+        kind = p["classification"] + (f" (n = {p['period']})" if p["period"] else f" (K = {p['zero_one_K']:.2f})")
+        values = [p["transmissibility"][m] for m in trans] + [p["rms_acceleration_m_s2"][m] for m in wheels]
+        lost = [c.replace("_", " ") for c, lost in p["contact_loss"].items() if lost]
+        lines.append(f"{p['direction']:>4} {p['frequency_hz']:7.3f}  {kind:<26}"
+                     + "".join(f" {v:>{w}.3f}" for v, w in zip(values, widths)) + f"  {', '.join(lost) or 'none'}")
+    retried = [f"{p['direction']} {p['frequency_hz']:g} Hz" for p in points if p.get("step_retries")]
+    if retried:
+        lines.append("rerun at half the step after Exudyn's Newton iteration failed: " + ", ".join(retried))
+    return lines
