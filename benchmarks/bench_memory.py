@@ -16,7 +16,7 @@ from pathlib import Path
 from distributed import Client
 
 from exudyn_models.analyses.random_ensemble import ensemble_summary
-from exudyn_models.model.compositions import build_model
+from exudyn_models.model.registry import build_model
 from exudyn_models.studies.cases import case_parameters, ensemble_cases, run_case
 from exudyn_models.studies.engine import run_study, start_local_cluster
 

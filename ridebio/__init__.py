@@ -24,7 +24,7 @@ _EXPORTS = {
     "coupled_model": "exudyn_models.model.compositions", "biodynamic_model": "exudyn_models.model.compositions",
     "quarter_car_model": "exudyn_models.model.compositions", "half_car_model": "exudyn_models.model.compositions",
     "full_car_model": "exudyn_models.model.compositions",
-    "build_model": "exudyn_models.model.compositions", "linearized": "exudyn_models.model.linearization",
+    "build_model": "exudyn_models.model.registry", "linearized": "exudyn_models.model.linearization",
     # roads: eq. (8), harmonic, tabulated and measured profiles
     "IsolatedIrregularity": "exudyn_models.roads.inputs", "HarmonicRoad": "exudyn_models.roads.inputs",
     "TabulatedRoad": "exudyn_models.roads.inputs", "TwoTrackRoad": "exudyn_models.roads.inputs",

@@ -41,10 +41,10 @@ from exudyn_models.analyses.random_ensemble import (
     sample_road,
     sample_road_input,
 )
-from exudyn_models.analyses.shooting import harmonic_road
 from exudyn_models.model.compositions import coupled_model, full_car_model, half_car_model
 from exudyn_models.model.linearization import tangent_matrices
 from exudyn_models.model.parameters import HALF_CAR_DEFAULTS, PAPER_DEFAULTS, FullCarParameters, ParameterError
+from exudyn_models.roads.harmonic import harmonic_road
 from exudyn_models.roads.inputs import HarmonicRoad, TabulatedRoad, TwoTrackRoad
 from exudyn_models.roads.random import cross_spectral_ratio, ramp_in, synthesise_profile, synthesise_two_tracks
 

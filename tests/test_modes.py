@@ -2,8 +2,8 @@
 import numpy as np
 import pytest
 
-from exudyn_models.model.compositions import build_model
 from exudyn_models.model.linearization import element_tangent, linearized, tangent_matrices
+from exudyn_models.model.registry import build_model
 from exudyn_models.solver.exudyn_system import exudyn_damped_eigenvalues, exudyn_natural_frequencies_hz
 
 PAPER_MODELS = ["coupled", "biodynamic", "quarter-car"]

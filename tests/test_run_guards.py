@@ -17,8 +17,9 @@ from exudyn_models.analyses.transient import (
     max_step_s,
     run_transient,
 )
-from exudyn_models.model.compositions import build_model, coupled_model, quarter_car_model
+from exudyn_models.model.compositions import coupled_model, quarter_car_model
 from exudyn_models.model.parameters import PAPER_DEFAULTS, ParameterError
+from exudyn_models.model.registry import build_model
 from exudyn_models.roads.inputs import IsolatedIrregularity, Stationary, TabulatedRoad
 from exudyn_models.solver.integration import SolverFailed
 from postprocess.measures.injury import head_injury_criterion

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from exudyn_models.model.compositions import build_model
+from exudyn_models.model.registry import build_model
 from exudyn_models.solver.exudyn_system import static_residual_N
 
 PAPER_MODELS = ["coupled", "biodynamic", "quarter-car"]

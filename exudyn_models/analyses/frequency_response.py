@@ -19,10 +19,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from exudyn_models.analyses.shooting import check_left_right_phase
 from exudyn_models.model.components import BASE
 from exudyn_models.model.compositions import ChainModel
 from exudyn_models.model.linearization import tangent_matrices
+from exudyn_models.roads.harmonic import check_left_right_phase
 from exudyn_models.roads.random import cross_spectral_ratio, spectral_density
 
 

@@ -27,11 +27,12 @@ import numpy as np
 import xarray as xr
 
 from exudyn_models.analyses.harmonic_results import PoincareSection, SteadyState, coordinate_units
-from exudyn_models.analyses.shooting import harmonic_forcing, harmonic_road, shoot
+from exudyn_models.analyses.shooting import shoot
 from exudyn_models.analyses.transient import TransientResult
 from exudyn_models.core.checks import ParameterError, check_positive
 from exudyn_models.core.limits import MAX_SWEEP_FREQUENCIES, SETTLING, check_count, check_forcing_frequency
 from exudyn_models.model.statics import static_equilibrium
+from exudyn_models.roads.harmonic import harmonic_forcing, harmonic_road
 from exudyn_models.roads.inputs import HarmonicRoad, TwoTrackRoad
 from exudyn_models.solver.exudyn_system import build_exudyn_system
 from exudyn_models.solver.integration import DEFAULT_STEP_S, SolverFailed, case_context, solve, steps_per_period
@@ -218,7 +219,7 @@ def steady_state(model, road: HarmonicRoad | TwoTrackRoad, state=None, user_func
     """Steady response to one harmonic road from ``state`` = (x, v) at phase 0 (static equilibrium if None).
 
     ``road``: a :class:`~exudyn_models.roads.inputs.HarmonicRoad`, or on a full car the two tracks of
-    :func:`~exudyn_models.analyses.shooting.harmonic_road` (phase 0 and the period are the left track's).
+    :func:`~exudyn_models.roads.harmonic.harmonic_road` (phase 0 and the period are the left track's).
 
     The step is fixed (the monitor needs it); if Newton fails at a hard contact switch, the
     frequency is run again with half the step, up to STEP_RETRIES times. ``settling``: one of
@@ -306,7 +307,7 @@ def frequency_sweep(model, amplitude_m: float, frequencies_hz, user_functions="s
     half and full cars): the road is then a sine of wavelength v0 / f that reaches the rear axle
     wheelbase / v0 after the front one, so the phase between the axles changes along the sweep.
     ``left_right_phase_rad`` (a full car) puts the right track's sine that far ahead of the
-    left's at every frequency (:func:`~exudyn_models.analyses.shooting.harmonic_road`; None or 0: one track).
+    left's at every frequency (:func:`~exudyn_models.roads.harmonic.harmonic_road`; None or 0: one track).
 
     The first frequency starts from static equilibrium, whose transient can outlast MAX_PERIODS
     at high frequency; it is settled twice (the second run from the first one's end).
@@ -399,7 +400,7 @@ def sweep_record(model, amplitude_m: float, frequencies_hz, direction: str, user
     number of periodic, quasi-periodic and chaotic points and the forcing periods integrated,
     "dataset": :func:`sweep_dataset`}. Road amplitude x_g [m], frequencies [Hz] in sweep order;
     ``speed_kmh`` (v0) for the rear axles' delay (half and full car); ``left_right_phase_rad``
-    the right track's phase lead on a full car (:func:`~exudyn_models.analyses.shooting.harmonic_road`,
+    the right track's phase lead on a full car (:func:`~exudyn_models.roads.harmonic.harmonic_road`,
     stored as the attribute of :func:`track_attributes`); ``progress`` gets each point
     (:func:`frequency_sweep`); ``settling`` (:data:`~exudyn_models.core.limits.SETTLING`) is stored as an attribute."""
     speed = None if speed_kmh is None else speed_kmh / 3.6
@@ -422,7 +423,7 @@ def poincare_section(model, amplitude_m: float, frequency_hz: float, state, samp
                      left_right_phase_rad: float | None = None) -> PoincareSection:
     """The stroboscopic states (Fig. 13), ``samples`` of them from ``state`` = (x, x') (e.g. a
     sweep's :meth:`~exudyn_models.analyses.harmonic_results.Sweep.final_state`), after SETTLE_PERIODS
-    periods, on :func:`~exudyn_models.analyses.shooting.harmonic_road`; SolverFailed if the run fails."""
+    periods, on :func:`~exudyn_models.roads.harmonic.harmonic_road`; SolverFailed if the run fails."""
     road = harmonic_road(model, amplitude_m, frequency_hz, speed_m_s, left_right_phase_rad)
     period_s = 1.0 / frequency_hz
     n = model.dofs

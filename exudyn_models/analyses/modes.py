@@ -13,9 +13,10 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 
-from exudyn_models.model.compositions import ChainModel, build_model
+from exudyn_models.model.compositions import ChainModel
 from exudyn_models.model.linearization import LinearSystem, tangent_matrices
 from exudyn_models.model.parameters import PAPER_DEFAULTS
+from exudyn_models.model.registry import build_model
 
 
 @dataclass(frozen=True)

@@ -428,23 +428,3 @@ def full_car_model(p: ModelParameters = PAPER_DEFAULTS, car: FullCarParameters =
                              f"wheelbase {car.wheelbase_m:.2f} m, tracks {car.front_track_m:.2f}/{car.rear_track_m:.2f} m, "
                              f"{bars}",))
 
-
-MODELS = {"coupled": coupled_model, "biodynamic": biodynamic_model, "quarter-car": quarter_car_model,
-          "half-car": half_car_model, "full-car": full_car_model}
-VEHICLES = {"half-car": HalfCarParameters, "full-car": FullCarParameters}
-"""The vehicle parameter set of each model that takes one."""
-
-
-def build_model(name: str, p: ModelParameters = PAPER_DEFAULTS,
-                car: HalfCarParameters | FullCarParameters | None = None) -> ChainModel:
-    """Model by name: one of :data:`MODELS`; ``car`` (the vehicle) only for the half and full
-    cars, of the type :data:`VEHICLES` names."""
-    if name not in MODELS:
-        raise ValueError(f"model = {name!r} is unknown: allowed {', '.join(MODELS)}")
-    if car is None:
-        return MODELS[name](p)
-    if name not in VEHICLES:
-        raise ValueError(f"vehicle: the {name} model takes no vehicle parameters (only {', '.join(VEHICLES)} do)")
-    if not isinstance(car, VEHICLES[name]):
-        raise ValueError(f"vehicle: the {name} model takes {VEHICLES[name].__name__}, not {type(car).__name__}")
-    return MODELS[name](p, car)

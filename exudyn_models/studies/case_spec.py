@@ -21,20 +21,17 @@ from pathlib import Path
 
 from exudyn_models.analyses.transient import default_step_s
 from exudyn_models.core.checks import ParameterError, check_finite, check_positive
-from exudyn_models.model.compositions import MODELS, build_model
 from exudyn_models.model.linearization import CALIBRATIONS, linearized
 from exudyn_models.model.parameters import (
-    FULL_CAR_DEFAULTS,
-    HALF_CAR_DEFAULTS,
     PAPER_DEFAULTS,
     FullCarParameters,
     HalfCarParameters,
-    full_car_parameters,
     seat_stiffness_from_kappa3,
-    vehicle_parameters,
 )
+from exudyn_models.model.registry import MODELS, build_model
 from exudyn_models.roads.inputs import SIDES, IsolatedIrregularity, TwoTrackRoad
 from exudyn_models.roads.profile import RAMP_S, elevation_in_metres, profile_road, read_profile, require_two_tracks
+from exudyn_models.studies.registry import ANALYSES, CASE_FORMAT_VERSIONS
 
 VARIANTS = {"nonlinear": None, "linearized": "all", "biodynamic-linearized": {4, 5, 6, 7}}
 """Model variants: as written, linearized at static equilibrium (eq. (1), bilateral), or only
@@ -43,11 +40,11 @@ the biodynamic part (elements 4-7) linearized, its seat contact still separating
 ROAD_TYPES = ("bump", "pothole", "irregularity", "profile")
 """Eq. (8) roads, and a measured profile (``file``, read by the study file into the spec)."""
 
-VEHICLE_TABLES = {"half-car": (vehicle_parameters, HALF_CAR_DEFAULTS), "full-car": (full_car_parameters, FULL_CAR_DEFAULTS)}
+VEHICLE_TABLES = {m.name: (m.vehicle_from_table, m.default_vehicle) for m in MODELS.values() if m.vehicle is not None}
 """The ``[vehicle]`` table's parser and the default vehicle of each model that has one."""
 
 SCHEMA = {
-    "analysis": ("transient", "harmonic-sweep", "random-road", "journey"),
+    "analysis": tuple(ANALYSES),
     "model": {"name": tuple(MODELS), "variant": tuple(VARIANTS), "calibration": CALIBRATIONS},
     "road": {"type": ROAD_TYPES, "amplitude_m": float, "frequency_hz": float, "phase_rad": float,
              "speed_kmh": float, "length_m": float, "file": str, "detrend": ("linear", "none"),
@@ -225,11 +222,6 @@ def build_case_model(spec: dict):
 RUN_LIMITS = ("max_steps", "max_cases", "case_timeout_s")
 """``[run]`` keys that bound the cost of a study (:mod:`exudyn_models.core.limits`, the study engine's
 per-case timeout); not part of a case's id."""
-
-CASE_FORMAT_VERSIONS = {"transient": 6, "harmonic-sweep": 5, "random-road": 5, "journey-record": 1}
-"""Part of every case id, per analysis: raise it when a change of the code changes a case's
-results or the set of scalars, so resumed studies recompute instead of mixing old and new cases.
-Transient 6: per-axle and per-passenger scalars of the half car."""
 
 
 def case_duration_s(run: dict, road) -> float:

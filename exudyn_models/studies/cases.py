@@ -32,7 +32,7 @@ from exudyn_models.analyses.random_ensemble import (
     sample_record,
     sample_seeds,
 )
-from exudyn_models.analyses.transient import MAX_STEPS, run_transient
+from exudyn_models.analyses.transient import MAX_STEPS, check_run_grid, default_step_s, run_transient
 from exudyn_models.analyses.transient_scalars import (
     AXLE_SCALARS,
     MASSES,
@@ -68,7 +68,7 @@ from postprocess.measures.summary import physics_warnings, transient_summary
 
 __all__ = ["AXLE_SCALARS", "CASE_FORMAT_VERSIONS", "DEFAULT_SPEC", "MASSES", "PASSENGER_SCALARS", "ROAD_TYPES",
            "RUN_LIMITS", "SCALARS", "SCHEMA", "VARIANTS", "HarmonicSweepCase", "JourneyRecordCase", "RandomRoadCase",
-           "TransientCase",
+           "TransientCase", "TransientPlan",
            "build_case_model", "build_road", "case_duration_s", "case_from_dict", "case_key", "case_parameters",
            "case_vehicle", "comfort_names", "ensemble_cases", "named_model", "run_case", "scalar_names", "spec_model",
            "transient_case", "transient_scalars"]
@@ -100,6 +100,18 @@ class _TypedCase:
         """The study engine's case: the dict form, identified by :meth:`key`, at ``coordinates``."""
         return make_case(self.to_dict(), coordinates, key=self.key())
 
+
+
+@dataclass(frozen=True)
+class TransientPlan:
+    """A transient case as it will run (:meth:`TransientCase.plan`): the model, the road under
+    it, the duration [s], the step [s] and the number of steps of every run together."""
+
+    model: object
+    road: object
+    duration_s: float
+    step_s: float
+    steps: int
 
 
 @dataclass(frozen=True)
@@ -167,11 +179,29 @@ class TransientCase(_TypedCase):
     def simulate(self, comfort: bool = False):
         """Run it: (model as built, TransientResult); ``comfort``: the step must also resolve
         the Wk band (the accelerations will be weighted)."""
-        model, result, _ = self._integrate(comfort)
+        model, result, _ = self.integrate(comfort)
         return model, result
 
-    def _integrate(self, comfort: bool):
-        """(model, result, step-halving error estimates or {})."""
+    def plan(self, comfort: bool = False) -> TransientPlan:
+        """Everything checked before any work (the model, the road under it, the step grid
+        against the road, the highest mode and ``max_steps``): the run as it will go, nothing run.
+        With ``check_accuracy`` the half-step run counts too: all runs together take at most
+        ``max_steps`` steps (three times the steps of one)."""
+        spec = self.to_dict()
+        model = build_case_model(spec)
+        road = build_road(self.road, model)
+        duration = case_duration_s(spec["run"], road)
+        step = default_step_s(road, model) if self.step_s is None else self.step_s
+        runs = 3 if self.check_accuracy else 1
+        max_steps = int(self.max_steps or MAX_STEPS)
+        check_run_grid(road, duration, step, float(max(model.base_delays_s(road.speed_m_s))), model=model,
+                       comfort=comfort, max_steps=max(1, max_steps // runs))
+        return TransientPlan(model, road, duration, step, runs * round(duration / step))
+
+    def integrate(self, comfort: bool = False):
+        """Run it: (model, :class:`~exudyn_models.analyses.transient.TransientResult`, the
+        step-halving error estimates or {}): the one path of ``ridebio bump`` and of a study's
+        transient case. ``comfort``: the step must also resolve the Wk band."""
         spec = self.to_dict()
         model = build_case_model(spec)
         road = build_road(self.road, model)
@@ -194,7 +224,7 @@ class TransientCase(_TypedCase):
         ``check_accuracy`` the step-halving error estimates.
         """
         profile = self.road.get("type") == "profile"
-        model, result, estimate = self._integrate(comfort=profile)
+        model, result, estimate = self.integrate(comfort=profile)
         summary = transient_summary(result)
         scalars = transient_scalars(summary)
         if profile:                                   # ride comfort over a measured road

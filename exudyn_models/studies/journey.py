@@ -44,13 +44,14 @@ from exudyn_models.core.checks import ParameterError, is_finite_number
 from exudyn_models.roads.profile import RAMP_S as PROFILE_RAMP_S
 from exudyn_models.studies.case_spec import named_model, with_profile_points
 from exudyn_models.studies.cases import JourneyRecordCase, RandomRoadCase, TransientCase, build_road, case_duration_s
+from exudyn_models.studies.registry import ANALYSES
 from postprocess.exposure.journey import SegmentRecords, seat_journey
 from postprocess.exposure.seat import records_from_store
 from postprocess.iso2631.part5 import AGE_RANGE_YEARS
 
 SEGMENT_TYPES = ("random", "bump", "pothole", "profile")
 """Kinds of road segment of a journey."""
-JOURNEY_MODELS = ("coupled", "half-car", "full-car")
+JOURNEY_MODELS = ANALYSES["journey"].models
 """Models with a seated passenger that a journey can drive (the quarter car has no seat)."""
 DEFAULT_RECORD_S = 60.0
 """Simulated length [s] of each random-road record: 55 s counted after DISCARD_S."""

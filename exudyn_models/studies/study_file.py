@@ -49,12 +49,10 @@ from exudyn_models.analyses.random_ensemble import (
     check_road_tracks,
     check_sample_step,
 )
-from exudyn_models.analyses.shooting import check_left_right_phase
 from exudyn_models.analyses.transient import MAX_STEPS, check_run_grid, default_step_s
 from exudyn_models.core.checks import ParameterError, check_finite, check_non_negative, check_positive, is_finite_number
 from exudyn_models.core.errors import FileError
 from exudyn_models.core.limits import MAX_CASES, check_count, check_max_setting
-from exudyn_models.model.compositions import MODELS, build_model
 from exudyn_models.model.parameters import (
     SEAT_LATERAL_SUFFIX,
     SEAT_POSITION_SUFFIX,
@@ -63,6 +61,8 @@ from exudyn_models.model.parameters import (
     ModelParameters,
     check_parameter,
 )
+from exudyn_models.model.registry import MODELS, build_model
+from exudyn_models.roads.harmonic import check_left_right_phase
 from exudyn_models.roads.profile import profile_warnings
 from exudyn_models.studies.case_spec import VEHICLE_TABLES, named_model, profile_elevation, with_profile_points
 from exudyn_models.studies.cases import (
@@ -81,6 +81,7 @@ from exudyn_models.studies.cases import (
     scalar_names,
 )
 from exudyn_models.studies.journey import JOURNEY_MODELS, ExposurePattern, check_daily_time, journey_segments
+from exudyn_models.studies.registry import ANALYSES
 
 _PARAMETER_TYPES = {f.name: (str if f.name == "damper" else float) for f in dataclasses.fields(ModelParameters)}
 _PARAMETER_TYPES["kappa3"] = float
@@ -384,7 +385,7 @@ class _HarmonicSweep(_Analysis):
     :class:`~exudyn_models.studies.cases.HarmonicSweepCase` per direction and grid point."""
 
     _ROAD = {"amplitude_m": float, "speed_kmh": float, "left_right_phase_rad": float}
-    tables = {"model": {"name": ("coupled", "biodynamic", "half-car", "full-car")}, "parameters": _PARAMETER_TYPES,
+    tables = {"model": {"name": ANALYSES["harmonic-sweep"].models}, "parameters": _PARAMETER_TYPES,
               "vehicle": _VEHICLE_TYPES, "road": {"type": ("harmonic",), **_ROAD},
               "frequencies": {"fmin_hz": float, "fmax_hz": float, "df_hz": float, "direction": ("up", "down", "both")},
               "run": {"user_functions": ("symbolic", "python"), "settling": SETTLING, "max_cases": float,
@@ -445,7 +446,7 @@ class _RandomRoad(_Analysis):
     f_max_hz, optionally the fade-in ramp_s [s] and the statistics' start discard_s [s]), ``[ensemble] samples, seed``; one ensemble of ``samples``
     :class:`~exudyn_models.studies.cases.RandomRoadCase` per grid point."""
 
-    tables = {"model": {"name": ("coupled", "quarter-car", "half-car", "full-car")}, "parameters": _PARAMETER_TYPES,
+    tables = {"model": {"name": ANALYSES["random-road"].models}, "parameters": _PARAMETER_TYPES,
               "vehicle": _VEHICLE_TYPES, "road": ROAD_KEYS, "ensemble": {"samples": int, "seed": int},
               "run": {"step_s": float, "max_steps": float, "max_cases": float, "case_timeout_s": float}}
     sweepable = {"parameters": _PARAMETER_TYPES, "vehicle": _VEHICLE_TYPES, "road": ROAD_KEYS}

@@ -7,10 +7,9 @@ from pathlib import Path
 
 from exudyn_models.analyses.transient import (
     DEFAULT_STEP_S,
-    check_run_grid,
-    default_step_s,
 )
 from exudyn_models.core import json_output
+from exudyn_models.core.errors import InputError
 from exudyn_models.core.limits import MAX_CASES
 from exudyn_models.model.parameters import ParameterError
 from exudyn_models.studies.case_spec import named_model
@@ -77,42 +76,40 @@ def _tracks(args) -> dict:
     return tracks
 
 
-def bump_command(args) -> dict:
-    from exudyn_models.analyses.transient import run_transient
-    from exudyn_models.analyses.transient_scalars import transient_scalars
-    from exudyn_models.roads.inputs import IsolatedIrregularity
-    from exudyn_models.roads.profile import require_two_tracks
-    from exudyn_models.studies.case_spec import two_track_road
-    from postprocess.measures.summary import transient_summary
+def _bump_case(args):
+    """The :class:`~exudyn_models.studies.cases.TransientCase` of ``ridebio bump``'s options: the
+    same case a study file's ``[road] type = "bump"`` table describes."""
+    from exudyn_models.studies.cases import TransientCase
 
     if args.frequency is not None and (args.speed_kmh is not None or args.length is not None):
-        raise ValueError("give either --frequency or --speed-kmh with --length, not both")
+        raise InputError("give either --frequency or --speed-kmh with --length, not both")
     if args.frequency is not None:
-        road = IsolatedIrregularity(args.amplitude, args.frequency, args.phase)
+        crossing = {"frequency_hz": args.frequency}
     elif args.speed_kmh is not None and args.length is not None:
-        road = IsolatedIrregularity.from_speed(args.amplitude, args.speed_kmh / 3.6, args.length, args.phase)
+        crossing = {"speed_kmh": args.speed_kmh, "length_m": args.length}
     else:
-        raise ValueError("give --frequency, or --speed-kmh and --length (omega = pi v0 / l)")
-    args.frequency = road.frequency_hz
-    model = _model(args)
-    road = two_track_road(_tracks(args), road)
-    require_two_tracks(model, road)
-    delays = model.base_delays_s(road.speed_m_s)       # a half or full car needs --speed-kmh with --length
-    step = default_step_s(road, model) if args.step is None else args.step
-    steps_factor = 3 if args.check_accuracy else 1     # the half-step run doubles the steps
-    check_run_grid(road, args.duration, step, float(max(delays)), model=model,
-                   max_steps=max(1, args.max_steps // steps_factor))
-    if args.dry_run:
-        return dry_run_plan("bump", model=model.name, road=road.describe(), duration_s=args.duration, step_s=step,
-                     steps=steps_factor * round(args.duration / step))
-    if args.check_accuracy:
-        from exudyn_models.analyses.accuracy import step_halving_estimate
+        raise InputError("give --frequency, or --speed-kmh and --length (omega = pi v0 / l)")
+    kind = {0.0: "bump", math.pi: "pothole"}.get(args.phase, "irregularity")
+    road = {"type": kind, "amplitude_m": args.amplitude, **crossing,
+            **({"phase_rad": args.phase} if kind == "irregularity" else {}), **_tracks(args)}
+    return TransientCase(args.model, parameters={"damper": args.damper}, vehicle=_vehicle(args), road=road,
+                         duration_s=args.duration, step_s=args.step, user_functions=args.user_functions,
+                         check_accuracy=args.check_accuracy or None, max_steps=args.max_steps)
 
-        result, accuracy = step_halving_estimate(model, road, args.duration, args.step,
-                                                 user_functions=args.user_functions, max_steps=args.max_steps)
-    else:
-        result = run_transient(model, road, args.duration, args.step, user_functions=args.user_functions,
-                               max_steps=args.max_steps)
+
+def bump_command(args) -> dict:
+    from exudyn_models.analyses.transient_scalars import transient_scalars
+    from postprocess.measures.summary import transient_summary
+
+    case = _bump_case(args)
+    plan = case.plan()                                 # everything checked; a half or full car needs the speed
+    model, road = plan.model, plan.road
+    if args.frequency is None:                         # omega / 2 pi = v0 / (2 l), for the output's text
+        args.frequency = args.speed_kmh / 3.6 / (2.0 * args.length)
+    if args.dry_run:
+        return dry_run_plan("bump", model=model.name, road=road.describe(), duration_s=plan.duration_s,
+                            step_s=plan.step_s, steps=plan.steps)
+    model, result, accuracy = case.integrate()
     summary = transient_summary(result)
     summary["scalars"] = transient_scalars(summary)
     render.print_warnings(summary.get("warnings", []))
@@ -140,42 +137,8 @@ def bump_command(args) -> dict:
         (args.out / "summary.json").write_text(json_output.dumps(summary, indent=2))
         summary["files"] = [str(f) for f in files] + [str(args.out / "summary.json")]
     if not args.json:
-        kind = {0.0: "bump", math.pi: "pothole"}.get(args.phase, "irregularity")
-        print(f"{kind} x_g = {args.amplitude:g} m at {args.frequency:.4g} Hz, phi = {args.phase:.3g} rad"
-              f"{render.side_text(args)}, {args.damper} damper")
-        for line in render.per_unit("peak |acceleration|", summary["peak_abs_acceleration_m_s2"]):
+        for line in render.bump_lines(summary, args):
             print(line)
-        if summary["peak_load_N"]:                 # a half car reports them per passenger below
-            print("peak load [N]: " + ", ".join(f"{k} {v:.0f}" for k, v in summary["peak_load_N"].items()))
-        if "axles" in summary:                         # a half or full car, with or without passengers
-            for axle, q in summary["axles"].items():
-                print(f"{axle.replace('_', ' ')} {'axle' if '_' not in axle else 'corner'}: d2 range [m] "
-                      f"{q['d2_min_m']:.4f} .. {q['d2_max_m']:.4f}, tyre lift-off {q['tyre_liftoff_s'] * 1e3:.1f} ms, "
-                      f"on the stoppers {q['compression_stop_s'] * 1e3:.1f} ms (compression), "
-                      f"{q['extension_stop_s'] * 1e3:.1f} ms (extension)")
-            for name, q in summary["passengers"].items():
-                t1, t2 = q["hic15_window_s"]
-                print(f"{name}: pelvis {q['peak_abs_acceleration_m_s2']['pelvis']:.2f} m/s^2 "
-                      f"({q['peak_load_N']['pelvis']:.0f} N), HIC15 {q['hic15']:.4g} over [{t1:.4f}, {t2:.4f}] s, "
-                      f"seat separation {q['seat_separation_s'] * 1e3:.1f} ms")
-        else:
-            print(f"d2 range [m]: {summary['d2_min_m']:.4f} .. {summary['d2_max_m']:.4f}")
-            t1, t2 = summary["hic15_window_s"]
-            print(f"HIC15: {summary['hic15']:.4g} over [{t1:.4f}, {t2:.4f}] s")
-            print(f"tyre lift-off: {summary['tyre_liftoff_s'] * 1e3:.1f} ms in "
-                  f"{render.plural(len(summary['tyre_liftoff_intervals']), 'interval')}; seat separation: "
-                  f"{summary['seat_separation_s'] * 1e3:.1f} ms in "
-                  f"{render.plural(len(summary['seat_separation_intervals']), 'interval')}")
-        print(f"wall time {summary['settings']['wall_time_s']:.3f} s at step {summary['settings']['step_s'] * 1e3:g} ms")
-        if args.check_accuracy:
-            a = summary["accuracy"]
-            pelvis = ", ".join(f"peak {k[5:-4].replace('_', ' ')} {v * 100:.3f} %" for k, v in a.items()
-                               if k.endswith("pelvis_rel"))
-            times = ", ".join(f"{k[:-7].replace('_', ' ')} times {v * 1e3:.3f} ms" for k, v in a.items()
-                              if k.endswith("_time_s"))
-            print(f"estimated error (step halving): {pelvis}, {times}")
-        for f in summary.get("files", []):
-            print(f"wrote {f}")
     return summary
 
 
@@ -393,7 +356,8 @@ def sweep_command(args):
 
 
 def branch_command(args) -> dict:
-    from exudyn_models.analyses.shooting import check_branch, check_left_right_phase
+    from exudyn_models.analyses.shooting import check_branch
+    from exudyn_models.roads.harmonic import check_left_right_phase
     from ridebio.designs.branches import follow_branch
 
     check_branch(args.fstart, args.fstop, args.period, args.ds)

@@ -13,11 +13,12 @@ from exudyn_models.analyses.transient import (
 )
 from exudyn_models.core.limits import MAX_CASES, SETTLING
 from exudyn_models.core.mathops import USER_FUNCTIONS
-from exudyn_models.model.compositions import MODELS
 from exudyn_models.model.linearization import CALIBRATIONS
 from exudyn_models.model.parameters import DAMPER_LAWS
+from exudyn_models.model.registry import MODELS, model_names
 from exudyn_models.roads.inputs import SIDES
 from exudyn_models.roads.random import TRACK_COHERENCES
+from exudyn_models.studies.registry import ANALYSES
 from ridebio.cli import commands
 
 
@@ -122,12 +123,21 @@ def _add_limits(p, steps: bool = False, cases: bool = False, timeout: bool = Fal
                             "(default: a study file's [run] case_timeout_s, else none)")
 
 
-HARMONIC_MODELS = ("coupled", "biodynamic", "half-car", "full-car")
+HARMONIC_MODELS = ANALYSES["harmonic-sweep"].models
 """Models with a passenger, whose steady state under a harmonic road the sweeps classify."""
+PASSENGER_ON_ROAD_MODELS = model_names(passengers=True, road_contact=True)
+"""Models of ``bump`` and ``profile``: their figures and lines are per passenger and per axle."""
 
 
-HARMONIC_MODEL_HELP = ("coupled passenger on a quarter car (default), the biodynamic model driven at its base "
-                       "(Fig. 11), the half car or the full car (both need --speed-kmh)")
+
+
+def model_help(names, note: str = "") -> str:
+    """``--model``'s help: each model's description from the registry, the default first."""
+    return "; ".join(f"{n}: {MODELS[n].description}" + (" (default)" if n == "coupled" else "") for n in names) \
+        + (f". {note}" if note else "")
+
+
+HARMONIC_MODEL_HELP = model_help(HARMONIC_MODELS, "The half and full cars need --speed-kmh.")
 
 
 LEFT_RIGHT_PHASES = {"in": 0.0, "anti": math.pi}
@@ -178,7 +188,7 @@ def _shared_options() -> tuple[argparse.ArgumentParser, ...]:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="ridebio", description="Nonlinear seated-passenger biodynamics on quarter and half cars "
+    parser = _Parser(prog="ridebio", description="Nonlinear seated-passenger biodynamics on quarter, half and full cars "
                      "(Exudyn): modes, bumps and potholes, harmonic sweeps and shooting, random roads, measured "
                      "profiles, ISO 2631-1 comfort, and study files run by a resumable study engine.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -187,23 +197,21 @@ def build_parser() -> argparse.ArgumentParser:
     m = sub.add_parser("modes", help="natural frequencies of a linearized model",
                        description="Natural frequencies and mode shapes of a model linearized at static equilibrium.", parents=[OUTPUT, VEHICLE, DAMPER])
     m.add_argument("--model", choices=list(MODELS), default="coupled",
-                   help="coupled 7-DOF passenger on a quarter car (default), the biodynamic model alone (base "
-                        "fixed), the quarter car alone, or the half car with its passengers")
+                   help=model_help(MODELS))
     m.add_argument("--calibration", choices=CALIBRATIONS, default="tangent",
                    help="tangent: static tangent of every element (default); paper: seat-pelvis "
                         "stiffness 58.3 kN/m, which reproduces the paper's table")
     m.set_defaults(run=commands.modes_command)
 
     b = sub.add_parser("bump", help="one transient bump or pothole run (eq. (8))",
-                       description="Run a model (the coupled quarter car, or the half car with its passengers) "
+                       description="Run a model (the coupled quarter car, or the half or full car with its passengers) "
                                    "over an isolated road irregularity, eq. (8): a bump, a pothole or a phase "
                                    "between.", parents=[OUTPUT, VEHICLE, DAMPER])
     b.add_argument("--amplitude", type=_number("--amplitude", strict=False), required=True,
                    help="height of the irregularity x_g [m]")
-    b.add_argument("--model", choices=["coupled", "half-car", "full-car"], default="coupled",
-                   help="coupled quarter car (default), the half car with a driver and a rear passenger, or the "
-                        "full car with a driver and a rear-left passenger (both need --speed-kmh and --length: "
-                        "the rear wheels meet the bump wheelbase / v0 later)")
+    b.add_argument("--model", choices=PASSENGER_ON_ROAD_MODELS, default="coupled",
+                   help=model_help(PASSENGER_ON_ROAD_MODELS, "The half and full cars need --speed-kmh and --length: "
+                                   "the rear wheels meet the bump wheelbase / v0 later."))
     b.add_argument("--side", choices=SIDES, default="both",
                    help="full car: the irregularity under the left wheels only, the right ones only, or both "
                         "(default)")
@@ -326,9 +334,8 @@ def build_parser() -> argparse.ArgumentParser:
                     help="road length L per sample [m] (default 2000)")
     rd.add_argument("--fmax", type=_number("--fmax", strict=True), default=25.0,
                     help="highest road frequency [Hz] (default 25)")
-    rd.add_argument("--model", choices=["coupled", "quarter-car", "half-car", "full-car"], default="coupled",
-                    help="coupled passenger on a quarter car (default), the quarter car alone, the half car, or the "
-                         "full car on two correlated tracks")
+    rd.add_argument("--model", choices=ANALYSES["random-road"].models, default="coupled",
+                    help=model_help(ANALYSES["random-road"].models, "The full car runs on two correlated tracks."))
     rd.add_argument("--coherence", choices=TRACK_COHERENCES,
                     help="full car: the left-right coherence of the two tracks: isotropic (from the single-track "
                          "spectrum and the track width, the default) or power-law")
@@ -354,8 +361,8 @@ def build_parser() -> argparse.ArgumentParser:
     pr.add_argument("file", type=Path, help="profile file: distance [m], elevation [m] per line (full car: also "
                                             "distance, left elevation, right elevation [m])")
     pr.add_argument("--speed-kmh", type=_number("--speed-kmh", strict=True), required=True, help="v0 [km/h]")
-    pr.add_argument("--model", choices=["coupled", "half-car", "full-car"], default="coupled",
-                    help="coupled passenger on a quarter car (default), or the half or full car with its passengers")
+    pr.add_argument("--model", choices=PASSENGER_ON_ROAD_MODELS, default="coupled",
+                    help=model_help(PASSENGER_ON_ROAD_MODELS))
     pr.add_argument("--detrend", choices=["linear", "none"], default="linear",
                     help="remove the profile's linear trend (grade), default, or keep it")
     pr.add_argument("--step", type=_number("--step", strict=True), help="time step [s] (default 1 ms)")

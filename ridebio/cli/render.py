@@ -1,6 +1,7 @@
 """What the command line prints: plans, tables and lines of results (text only; ``--json`` prints the result itself)."""
 from __future__ import annotations
 
+import math
 import sys
 
 
@@ -87,4 +88,47 @@ def sweep_table(points: list) -> list[str]:
     retried = [f"{p['direction']} {p['frequency_hz']:g} Hz" for p in points if p.get("step_retries")]
     if retried:
         lines.append("rerun at half the step after Exudyn's Newton iteration failed: " + ", ".join(retried))
+    return lines
+
+
+def bump_lines(summary: dict, args) -> list[str]:
+    """``ridebio bump``'s text: the case, the peaks, per axle (or corner) and passenger the
+    suspension travel, contact losses and HIC15, the wall time, the step-halving estimates and
+    the files written."""
+    lines = []
+    kind = {0.0: "bump", math.pi: "pothole"}.get(args.phase, "irregularity")
+    lines.append(f"{kind} x_g = {args.amplitude:g} m at {args.frequency:.4g} Hz, phi = {args.phase:.3g} rad"
+                 f"{side_text(args)}, {args.damper} damper")
+    lines += per_unit("peak |acceleration|", summary["peak_abs_acceleration_m_s2"])
+    if summary["peak_load_N"]:                 # a half car reports them per passenger below
+        lines.append("peak load [N]: " + ", ".join(f"{k} {v:.0f}" for k, v in summary["peak_load_N"].items()))
+    if "axles" in summary:                         # a half or full car, with or without passengers
+        for axle, q in summary["axles"].items():
+            lines.append(f"{axle.replace('_', ' ')} {'axle' if '_' not in axle else 'corner'}: d2 range [m] "
+                         f"{q['d2_min_m']:.4f} .. {q['d2_max_m']:.4f}, tyre lift-off {q['tyre_liftoff_s'] * 1e3:.1f} ms, "
+                         f"on the stoppers {q['compression_stop_s'] * 1e3:.1f} ms (compression), "
+                         f"{q['extension_stop_s'] * 1e3:.1f} ms (extension)")
+        for name, q in summary["passengers"].items():
+            t1, t2 = q["hic15_window_s"]
+            lines.append(f"{name}: pelvis {q['peak_abs_acceleration_m_s2']['pelvis']:.2f} m/s^2 "
+                         f"({q['peak_load_N']['pelvis']:.0f} N), HIC15 {q['hic15']:.4g} over [{t1:.4f}, {t2:.4f}] s, "
+                         f"seat separation {q['seat_separation_s'] * 1e3:.1f} ms")
+    else:
+        lines.append(f"d2 range [m]: {summary['d2_min_m']:.4f} .. {summary['d2_max_m']:.4f}")
+        t1, t2 = summary["hic15_window_s"]
+        lines.append(f"HIC15: {summary['hic15']:.4g} over [{t1:.4f}, {t2:.4f}] s")
+        lines.append(f"tyre lift-off: {summary['tyre_liftoff_s'] * 1e3:.1f} ms in "
+                     f"{plural(len(summary['tyre_liftoff_intervals']), 'interval')}; seat separation: "
+                     f"{summary['seat_separation_s'] * 1e3:.1f} ms in "
+                     f"{plural(len(summary['seat_separation_intervals']), 'interval')}")
+    lines.append(f"wall time {summary['settings']['wall_time_s']:.3f} s at step {summary['settings']['step_s'] * 1e3:g} ms")
+    if args.check_accuracy:
+        a = summary["accuracy"]
+        pelvis = ", ".join(f"peak {k[5:-4].replace('_', ' ')} {v * 100:.3f} %" for k, v in a.items()
+                           if k.endswith("pelvis_rel"))
+        times = ", ".join(f"{k[:-7].replace('_', ' ')} times {v * 1e3:.3f} ms" for k, v in a.items()
+                          if k.endswith("_time_s"))
+        lines.append(f"estimated error (step halving): {pelvis}, {times}")
+    for f in summary.get("files", []):
+        lines.append(f"wrote {f}")
     return lines

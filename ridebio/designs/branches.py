@@ -13,7 +13,8 @@ import xarray as xr
 
 from exudyn_models.analyses.harmonic import steady_state, track_attributes
 from exudyn_models.analyses.harmonic_results import MULTIPLIER_DESCRIPTIONS, per_mass, response_descriptions
-from exudyn_models.analyses.shooting import continue_branch, harmonic_road, orbit_response
+from exudyn_models.analyses.shooting import continue_branch, orbit_response
+from exudyn_models.roads.harmonic import harmonic_road
 from exudyn_models.studies.case_spec import spec_model
 from postprocess.datasets.described import describe
 from ridebio.designs.sweeps import response_panels
@@ -140,7 +141,7 @@ def follow_branch(out: Path | None, amplitude_m: float, f_start_hz: float, f_sto
     """Continue the period-``period`` branch at road amplitude x_g [m] from the steady state at
     ``f_start_hz`` to ``f_stop_hz`` with step ``ds_step`` (scaled); ``speed_kmh`` (v0) is needed
     by the half and full cars, ``left_right_phase_rad`` puts the full car's right track ahead of
-    the left (:func:`~exudyn_models.analyses.shooting.harmonic_road`). With ``out``, write ``branch.nc`` (:meth:`Branch.to_dataset`) and
+    the left (:func:`~exudyn_models.roads.harmonic.harmonic_road`). With ``out``, write ``branch.nc`` (:meth:`Branch.to_dataset`) and
     ``branch.png`` there; ``progress`` prints each orbit's largest multiplier modulus."""
     from postprocess.plots.figures import BRANCH_PANELS, plot_branch  # matplotlib: only when figures are drawn
 

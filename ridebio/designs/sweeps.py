@@ -18,9 +18,9 @@ import xarray as xr
 from exudyn_models.analyses.frequency_response import linear_harmonic_response
 from exudyn_models.analyses.harmonic import check_settling, sweep_frequencies
 from exudyn_models.analyses.harmonic_results import Sweep, per_mass, response_descriptions, sweep_descriptions
-from exudyn_models.analyses.shooting import check_left_right_phase
 from exudyn_models.core import json_output
 from exudyn_models.model.statics import static_equilibrium
+from exudyn_models.roads.harmonic import check_left_right_phase
 from exudyn_models.studies.cases import HarmonicSweepCase, run_case, spec_model
 from exudyn_models.studies.engine import CasesFailed, StudySummary, run_study
 from exudyn_models.studies.progress_files import ProgressFiles
@@ -34,7 +34,7 @@ def sweep_cases(amplitudes, fmin_hz, fmax_hz, df_hz, directions=DIRECTIONS, mode
     """Study cases, one :class:`~exudyn_models.studies.cases.HarmonicSweepCase` per (amplitude [m],
     direction); frequencies [Hz]; ``speed_kmh`` (v0) is needed by the half and full cars,
     ``vehicle`` changes their ``[vehicle]`` values, ``left_right_phase_rad`` puts the full car's
-    right track ahead of the left (:func:`~exudyn_models.analyses.shooting.harmonic_road`; None: one track,
+    right track ahead of the left (:func:`~exudyn_models.roads.harmonic.harmonic_road`; None: one track,
     and the cases, their ids too, are those of before); ``settling``: how each frequency's
     transient is settled (:data:`~exudyn_models.core.limits.SETTLING`)."""
     phase = {} if left_right_phase_rad is None else {"left_right_phase_rad": float(left_right_phase_rad)}
@@ -77,7 +77,7 @@ def linear_curves(model, amplitudes, fmin_hz, fmax_hz, calibration="tangent", sp
                   left_right_phase_rad=None) -> dict:
     """{amplitude [m]: Dataset} of the model's linearization (eqs. (1), (11)) on 600 frequencies:
     ``rms_acceleration`` and ``transmissibility`` on (frequency, mass), as in :meth:`Sweep.to_dataset`
-    (the road of :func:`~exudyn_models.analyses.shooting.harmonic_road`)."""
+    (the road of :func:`~exudyn_models.roads.harmonic.harmonic_road`)."""
     f = np.linspace(fmin_hz, fmax_hz, 600)
     masses = model.mass_names
     described = response_descriptions(masses)
@@ -211,7 +211,7 @@ def harmonic_sweep(out: Path, amplitude_m: float, fmin_hz: float, fmax_hz: float
     and write into ``out``: ``sweep_<direction>.nc`` (:meth:`Sweep.to_dataset`), the figures
     against the ``calibration`` linearization (eq. (11)) and ``sweep_points.json``. ``speed_kmh``
     (v0) is needed by the half and full cars; ``left_right_phase_rad`` is the full car's right
-    track's phase lead (:func:`~exudyn_models.analyses.shooting.harmonic_road`); ``settling`` as in :func:`sweep_cases`."""
+    track's phase lead (:func:`~exudyn_models.roads.harmonic.harmonic_road`); ``settling`` as in :func:`sweep_cases`."""
     out = Path(out)
     stored, summary = run_sweeps(out, [amplitude_m], fmin_hz, fmax_hz, df_hz, directions, model, damper, workers,
                                  progress, speed_kmh, vehicle, left_right_phase_rad, settling)

@@ -22,8 +22,9 @@ import numpy as np
 from exudyn_models.analyses.modes import modes, natural_frequencies_versus
 from exudyn_models.analyses.transient import run_transient
 from exudyn_models.core import json_output
-from exudyn_models.model.compositions import build_model, coupled_model
+from exudyn_models.model.compositions import coupled_model
 from exudyn_models.model.parameters import PAPER_DEFAULTS, ModelParameters
+from exudyn_models.model.registry import build_model
 from exudyn_models.roads.inputs import IsolatedIrregularity
 from exudyn_models.studies.engine import shared_local_cluster
 from postprocess.datasets.histories import write_histories

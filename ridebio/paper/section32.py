@@ -18,7 +18,7 @@ from exudyn_models.analyses.frequency_response import linear_harmonic_response
 from exudyn_models.analyses.harmonic import frequency_sweep, poincare_section, strobe_coordinate, sweep_frequencies
 from exudyn_models.analyses.harmonic_results import Sweep
 from exudyn_models.core import json_output
-from exudyn_models.model.compositions import build_model
+from exudyn_models.model.registry import build_model
 from exudyn_models.model.statics import static_equilibrium
 from exudyn_models.studies.cases import case_parameters
 from exudyn_models.studies.engine import shared_local_cluster

@@ -15,7 +15,7 @@ import numpy as np
 from exudyn_models.analyses.ensemble_bands import ensemble_band_ratios
 from exudyn_models.analyses.random_ensemble import Ensemble, ensemble_summary, road_track_width_m, sample_road
 from exudyn_models.core import json_output
-from exudyn_models.model.compositions import build_model
+from exudyn_models.model.registry import build_model
 from exudyn_models.solver.integration import DEFAULT_STEP_S
 from exudyn_models.studies.cases import case_parameters, ensemble_cases, run_case
 from exudyn_models.studies.engine import CasesFailed, run_study, shared_local_cluster

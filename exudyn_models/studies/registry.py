@@ -1,0 +1,48 @@
+"""The analyses a study runs: one entry each, read by the study files, the case ids and the
+command line.
+
+An entry names the analysis as a study file's ``[study] analysis`` gives it, the ``analysis``
+of its case specs (what its case ids are made of), the models it runs (from
+:mod:`exudyn_models.model.registry`, by what the analysis needs) and its case format version.
+Its typed case is :data:`exudyn_models.studies.cases.CASE_TYPES`'s entry of that case name.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from exudyn_models.model.registry import model_names
+
+
+@dataclass(frozen=True)
+class Analysis:
+    """A registered analysis.
+
+    ``format_version`` is part of every case id of the analysis: raise it when a change of the
+    code changes a case's results or its set of scalars, so that resumed studies recompute
+    instead of mixing old and new cases.
+    """
+
+    name: str
+    case: str
+    models: tuple[str, ...]
+    format_version: int
+    description: str
+
+
+ANALYSES: dict[str, Analysis] = {a.name: a for a in (
+    Analysis("transient", "transient", model_names(), 6,
+             "one run over a bump, a pothole, an irregularity (eq. (8)) or a measured profile, reduced to scalars "
+             "(transient 6: per-axle and per-passenger scalars of the half car)"),
+    Analysis("harmonic-sweep", "harmonic-sweep", model_names(passengers=True), 5,
+             "a sweep of a harmonic road by sequential continuation (Section 3.2): the models with a passenger, "
+             "whose steady state it classifies"),
+    Analysis("random-road", "random-road", model_names(road_contact=True), 5,
+             "Monte Carlo samples of a random road (eqs. (10), (12), Section 3.3): the models on tyres"),
+    Analysis("journey", "journey-record", model_names(passengers=True, road_contact=True), 1,
+             "a day's journeys, its records composed into ISO 2631-1 and -5 verdicts per seat: the models "
+             "with a seated passenger on a road"),
+)}
+"""The registered analyses, by their study-file name."""
+
+CASE_FORMAT_VERSIONS = {a.case: a.format_version for a in ANALYSES.values()}
+"""The case format version of each case spec's ``analysis`` (part of every case id)."""
