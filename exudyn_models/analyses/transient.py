@@ -18,7 +18,7 @@ from exudyn_models.core.checks import ParameterError, check_positive
 from exudyn_models.model.compositions import ChainModel
 from exudyn_models.model.linearization import tangent_matrices
 from exudyn_models.model.statics import static_equilibrium
-from exudyn_models.roads.inputs import Delayed, HarmonicRoad, IsolatedIrregularity, TabulatedRoad, TwoTrackRoad
+from exudyn_models.roads.inputs import Delayed, TwoTrackRoad
 from exudyn_models.solver.exudyn_system import build_exudyn_system
 from exudyn_models.solver.integration import (
     DEFAULT_SPECTRAL_RADIUS,
@@ -142,9 +142,10 @@ def _base_roads(road) -> list[tuple[object, float]]:
     return out
 
 
-def _irregularities(road) -> list[tuple[IsolatedIrregularity, float]]:
-    """(irregularity of eq. (8), its delay [s]) on each track that has one."""
-    return [(base, delay) for base, delay in _base_roads(road) if isinstance(base, IsolatedIrregularity)]
+def _irregularities(road) -> list[tuple[object, float]]:
+    """(irregularity, its delay [s]) on each track that has one: a road crossed in a time
+    ``tau_s`` [s] (eq. (8), a step), which every wheel must cross within the run."""
+    return [(base, delay) for base, delay in _base_roads(road) if hasattr(base, "tau_s")]
 
 
 @functools.lru_cache(maxsize=1024)
@@ -169,20 +170,9 @@ def road_step_limit(road) -> tuple[float, str]:
 
 
 def _track_step_limit(base) -> tuple[float, str]:
-    if isinstance(base, IsolatedIrregularity):
-        return base.tau_s / MIN_STEPS_PER_CROSSING, (f"the road's crossing time tau = {base.tau_s:.3g} s needs at "
-                                                     f"least {MIN_STEPS_PER_CROSSING} steps")
-    if isinstance(base, HarmonicRoad):
-        return base.period_s / MIN_STEPS_PER_CROSSING, (f"the road's period {base.period_s:.3g} s needs at least "
-                                                        f"{MIN_STEPS_PER_CROSSING} steps")
-    if isinstance(base, TabulatedRoad):
-        t = np.asarray(base.t_s, dtype=float)
-        spacing = float(np.median(np.diff(t)))
-        speed = base.speed_m_s
-        at = f" ({spacing * speed:.3g} m at {speed * 3.6:.3g} km/h)" if speed else ""
-        # the table's own rounding (t = k dt in floating point) must not refuse a step equal to dt
-        return spacing * (1 + 1e-6), f"the road's point spacing in time, {spacing:.3g} s{at}, needs one step per point"
-    return math.inf, "the road is at rest"
+    """The road's own limit (:meth:`~exudyn_models.roads.inputs.RoadInput.step_limit`), at
+    MIN_STEPS_PER_CROSSING steps per crossing time or period."""
+    return base.step_limit(MIN_STEPS_PER_CROSSING)
 
 
 def mode_step_limit(model: ChainModel) -> tuple[float, str]:

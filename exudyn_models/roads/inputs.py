@@ -44,6 +44,11 @@ class RoadInput(Protocol):
 
     def describe(self) -> dict: ...
 
+    def step_limit(self, steps_per_crossing: int) -> tuple[float, str]:
+        """(largest time step [s] that resolves the road, why): its shortest feature (a crossing
+        time, a period) over ``steps_per_crossing``, or a table's point spacing."""
+        ...
+
 
 @dataclass(frozen=True)
 class Stationary:
@@ -63,6 +68,9 @@ class Stationary:
 
     def describe(self) -> dict:
         return {"road": "stationary"}
+
+    def step_limit(self, steps_per_crossing: int) -> tuple[float, str]:
+        return math.inf, "the road is at rest"
 
 
 @dataclass(frozen=True)
@@ -138,6 +146,10 @@ class IsolatedIrregularity:
         w = self.omega_rad_s
         return self._on(t, self.amplitude_m * w * ops.cos(w * t + self.phase_rad), ops)
 
+    def step_limit(self, steps_per_crossing: int) -> tuple[float, str]:
+        return self.tau_s / steps_per_crossing, (f"the road's crossing time tau = {self.tau_s:.3g} s needs at "
+                                                 f"least {steps_per_crossing} steps")
+
     def describe(self) -> dict:
         return {"road": "isolated irregularity, eq. (8)", "amplitude_m": self.amplitude_m,
                 "frequency_hz": self.frequency_hz, "phase_rad": self.phase_rad,
@@ -180,6 +192,10 @@ class HarmonicRoad:
 
     def velocity(self, t, ops: MathOps = NUMPY):
         return self.amplitude_m * self.omega_rad_s * ops.cos(self.omega_rad_s * t + self.phase_rad)
+
+    def step_limit(self, steps_per_crossing: int) -> tuple[float, str]:
+        return self.period_s / steps_per_crossing, (f"the road's period {self.period_s:.3g} s needs at least "
+                                                    f"{steps_per_crossing} steps")
 
     def describe(self) -> dict:
         return {"road": "harmonic", "amplitude_m": self.amplitude_m, "frequency_hz": self.frequency_hz,
@@ -237,6 +253,15 @@ class TabulatedRoad:
 
     def describe(self) -> dict:
         return {"road": self.description, "samples": len(self._t), "duration_s": float(self._t[-1] - self._t[0])}
+
+    def step_limit(self, steps_per_crossing: int) -> tuple[float, str]:
+        """The median point spacing in time (dz / v0): linear between points, a longer step
+        skips points, aliasing the shortest waves of the table (2 dz / v0 long)."""
+        spacing = float(np.median(np.diff(self._t)))
+        speed = self.speed_m_s
+        at = f" ({spacing * speed:.3g} m at {speed * 3.6:.3g} km/h)" if speed else ""
+        # the table's own rounding (t = k dt in floating point) must not refuse a step equal to dt
+        return spacing * (1 + 1e-6), f"the road's point spacing in time, {spacing:.3g} s{at}, needs one step per point"
 
 
 @dataclass(frozen=True)
@@ -375,3 +400,25 @@ def track_input(road: RoadInput, track: str) -> RoadInput:
     if isinstance(road, TwoTrackRoad):
         return road.track(track)
     return road
+
+
+def irregularity_from_table(road: dict) -> IsolatedIrregularity:
+    """The irregularity of eq. (8) of a ``[road]`` table: ``type`` bump (phi = 0), pothole (pi) or
+    irregularity (``phase_rad``), ``amplitude_m``, and ``frequency_hz`` or ``speed_kmh`` with ``length_m``."""
+    kind = road.get("type", "bump")
+    phase = {"bump": 0.0, "pothole": math.pi}.get(kind, road.get("phase_rad", 0.0))
+    if kind != "irregularity" and "phase_rad" in road:
+        raise ParameterError(f"road.phase_rad is only allowed with road.type = 'irregularity', not {kind!r}")
+    unused = sorted(set(road) & {"file", "detrend", "elevation_scale", "distance_m", "elevation_m", "right_elevation_m"})
+    if unused:
+        raise ParameterError(f"road.{unused[0]} is only used by road.type = 'profile', not {kind!r}")
+    if "amplitude_m" not in road:
+        raise ParameterError(f"road.amplitude_m: missing (the height x_g of the {kind} [m], eq. (8))")
+    if "frequency_hz" in road and ("speed_kmh" in road or "length_m" in road):
+        raise ParameterError("road: give frequency_hz, or speed_kmh with length_m, not both")
+    if "frequency_hz" in road:
+        return IsolatedIrregularity(road["amplitude_m"], road["frequency_hz"], phase)
+    if "speed_kmh" in road and "length_m" in road:
+        check_positive("road.speed_kmh", road["speed_kmh"])
+        return IsolatedIrregularity.from_speed(road["amplitude_m"], road["speed_kmh"] / 3.6, road["length_m"], phase)
+    raise ParameterError("road: needs frequency_hz, or speed_kmh and length_m")

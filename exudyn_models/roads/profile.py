@@ -302,3 +302,28 @@ def roughness(distance_m, elevation_m, detrend: str = "linear") -> dict:
             "omega_rad_m": omega, "density_m2_per_rad_m": g_rad,
             "fitted_m2_per_rad_m": spectral_density(np.maximum(omega, 1e-12), g_ref_rad),
             "omega_ref_rad_m": OMEGA_REF_RAD_M}
+
+
+def profile_elevation(road: dict):
+    """The elevation [m] of a profile ``[road]`` table with its points: ``elevation_m`` (one
+    track), or (n, 2) pairs of it and ``right_elevation_m`` (a three-column file: two tracks)."""
+    if "right_elevation_m" not in road:
+        return road["elevation_m"]
+    if len(road["right_elevation_m"]) != len(road["elevation_m"]):
+        raise ParameterError(f"road.right_elevation_m: {len(road['right_elevation_m'])} points is out of range: "
+                             f"allowed one per distance ({len(road['elevation_m'])})")
+    return list(zip(road["elevation_m"], road["right_elevation_m"]))
+
+
+def profile_from_table(road: dict):
+    """The measured profile of a ``[road]`` table with ``type = "profile"`` and its points
+    (``distance_m``, ``elevation_m``, ``right_elevation_m`` for two tracks, as the study file
+    reads them from ``file``), crossed at ``speed_kmh``, detrended by ``detrend``."""
+    if "distance_m" not in road or "speed_kmh" not in road:
+        raise ParameterError("road: a profile needs file (or distance_m and elevation_m) and speed_kmh")
+    unused = sorted(set(road) & {"amplitude_m", "frequency_hz", "phase_rad", "length_m"})
+    if unused:
+        raise ParameterError(f"road.{unused[0]} is not used by a profile road")
+    check_positive("road.speed_kmh", road["speed_kmh"])
+    return profile_road(road["distance_m"], profile_elevation(road), road["speed_kmh"] / 3.6, road.get("detrend", "linear"),
+                        f"profile {road.get('file', '')}".strip())

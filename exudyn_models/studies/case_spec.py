@@ -16,7 +16,6 @@ both.
 """
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 from exudyn_models.analyses.transient import default_step_s
@@ -29,16 +28,18 @@ from exudyn_models.model.parameters import (
     seat_stiffness_from_kappa3,
 )
 from exudyn_models.model.registry import MODELS, build_model
-from exudyn_models.roads.inputs import SIDES, IsolatedIrregularity, TwoTrackRoad
-from exudyn_models.roads.profile import RAMP_S, elevation_in_metres, profile_road, read_profile, require_two_tracks
+from exudyn_models.roads.inputs import SIDES, TwoTrackRoad
+from exudyn_models.roads.profile import RAMP_S, elevation_in_metres, read_profile, require_two_tracks
+from exudyn_models.roads.registry import ROADS, road_type
 from exudyn_models.studies.registry import ANALYSES, CASE_FORMAT_VERSIONS
 
 VARIANTS = {"nonlinear": None, "linearized": "all", "biodynamic-linearized": {4, 5, 6, 7}}
 """Model variants: as written, linearized at static equilibrium (eq. (1), bilateral), or only
 the biodynamic part (elements 4-7) linearized, its seat contact still separating (Fig. 6)."""
 
-ROAD_TYPES = ("bump", "pothole", "irregularity", "profile")
-"""Eq. (8) roads, and a measured profile (``file``, read by the study file into the spec)."""
+ROAD_TYPES = tuple(ROADS)
+"""The registered road types (:data:`~exudyn_models.roads.registry.ROADS`): eq. (8) roads, a step,
+and a measured profile (``file``, read by the study file into the spec)."""
 
 VEHICLE_TABLES = {m.name: (m.vehicle_from_table, m.default_vehicle) for m in MODELS.values() if m.vehicle is not None}
 """The ``[vehicle]`` table's parser and the default vehicle of each model that has one."""
@@ -105,44 +106,9 @@ def two_track_road(road: dict, built):
 
 
 def _one_track_road(road: dict):
-    """The road of a ``road`` table without its tracks (``side``, ``right_delay_s``)."""
-    kind = road.get("type", "bump")
-    if kind == "profile":
-        if "distance_m" not in road or "speed_kmh" not in road:
-            raise ParameterError("road: a profile needs file (or distance_m and elevation_m) and speed_kmh")
-        unused = sorted(set(road) & {"amplitude_m", "frequency_hz", "phase_rad", "length_m"})
-        if unused:
-            raise ParameterError(f"road.{unused[0]} is not used by a profile road")
-        check_positive("road.speed_kmh", road["speed_kmh"])
-        return profile_road(road["distance_m"], profile_elevation(road), road["speed_kmh"] / 3.6, road.get("detrend", "linear"),
-                            f"profile {road.get('file', '')}".strip())
-    phase = {"bump": 0.0, "pothole": math.pi}.get(kind, road.get("phase_rad", 0.0))
-    if kind != "irregularity" and "phase_rad" in road:
-        raise ParameterError(f"road.phase_rad is only allowed with road.type = 'irregularity', not {kind!r}")
-    unused = sorted(set(road) & {"file", "detrend", "elevation_scale", "distance_m", "elevation_m", "right_elevation_m"})
-    if unused:
-        raise ParameterError(f"road.{unused[0]} is only used by road.type = 'profile', not {kind!r}")
-    if "amplitude_m" not in road:
-        raise ParameterError(f"road.amplitude_m: missing (the height x_g of the {kind} [m], eq. (8))")
-    if "frequency_hz" in road and ("speed_kmh" in road or "length_m" in road):
-        raise ParameterError("road: give frequency_hz, or speed_kmh with length_m, not both")
-    if "frequency_hz" in road:
-        return IsolatedIrregularity(road["amplitude_m"], road["frequency_hz"], phase)
-    if "speed_kmh" in road and "length_m" in road:
-        check_positive("road.speed_kmh", road["speed_kmh"])
-        return IsolatedIrregularity.from_speed(road["amplitude_m"], road["speed_kmh"] / 3.6, road["length_m"], phase)
-    raise ParameterError("road: needs frequency_hz, or speed_kmh and length_m")
-
-
-def profile_elevation(road: dict):
-    """The elevation [m] of a profile ``[road]`` table with its points: ``elevation_m`` (one
-    track), or (n, 2) pairs of it and ``right_elevation_m`` (a three-column file: two tracks)."""
-    if "right_elevation_m" not in road:
-        return road["elevation_m"]
-    if len(road["right_elevation_m"]) != len(road["elevation_m"]):
-        raise ParameterError(f"road.right_elevation_m: {len(road['right_elevation_m'])} points is out of range: "
-                             f"allowed one per distance ({len(road['elevation_m'])})")
-    return list(zip(road["elevation_m"], road["right_elevation_m"]))
+    """The road of a ``road`` table without its tracks (``side``, ``right_delay_s``): its
+    ``type``'s entry in :data:`~exudyn_models.roads.registry.ROADS` builds it."""
+    return road_type(road.get("type", "bump")).from_table(road)
 
 
 def with_profile_points(road: dict, base_dir: Path) -> dict:

@@ -63,8 +63,8 @@ from exudyn_models.model.parameters import (
 )
 from exudyn_models.model.registry import MODELS, build_model
 from exudyn_models.roads.harmonic import check_left_right_phase
-from exudyn_models.roads.profile import profile_warnings
-from exudyn_models.studies.case_spec import VEHICLE_TABLES, named_model, profile_elevation, with_profile_points
+from exudyn_models.roads.profile import profile_elevation, profile_warnings
+from exudyn_models.studies.case_spec import VEHICLE_TABLES, named_model, with_profile_points
 from exudyn_models.studies.cases import (
     DEFAULT_SPEC,
     RUN_LIMITS,
