@@ -48,7 +48,8 @@ def _takes_a_number(action) -> bool:
 
 def test_every_option_of_every_command_has_help_with_its_unit():
     parser, commands = _subcommands()
-    assert "passenger-seat-quarter-car" not in parser.description and "half car" in parser.description
+    assert "passenger-seat-quarter-car" not in parser.description
+    assert all(car in parser.description for car in ("quarter", "half", "full car"))
     assert set(commands) >= {"modes", "bump", "run", "reproduce", "sweep", "branch", "random", "profile", "seat-map"}
     for name, command in commands.items():
         assert command.description, name

@@ -30,6 +30,7 @@ from exudyn_models.analyses.harmonic_results import PoincareSection, SteadyState
 from exudyn_models.analyses.shooting import shoot
 from exudyn_models.analyses.transient import TransientResult
 from exudyn_models.core.checks import ParameterError, check_positive
+from exudyn_models.core.errors import InputError
 from exudyn_models.core.limits import MAX_SWEEP_FREQUENCIES, SETTLING, check_count, check_forcing_frequency
 from exudyn_models.model.statics import static_equilibrium
 from exudyn_models.roads.harmonic import harmonic_forcing, harmonic_road
@@ -340,11 +341,11 @@ def sweep_frequencies(fmin_hz: float, fmax_hz: float, df_hz: float, direction: s
     fmin_hz, fmax_hz, df_hz = float(fmin_hz), float(fmax_hz), float(df_hz)     # a TOML integer may exceed int64
     check_forcing_frequency("fmin_hz", fmin_hz)
     if fmax_hz < fmin_hz:
-        raise ValueError(f"fmax_hz = {fmax_hz} is out of range: allowed >= fmin_hz = {fmin_hz}")
+        raise InputError(f"fmax_hz = {fmax_hz} is out of range: allowed >= fmin_hz = {fmin_hz}")
     if direction not in ("up", "down"):
-        raise ValueError(f"direction = {direction!r} is unknown: allowed up, down")
+        raise InputError(f"direction = {direction!r} is unknown: allowed up, down")
     if fmax_hz > fmin_hz and df_hz > (fmax_hz - fmin_hz) * (1 + 1e-9):     # 4.1 - 4 is 0.0999...: not refused
-        raise ValueError(f"df_hz = {df_hz:g} is out of range: allowed <= fmax_hz - fmin_hz = {fmax_hz - fmin_hz:g} "
+        raise InputError(f"df_hz = {df_hz:g} is out of range: allowed <= fmax_hz - fmin_hz = {fmax_hz - fmin_hz:g} "
                          "(a larger step never reaches fmax_hz; for one frequency give fmin_hz = fmax_hz)")
     check_count("frequencies", (fmax_hz - fmin_hz) / df_hz + 1, MAX_SWEEP_FREQUENCIES,
                 f"{fmin_hz:g} to {fmax_hz:g} Hz in steps of df_hz = {df_hz:g} Hz; a larger df_hz or a narrower range")

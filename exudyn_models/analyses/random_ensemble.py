@@ -19,6 +19,7 @@ from scipy.signal import welch
 from exudyn_models.analyses.frequency_response import model_track_width_m, response_psd
 from exudyn_models.analyses.transient import MAX_STEPS, max_step_s, run_transient
 from exudyn_models.core.checks import ParameterError, check_positive, is_finite_number
+from exudyn_models.core.errors import InputError
 from exudyn_models.core.limits import check_count
 from exudyn_models.roads.inputs import Stationary, TabulatedRoad, TwoTrackRoad
 from exudyn_models.roads.random import (
@@ -53,7 +54,7 @@ def road_sg_ref(road: dict) -> float:
     """G(Omega_ref) [m^2/(rad/m)] of a spec's road: ``road_class`` (A..H) or ``sg_ref``, both read
     per cycle/m unless ``sg_unit = "rad"`` (:func:`~exudyn_models.roads.random.density_per_rad`)."""
     if "road_class" in road and "sg_ref" in road:
-        raise ValueError("road: give road_class or sg_ref, not both")
+        raise InputError("road: give road_class or sg_ref, not both")
     value = road_class_sg_ref(road["road_class"]) if "road_class" in road else float(road["sg_ref"])
     return density_per_rad(value, road.get("sg_unit", "cycle"))
 
@@ -105,12 +106,12 @@ def check_random_road(road: dict, step_s: float | None = None, max_steps: int | 
     the road is synthesised."""
     unknown = sorted(set(road) - set(ROAD_KEYS))
     if unknown:
-        raise ValueError(f"road.{unknown[0]}: unknown key; allowed: {', '.join(ROAD_KEYS)}")
+        raise InputError(f"road.{unknown[0]}: unknown key; allowed: {', '.join(ROAD_KEYS)}")
     if ("road_class" in road) == ("sg_ref" in road):
-        raise ValueError("road: give road_class (A..H) or sg_ref, exactly one of them")
+        raise InputError("road: give road_class (A..H) or sg_ref, exactly one of them")
     for key in ("speed_kmh", "length_m", "f_max_hz"):
         if key not in road:
-            raise ValueError(f"road.{key}: missing")
+            raise InputError(f"road.{key}: missing")
         check_positive(f"road.{key}", road[key])
     if "coherence" in road and road["coherence"] not in TRACK_COHERENCES:
         raise ParameterError(f"road.coherence = {road['coherence']!r} is out of range: allowed "
@@ -127,19 +128,19 @@ def check_random_road(road: dict, step_s: float | None = None, max_steps: int | 
                 f"at step_s = {step:g} s", "[run] max_steps (--max-steps)")
     fundamental = 1.0 / duration                      # the road's lowest frequency v0 / L [Hz]
     if not road["f_max_hz"] >= fundamental:
-        raise ValueError(f"road.f_max_hz = {road['f_max_hz']} is out of range: allowed >= the fundamental v0 / L = "
+        raise InputError(f"road.f_max_hz = {road['f_max_hz']} is out of range: allowed >= the fundamental v0 / L = "
                          f"{fundamental:.4g} Hz")
     harmonics = road["f_max_hz"] * duration           # eq. (12)'s N, before rounding down
     if not (math.isfinite(harmonics) and round(duration / step) >= 2 * (math.floor(harmonics) + 1)):
         # the sampling of synthesise_profile's inverse FFT
-        raise ValueError(f"road.f_max_hz = {road['f_max_hz']} is out of range: allowed below about "
+        raise InputError(f"road.f_max_hz = {road['f_max_hz']} is out of range: allowed below about "
                          f"1 / (2 step_s) = {1 / (2 * step):.4g} Hz at step_s = {step:g} s (the road table's sampling)")
     if "discard_s" in road and not (is_finite_number(road["discard_s"]) and road["discard_s"] >= 0):
         raise ParameterError(f"road.discard_s = {road['discard_s']!r} is out of range: allowed a finite number >= 0 [s]")
     discard = sample_discard_s(road)
     shortest = (discard + 2 * WELCH_SEGMENT_S) * v0
     if road["length_m"] < shortest:
-        raise ValueError(f"length_m = {road['length_m']} is out of range: allowed >= {shortest:.0f} m at "
+        raise InputError(f"length_m = {road['length_m']} is out of range: allowed >= {shortest:.0f} m at "
                          f"{road['speed_kmh']:g} km/h (a sample must last {discard + 2 * WELCH_SEGMENT_S:.1f} s: "
                          f"discard_s = {discard:g} s and two Welch segments)")
     if "ramp_s" in road:

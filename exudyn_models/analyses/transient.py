@@ -15,6 +15,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from exudyn_models.core.checks import ParameterError, check_positive
+from exudyn_models.core.errors import InputError
 from exudyn_models.model.compositions import ChainModel
 from exudyn_models.model.linearization import tangent_matrices
 from exudyn_models.model.statics import static_equilibrium
@@ -334,9 +335,9 @@ def run_transient(model: ChainModel, road, duration_s: float = 3.0, step_s: floa
     given = step_s
     step_s = default_step_s(road, model) if step_s is None else step_s
     if not 0.0 <= spectral_radius <= 1.0:
-        raise ValueError(f"spectral_radius = {spectral_radius} is out of range: allowed 0 .. 1")
+        raise InputError(f"spectral_radius = {spectral_radius} is out of range: allowed 0 .. 1")
     if isinstance(output_every, bool) or int(output_every) != output_every or int(output_every) < 1:
-        raise ValueError(f"output_every = {output_every} is out of range: allowed an integer >= 1")
+        raise InputError(f"output_every = {output_every} is out of range: allowed an integer >= 1")
     output_every = int(output_every)
     try:
         check_run_grid(road, duration_s, step_s, float(np.max(model.base_delays_s(road.speed_m_s))),

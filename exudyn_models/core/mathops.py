@@ -22,6 +22,8 @@ from typing import Callable
 
 import numpy as np
 
+from exudyn_models.core.errors import InputError
+
 
 @dataclass(frozen=True)
 class MathOps:
@@ -76,7 +78,7 @@ def symbolic_ops() -> MathOps:
 def user_function_ops(name: str) -> MathOps:
     """The back end of an Exudyn user function: "symbolic" (compiled) or "python" (:data:`SCALAR`)."""
     if name not in USER_FUNCTIONS:
-        raise ValueError(f"user_functions = {name!r} is unknown: allowed {', '.join(USER_FUNCTIONS)}")
+        raise InputError(f"user_functions = {name!r} is unknown: allowed {', '.join(USER_FUNCTIONS)}")
     return symbolic_ops() if name == "symbolic" else SCALAR
 
 

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from exudyn_models.core.checks import ParameterError
+from exudyn_models.core.errors import InputError
 from exudyn_models.core.mathops import NUMPY, MathOps
 from exudyn_models.model.components import (
     BASE,
@@ -172,7 +173,7 @@ class ChainModel:
         if not delays.any():
             return delays
         if speed_m_s is None:
-            raise ValueError(f"model {self.name} has road contacts at different places: the road needs the vehicle "
+            raise InputError(f"model {self.name} has road contacts at different places: the road needs the vehicle "
                              "speed to delay the rear input by wheelbase / v0 (a bump: --speed-kmh with --length, "
                              "or road.speed_kmh with road.length_m, instead of a frequency; a sine or random road: "
                              "--speed-kmh, road.speed_kmh)")

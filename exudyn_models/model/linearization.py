@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from exudyn_models.core.errors import InputError
 from exudyn_models.model.components import TangentContact, TangentSpringDamper
 from exudyn_models.model.compositions import ChainModel
 from exudyn_models.model.statics import StaticState, element_tangent, static_equilibrium
@@ -46,7 +47,7 @@ def linearized(model: ChainModel, calibration: str = "tangent", elements=None,
     "the stiffness forces ... (5) and (6), together with the corresponding damping terms".
     """
     if calibration not in CALIBRATIONS:
-        raise ValueError(f"calibration = {calibration!r} is unknown: allowed {', '.join(CALIBRATIONS)}")
+        raise InputError(f"calibration = {calibration!r} is unknown: allowed {', '.join(CALIBRATIONS)}")
     state = static_equilibrium(model) if state is None else state
     chosen = {e.number for e in model.elements} if elements is None else set(elements)
     p = model.parameters

@@ -26,6 +26,7 @@ from scipy.linalg import null_space
 from scipy.optimize import brentq
 
 from exudyn_models.core.checks import ParameterError
+from exudyn_models.core.errors import InputError
 from exudyn_models.core.mathops import NUMPY
 from exudyn_models.model.compositions import ChainModel
 
@@ -42,7 +43,7 @@ class StaticState:
 def _check_no_pull(model: ChainModel, F: np.ndarray) -> None:
     for e, f in zip(model.elements, F):
         if f < 0 and e.unilateral:
-            raise ValueError(f"element {e.name!r} would have to pull ({f:.1f} N) to hold the model up")
+            raise InputError(f"element {e.name!r} would have to pull ({f:.1f} N) to hold the model up")
 
 
 def carried_forces(model: ChainModel) -> np.ndarray:
@@ -50,12 +51,12 @@ def carried_forces(model: ChainModel) -> np.ndarray:
     the generalized forces: -B^T F + W = 0 with W the weights (:attr:`ChainModel.weights_N`)."""
     B, _ = model.incidence()
     if B.shape[0] != B.shape[1]:
-        raise ValueError(f"model {model.name} has {B.shape[0]} elements for {B.shape[1]} coordinates: "
+        raise InputError(f"model {model.name} has {B.shape[0]} elements for {B.shape[1]} coordinates: "
                          "carried_forces needs a statically determinate model (as many elements as coordinates)")
     try:
         F = np.linalg.solve(B.T, model.weights_N)
     except np.linalg.LinAlgError:
-        raise ValueError(f"model {model.name}: some body is carried by no element (singular load path)") from None
+        raise InputError(f"model {model.name}: some body is carried by no element (singular load path)") from None
     _check_no_pull(model, F)
     return F
 
@@ -85,7 +86,7 @@ def _indeterminate_forces(model: ChainModel, B: np.ndarray) -> np.ndarray:
     W = model.weights_N
     F_p, *_ = np.linalg.lstsq(B.T, W, rcond=None)
     if np.linalg.matrix_rank(B) < B.shape[1] or not np.allclose(B.T @ F_p, W, rtol=1e-12, atol=1e-9 * np.abs(W).max()):
-        raise ValueError(f"model {model.name}: some body is carried by no element (singular load path)")
+        raise InputError(f"model {model.name}: some body is carried by no element (singular load path)")
     N = null_space(B.T)
     involved = np.flatnonzero(np.abs(N).max(axis=1) > 1e-12)          # the elements the redundants load
     elements = [model.elements[i] for i in involved]
@@ -107,7 +108,7 @@ def _indeterminate_forces(model: ChainModel, B: np.ndarray) -> np.ndarray:
         if np.abs(mismatch).max() <= NEWTON_TOLERANCE_M:
             return F
         r = r - np.linalg.solve(N_in.T @ (flexibilities(d)[:, None] * N_in), mismatch)
-    raise ValueError(f"model {model.name}: the static equilibrium did not converge in {NEWTON_ITERATIONS} Newton "
+    raise InputError(f"model {model.name}: the static equilibrium did not converge in {NEWTON_ITERATIONS} Newton "
                      f"iterations (incompatibility {np.abs(mismatch).max():.3g} m)")
 
 

@@ -13,6 +13,7 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 
 from exudyn_models.core.checks import ParameterError, check_finite, check_non_negative, check_positive
+from exudyn_models.core.errors import InputError
 from exudyn_models.core.mathops import NUMPY, SCALAR, MathOps
 
 
@@ -229,9 +230,9 @@ class TabulatedRoad:
     def __post_init__(self) -> None:
         t = np.asarray(self.t_s, dtype=float)
         if t.ndim != 1 or len(t) < 2 or not np.all(np.diff(t) > 0):
-            raise ValueError("t_s must be an increasing 1-D grid of at least 2 times")
+            raise InputError("t_s must be an increasing 1-D grid of at least 2 times")
         if np.shape(self.x_m) != t.shape:
-            raise ValueError("x_m must have the shape of t_s")
+            raise InputError("x_m must have the shape of t_s")
         object.__setattr__(self, "_t", t)
         object.__setattr__(self, "_x", np.asarray(self.x_m, dtype=float))
         object.__setattr__(self, "_v", np.gradient(self._x, t))
@@ -369,7 +370,7 @@ class TwoTrackRoad:
 
     def track(self, name: str) -> RoadInput:
         if name not in TRACKS:
-            raise ValueError(f"track = {name!r} is unknown: allowed {', '.join(TRACKS)} (a two-track road needs a "
+            raise InputError(f"track = {name!r} is unknown: allowed {', '.join(TRACKS)} (a two-track road needs a "
                              "model whose road contacts each name their track)")
         return self.left if name == "left" else self.right
 

@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from exudyn_models.core.checks import ParameterError, check_positive
+from exudyn_models.core.errors import FileError, InputError
 from exudyn_models.roads.inputs import TRACKS, TabulatedRoad, TwoTrackRoad
 from exudyn_models.roads.random import OMEGA_REF_RAD_M, ROAD_CLASSES, ramp_in, spectral_density
 
@@ -60,20 +61,20 @@ def _profile_lines(path: Path) -> list[str]:
     try:
         info = os.stat(path)
     except OSError as err:
-        raise ValueError(f"profile file {path}: cannot read: {err.strerror or err}") from None
+        raise FileError(f"profile file {path}: cannot read: {err.strerror or err}") from None
     if not stat.S_ISREG(info.st_mode):
         kind = "a directory" if stat.S_ISDIR(info.st_mode) else "not a regular file (a FIFO, socket or device)"
-        raise ValueError(f"profile file {path}: {kind}: allowed a regular text file")
+        raise FileError(f"profile file {path}: {kind}: allowed a regular text file")
     if info.st_size > MAX_PROFILE_BYTES:
-        raise ValueError(f"profile file {path}: {info.st_size} bytes is out of range: allowed <= {MAX_PROFILE_BYTES} "
+        raise FileError(f"profile file {path}: {info.st_size} bytes is out of range: allowed <= {MAX_PROFILE_BYTES} "
                          "bytes (MAX_PROFILE_BYTES)")
     try:
         with open(path, "rb") as file:
             raw = file.read(MAX_PROFILE_BYTES + 1)          # the file may grow after the stat
     except OSError as err:
-        raise ValueError(f"profile file {path}: cannot read: {err.strerror or err}") from None
+        raise FileError(f"profile file {path}: cannot read: {err.strerror or err}") from None
     if len(raw) > MAX_PROFILE_BYTES:
-        raise ValueError(f"profile file {path}: more than {MAX_PROFILE_BYTES} bytes: allowed <= {MAX_PROFILE_BYTES} "
+        raise FileError(f"profile file {path}: more than {MAX_PROFILE_BYTES} bytes: allowed <= {MAX_PROFILE_BYTES} "
                          "bytes (MAX_PROFILE_BYTES)")
     # numbers are ASCII: an undecodable byte (a Latin-1 header) is replaced, and a data line
     # holding one is reported by its line number
@@ -107,24 +108,24 @@ def read_profile(path) -> tuple[np.ndarray, np.ndarray]:
             if not rows and not header_seen:          # one header line before the data
                 header_seen = True
                 continue
-            raise ValueError(f"profile file {path}, line {number}: {text!r} is not {words} numbers ({names})") from None
+            raise FileError(f"profile file {path}, line {number}: {text!r} is not {words} numbers ({names})") from None
         if ";" in text and "," in text:               # "0,5;0,01" would read as four (or "1;0,02" as three) numbers
-            raise ValueError(f"profile file {path}, line {number}: {text!r}: semicolons and commas on one line: "
+            raise FileError(f"profile file {path}, line {number}: {text!r}: semicolons and commas on one line: "
                              "decimal commas? write 0.5, not 0,5")
         if len(values) not in PROFILE_COLUMNS or (columns is not None and len(values) != columns) or \
                 not all(math.isfinite(v) for v in values):
             like = f" like the first data line ({columns} columns)" if columns is not None else ""
-            raise ValueError(f"profile file {path}, line {number}: {text!r}: expected {words} finite numbers "
+            raise FileError(f"profile file {path}, line {number}: {text!r}: expected {words} finite numbers "
                              f"({names}){like}")
         columns = len(values)
         rows.append(values)
     if len(rows) < 2:
-        raise ValueError(f"profile file {path}: {len(rows)} data lines, allowed at least 2")
+        raise FileError(f"profile file {path}: {len(rows)} data lines, allowed at least 2")
     data = np.array(rows)
     steps = np.diff(data[:, 0])
     if not np.all(steps > 0):
         i = int(np.argmax(steps <= 0))
-        raise ValueError(f"profile file {path}: the distance must increase: {data[i, 0]:g} m is followed by "
+        raise FileError(f"profile file {path}: the distance must increase: {data[i, 0]:g} m is followed by "
                          f"{data[i + 1, 0]:g} m (data line {i + 2})")
     return data[:, 0], (data[:, 1] if columns == 2 else data[:, 1:])
 
@@ -157,7 +158,7 @@ def elevation_in_metres(distance_m, elevation, elevation_scale: float | None = N
             scaled = e * float(elevation_scale)
         largest = float(np.max(np.abs(scaled))) if scaled.size else 0.0
         if not largest <= MAX_ELEVATION_M:
-            raise ValueError(f"{source}: elevation_scale = {elevation_scale} makes elevations up to {largest:.3g} m: "
+            raise InputError(f"{source}: elevation_scale = {elevation_scale} makes elevations up to {largest:.3g} m: "
                              f"allowed a scale that keeps them within +-{MAX_ELEVATION_M:g} m (0.001 for mm, 1 for m)")
         return scaled
     z = np.asarray(distance_m, dtype=float)
@@ -168,7 +169,7 @@ def elevation_in_metres(distance_m, elevation, elevation_scale: float | None = N
     ahead = dz > 0
     grade = float(np.median(np.abs(de[ahead] / dz[ahead]))) if ahead.any() else 0.0
     if span > MAX_ELEVATION_RANGE_M and grade > MAX_MEDIAN_GRADE:
-        raise ValueError(
+        raise InputError(
             f"{source}: elevation range {span:.3g} m over {z[-1] - z[0]:.4g} m of road, median grade {grade:.3g} "
             f"between neighbouring points: expected metres (allowed a range <= {MAX_ELEVATION_RANGE_M:g} m or a "
             f"median grade <= {MAX_MEDIAN_GRADE:g}); the values look like millimetres: divide them by 1000 with "
@@ -182,7 +183,7 @@ def prepared_elevation(distance_m, elevation_m, detrend: str = "linear") -> np.n
     (``detrend = "linear"``, default) or as measured (``"none"``); each track of a two-track
     ``elevation_m`` (n, 2) on its own."""
     if detrend not in DETRENDS:
-        raise ValueError(f"detrend = {detrend!r} is unknown: allowed {', '.join(DETRENDS)}")
+        raise InputError(f"detrend = {detrend!r} is unknown: allowed {', '.join(DETRENDS)}")
     z, e = np.asarray(distance_m, dtype=float), np.asarray(elevation_m, dtype=float)
     if e.ndim == 2:
         return np.column_stack([prepared_elevation(z, track, detrend) for track in e.T])
@@ -272,7 +273,7 @@ def roughness(distance_m, elevation_m, detrend: str = "linear") -> dict:
     e = np.interp(grid, z, prepared_elevation(z, elevation_m, detrend))
     length = grid[-1] - grid[0]
     if len(grid) < 16:
-        raise ValueError(f"profile of {length:.3g} m sampled every {dz:.3g} m: allowed at least 16 points to "
+        raise InputError(f"profile of {length:.3g} m sampled every {dz:.3g} m: allowed at least 16 points to "
                          "estimate its spectral density")
     segment = min(len(grid), 2 ** int(math.floor(math.log2(max(len(grid) / 4, 16)))))
     n_cycle, g_cycle = welch(e, fs=1.0 / dz, nperseg=segment)        # per cycle/m
@@ -288,7 +289,7 @@ def roughness(distance_m, elevation_m, detrend: str = "linear") -> dict:
             centres.append(math.sqrt(a * b))
             levels.append(float(np.mean(g_rad[inside])))
     if len(centres) < 3:
-        raise ValueError(f"profile of {length:.3g} m sampled every {dz:.3g} m resolves too little of ISO 8608's "
+        raise InputError(f"profile of {length:.3g} m sampled every {dz:.3g} m resolves too little of ISO 8608's "
                          "band (0.011-2.83 cycle/m) to classify it")
     centres, levels = np.array(centres), np.array(levels)
     g_ref_rad = float(np.exp(np.mean(np.log(levels / spectral_density(centres, 1.0)))))     # eq. (10), level only

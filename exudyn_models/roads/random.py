@@ -22,6 +22,7 @@ import math
 import numpy as np
 
 from exudyn_models.core.checks import ParameterError, check_positive
+from exudyn_models.core.errors import InputError
 
 OMEGA_REF_RAD_M = 1.0
 """Omega_ref = 1/(2 pi) cycle/m = 1 rad/m (eq. (10))."""
@@ -39,7 +40,7 @@ def density_per_rad(sg_ref: float, unit: str = "cycle") -> float:
     """G(Omega_ref) [m^2/(rad/m)] of a road value S_g(Omega_ref) given per cycle/m (default) or per rad/m."""
     check_positive("sg_ref", sg_ref)
     if unit not in SG_UNITS:
-        raise ValueError(f"sg_unit = {unit!r} is unknown: allowed {', '.join(SG_UNITS)}")
+        raise InputError(f"sg_unit = {unit!r} is unknown: allowed {', '.join(SG_UNITS)}")
     return sg_ref / (2 * math.pi) if unit == "cycle" else sg_ref
 
 
@@ -47,7 +48,7 @@ def road_class_sg_ref(road_class: str) -> float:
     """S_g(Omega_ref) of a road class A..H."""
     key = str(road_class).upper()
     if key not in ROAD_CLASSES:
-        raise ValueError(f"road class = {road_class!r} is unknown: allowed {', '.join(ROAD_CLASSES)}")
+        raise InputError(f"road class = {road_class!r} is unknown: allowed {', '.join(ROAD_CLASSES)}")
     return ROAD_CLASSES[key]
 
 
@@ -74,7 +75,7 @@ def harmonic_amplitudes(sg_ref: float, length_m: float, speed_m_s: float, f_max_
     omega0 = omega0_space * speed_m_s
     count = int(math.floor(2 * math.pi * f_max_hz / omega0))
     if count < 1:
-        raise ValueError(f"f_max_hz = {f_max_hz} is out of range: allowed above the fundamental {omega0 / (2 * math.pi):.4g} Hz")
+        raise InputError(f"f_max_hz = {f_max_hz} is out of range: allowed above the fundamental {omega0 / (2 * math.pi):.4g} Hz")
     n = np.arange(1, count + 1)
     s = np.sqrt(2 * spectral_density(n * omega0_space, sg_ref) * omega0_space)
     return n, s, omega0
@@ -93,7 +94,7 @@ def synthesise_profile(sg_ref: float, speed_m_s: float, length_m: float, f_max_h
     period = 2 * math.pi / omega0
     samples = int(round(period / dt_s))
     if samples < 2 * (len(n) + 1):
-        raise ValueError(f"dt_s = {dt_s} is out of range: allowed below {period / (2 * (len(n) + 1)):.4g} s to resolve f_max")
+        raise InputError(f"dt_s = {dt_s} is out of range: allowed below {period / (2 * (len(n) + 1)):.4g} s to resolve f_max")
     phases = np.random.default_rng(seed).uniform(0, 2 * np.pi, len(n)) if phases is None else np.asarray(phases)
     x = _sum_of_sines(n, s, phases, samples)
     t = np.arange(samples) * (period / samples)

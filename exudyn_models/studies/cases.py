@@ -43,6 +43,7 @@ from exudyn_models.analyses.transient_scalars import (
     transient_scalars,
 )
 from exudyn_models.core.checks import ParameterError
+from exudyn_models.core.errors import InputError
 from exudyn_models.core.limits import MAX_CASES, check_count
 from exudyn_models.studies.case_spec import (
     CASE_FORMAT_VERSIONS,
@@ -417,9 +418,9 @@ def ensemble_cases(model_name: str, road: dict, samples: int, seed: int, paramet
     steps, ``max_cases`` the number of samples (:mod:`exudyn_models.core.limits`); a road with a
     left-right coherence only on a model with two tracks (the full car)."""
     if not (isinstance(samples, int) and not isinstance(samples, bool) and samples >= 1):
-        raise ValueError(f"samples = {samples!r} is out of range: allowed an integer >= 1")
+        raise InputError(f"samples = {samples!r} is out of range: allowed an integer >= 1")
     if not (isinstance(seed, int) and not isinstance(seed, bool) and seed >= 0):
-        raise ValueError(f"seed = {seed!r} is out of range: allowed an integer >= 0")
+        raise InputError(f"seed = {seed!r} is out of range: allowed an integer >= 0")
     check_count("samples", samples, max_cases, "cases of the ensemble", "--max-cases ([run] max_cases)")
     check_random_road(road, step_s, max_steps)
     road = canonical_road(road)

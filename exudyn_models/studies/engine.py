@@ -46,8 +46,8 @@ import numpy as np
 from scipy.io import netcdf_file
 from tqdm import tqdm
 
-from exudyn_models.core import json_output
-from exudyn_models.core.errors import RidebioError
+from exudyn_models.core.errors import InputError, RidebioError
+from exudyn_models.core.files import write_json, write_netcdf
 from exudyn_models.model.parameters import HalfCarParameters, ModelParameters
 from postprocess.datasets.described import describe, scalar_attributes
 
@@ -114,12 +114,6 @@ class StudySummary:
 
     def as_dict(self) -> dict:
         return dict(self.__dict__)
-
-
-def _atomic_write_text(path: Path, text: str) -> None:
-    tmp = path.with_name(path.name + f".tmp{os.getpid()}")
-    tmp.write_text(text)
-    os.replace(tmp, path)
 
 
 START_TOPIC = "ridebio-case-start"
@@ -301,17 +295,15 @@ class _Store:
         failure = self.failures / f"{case.case_id}.json"
         if not out["ok"]:
             record.update(error=out["error"], traceback=out["traceback"])
-            _atomic_write_text(failure, json_output.dumps(record, indent=1))
+            write_json(failure, record)
             self._failed[case.case_id] = record
             return
         record["dataset_file"] = None
         if out.get("dataset") is not None:
-            tmp = self.cases / f"{case.case_id}.nc.tmp{os.getpid()}"
-            out["dataset"].to_netcdf(tmp, engine="scipy")
-            os.replace(tmp, self.cases / f"{case.case_id}.nc")
+            write_netcdf(self.cases / f"{case.case_id}.nc", out["dataset"])
             record["dataset_file"] = f"{case.case_id}.nc"
         record["scalars"] = out["scalars"]
-        _atomic_write_text(self.cases / f"{case.case_id}.json", json_output.dumps(record, indent=1))  # marks it done
+        write_json(self.cases / f"{case.case_id}.json", record)  # marks it done
         self._done[case.case_id] = record
         failure.unlink(missing_ok=True)
         self._failed.pop(case.case_id, None)
@@ -485,9 +477,9 @@ def check_workers(workers: int | None, local: bool = True) -> None:
     """ValueError unless ``workers`` is None (all cores) or an integer >= 1, on a ``local``
     cluster at most :func:`max_local_workers`."""
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
-        raise ValueError(f"workers = {workers!r} is out of range: allowed an integer >= 1")
+        raise InputError(f"workers = {workers!r} is out of range: allowed an integer >= 1")
     if workers is not None and local and workers > max_local_workers():
-        raise ValueError(f"workers = {workers} is out of range: allowed 1 .. {max_local_workers()} on a local cluster "
+        raise InputError(f"workers = {workers} is out of range: allowed 1 .. {max_local_workers()} on a local cluster "
                          f"({MAX_WORKERS_PER_CORE} per core, {os.cpu_count()} cores); more on an external scheduler")
 
 
@@ -648,7 +640,7 @@ def _check_case_timeout(case_timeout_s) -> None:
         return
     if (isinstance(case_timeout_s, bool) or not isinstance(case_timeout_s, (int, float))
             or not math.isfinite(case_timeout_s) or case_timeout_s <= 0):
-        raise ValueError(f"case_timeout_s = {case_timeout_s!r} is out of range: allowed a finite number > 0 "
+        raise InputError(f"case_timeout_s = {case_timeout_s!r} is out of range: allowed a finite number > 0 "
                          f"(seconds) or None (no limit)")
 
 
@@ -665,7 +657,7 @@ def run_study(cases: list[Case], out: Path, runner: Callable[[dict], dict], work
     """
     out = Path(out)
     if len({c.case_id for c in cases}) != len(cases):
-        raise ValueError("two cases have the same case_id")
+        raise InputError("two cases have the same case_id")
     check_workers(workers, local=not scheduler)
     _check_case_timeout(case_timeout_s)
     store = _Store(out, cases)
@@ -686,15 +678,13 @@ def run_study(cases: list[Case], out: Path, runner: Callable[[dict], dict], work
     results_file = None
     if results is not None:
         results_file = out / "results.nc"
-        tmp = out / f"results.nc.tmp{os.getpid()}"
-        results.to_netcdf(tmp, engine="scipy")
-        os.replace(tmp, results_file)
+        write_netcdf(results_file, results)
     computed = sum(store.finished(c) for c in todo)
     warned = [{"case_id": c.case_id, "coordinates": c.coordinates, "warnings": r["warnings"]}
               for c in cases if (r := store.load(c)) is not None and r.get("warnings")]
     summary = StudySummary(len(cases), len(cases) - len(todo), computed, failed, wall, where,
                            str(results_file) if results_file else None, store.quarantined, warned)
-    _atomic_write_text(out / "summary.json", json_output.dumps(summary.as_dict(), indent=1))
+    write_json(out / "summary.json", summary.as_dict())
     return summary
 
 

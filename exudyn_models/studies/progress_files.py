@@ -20,6 +20,8 @@ from pathlib import Path
 
 from tqdm import tqdm
 
+from exudyn_models.core.files import write_text
+
 PROGRESS_DIR_ENV = "RIDEBIO_PROGRESS_DIR"
 """Environment variable naming the folder of the progress files (unset: no files written)."""
 POLL_S = 0.5
@@ -38,11 +40,9 @@ def progress_writer(case_id: str, total: int):
     def step(*_):
         nonlocal done
         done += 1
-        tmp = path.with_name(f"{path.name}.tmp{os.getpid()}")
         try:
             path.parent.mkdir(parents=True, exist_ok=True)
-            tmp.write_text(f"{done}/{total}\n")
-            os.replace(tmp, path)
+            write_text(path, f"{done}/{total}\n")
         except OSError:
             pass                          # progress is a courtesy: it never fails the case
     return step

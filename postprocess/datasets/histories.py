@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from exudyn_models.core.files import save_table, write_netcdf
 from postprocess.datasets.described import describe
 
 UNITS = {"x": "m", "v": "m/s", "a": "m/s^2", "d": "m", "d_dot": "m/s", "F": "N",
@@ -67,7 +68,7 @@ def write_histories(result, folder: Path, stem: str = "histories", dataset: xr.D
     folder = Path(folder)
     ds = to_dataset(result) if dataset is None else dataset
     nc = folder / f"{stem}.nc"
-    ds.to_netcdf(nc, engine="scipy")
+    write_netcdf(nc, ds)
     columns = {"t_s": result.t}
     for q in ("x", "v", "a"):
         for i, n in enumerate(result.mass_names):
@@ -83,6 +84,6 @@ def write_histories(result, folder: Path, stem: str = "histories", dataset: xr.D
             f"# road: {ds.attrs['road']}", f"# settings: {ds.attrs['settings']}",
             f"# parameters: {ds.attrs['parameters']}"]
     header = "\n".join(meta + [",".join(columns)])
-    np.savetxt(csv, np.column_stack(list(columns.values())), delimiter=",", header=header, comments="",
+    save_table(csv, np.column_stack(list(columns.values())), delimiter=",", header=header, comments="",
                fmt="%.9g")
     return [nc, csv]

@@ -19,6 +19,8 @@ from __future__ import annotations
 
 import math
 
+from exudyn_models.core.errors import InputError
+
 REFERENCE_DURATION_S = 28800.0
 """T0 = 8 h [s], the reference duration of A(8) and VDV(8) (ISO 2631-1 Annex B; Directive 2002/44/EC)."""
 EVDV_FACTOR = 1.4
@@ -72,7 +74,7 @@ def _number(name: str, value, low: float = 0.0, high: float = math.inf, unit: st
     if not in_range or isinstance(value, bool):
         sign = ">" if low_open else ">="
         upper = f" and <= {high:g}{unit}" if math.isfinite(high) else ""
-        raise ValueError(f"{name} = {value!r}{unit} is out of range: allowed a finite number {sign} {low:g}{unit}{upper}")
+        raise InputError(f"{name} = {value!r}{unit} is out of range: allowed a finite number {sign} {low:g}{unit}{upper}")
     return x
 
 
@@ -83,14 +85,14 @@ def _pairs(rms_and_durations) -> list[tuple[float, float]]:
     except TypeError:
         pairs = None
     if not pairs:
-        raise ValueError(f"rms_and_durations = {rms_and_durations!r} is out of range: allowed a non-empty "
+        raise InputError(f"rms_and_durations = {rms_and_durations!r} is out of range: allowed a non-empty "
                          f"list of (a_w [m/s^2], duration [s]) pairs")
     out = []
     for i, pair in enumerate(pairs):
         try:
             a, t = pair
         except (TypeError, ValueError):
-            raise ValueError(f"rms_and_durations[{i}] = {pair!r} is out of range: allowed a pair "
+            raise InputError(f"rms_and_durations[{i}] = {pair!r} is out of range: allowed a pair "
                              f"(a_w [m/s^2], duration [s])") from None
         out.append((_number(f"rms_and_durations[{i}] a_w", a, unit=" m/s^2"),
                     _number(f"rms_and_durations[{i}] duration", t, unit=" s")))
@@ -121,7 +123,7 @@ def total_vdv(vdvs) -> float:
     except TypeError:
         values = []
     if not values:
-        raise ValueError(f"vdvs = {vdvs!r} is out of range: allowed a non-empty list of VDVs [m/s^1.75]")
+        raise InputError(f"vdvs = {vdvs!r} is out of range: allowed a non-empty list of VDVs [m/s^1.75]")
     return sum(_number(f"vdvs[{i}]", v, unit=" m/s^1.75") ** 4 for i, v in enumerate(values)) ** 0.25
 
 
@@ -203,7 +205,7 @@ def eu_directive_2002_44(a8: float | None = None, vdv8: float | None = None) -> 
     exceeded)."""
     values = {"a8": a8, "vdv8": vdv8}
     if a8 is None and vdv8 is None:
-        raise ValueError("a8 = None and vdv8 = None: allowed at least one of A(8) [m/s^2] and VDV [m/s^1.75]")
+        raise InputError("a8 = None and vdv8 = None: allowed at least one of A(8) [m/s^2] and VDV [m/s^1.75]")
     result = {"method": "Directive 2002/44/EC, Article 3(2): whole-body vibration action and limit values",
               "inputs": dict(values)}
     for key, value in values.items():

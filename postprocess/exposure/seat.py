@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import xarray as xr
 
+from exudyn_models.core.errors import InputError
 from postprocess.iso2631.part1 import RUNNING_RMS_TAU_S, weighted
 from postprocess.iso2631.part5 import lumbar_response_z, response_peaks_z
 
@@ -76,7 +77,7 @@ def seat_records(model, res, skip_s: float) -> list[SeatRecord]:
     start transient of its own; only what follows ``skip_s`` is counted."""
     t = np.asarray(res.t, dtype=float)
     if not 0.0 <= skip_s < t[-1] - t[0]:
-        raise ValueError(f"skip_s = {skip_s} s is out of range: allowed 0 <= skip_s < the record's "
+        raise InputError(f"skip_s = {skip_s} s is out of range: allowed 0 <= skip_s < the record's "
                          f"{t[-1] - t[0]:g} s")
     fs = 1.0 / float(np.median(np.diff(t)))
     first = int(np.searchsorted(t - t[0], skip_s - 0.5 / fs))

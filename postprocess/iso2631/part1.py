@@ -21,6 +21,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.signal import bilinear_zpk, sosfilt, tf2zpk, zpk2sos
 
+from exudyn_models.core.errors import InputError
+
 WK = {"f1": 0.4, "f2": 100.0, "q12": 1 / np.sqrt(2), "f3": 12.5, "f4": 12.5, "q4": 0.63,
       "f5": 2.37, "q5": 0.91, "f6": 3.35, "q6": 0.91, "k": 1.0}
 """Wk filter parameters, ISO 2631-1 Annex A (vertical, seated: comfort and health); gain K = 1."""
@@ -57,7 +59,7 @@ WK_MAX_STEP_S = 1.0 / WK_MIN_SAMPLING_HZ
 def _check_weighting(weighting: str) -> dict:
     """The parameters of ``weighting``; ValueError naming it and the allowed values otherwise."""
     if not (isinstance(weighting, str) and weighting in WEIGHTINGS):
-        raise ValueError(f"weighting = {weighting!r} is not a known frequency weighting: allowed "
+        raise InputError(f"weighting = {weighting!r} is not a known frequency weighting: allowed "
                          f"{' or '.join(repr(w) for w in WEIGHTINGS)}")
     return WEIGHTINGS[weighting]
 
@@ -104,7 +106,7 @@ def check_wk_sampling(fs_hz: float, weighting: str = "Wk") -> None:
             and fs_hz >= WK_MIN_SAMPLING_HZ * (1 - 1e-9)):      # 1 / median(diff(t)) of a 6.25 ms grid
         step = f"{1.0 / fs_hz:.4g} s" if isinstance(fs_hz, (int, float, np.floating, np.integer)) and fs_hz > 0 \
             else "undefined"
-        raise ValueError(f"fs_hz = {fs_hz} Hz (a time step of {step}) is out of range for the "
+        raise InputError(f"fs_hz = {fs_hz} Hz (a time step of {step}) is out of range for the "
                          f"{_WEIGHTING_NAMES[weighting]} filter: "
                          f"allowed a sampling rate >= {WK_MIN_SAMPLING_HZ:g} Hz, a step <= {WK_MAX_STEP_S:.4g} s "
                          f"(the digital filter is within {WK_MAX_ERROR:.0%} of the analog {weighting} up to "

@@ -43,6 +43,8 @@ import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 from scipy.signal import resample_poly
 
+from exudyn_models.core.errors import InputError
+
 LUMBAR_SAMPLING_HZ = 160.0
 """Sampling rate [Hz] at which ISO 2631-5's z network runs (Annex A); its weights hold at it only."""
 
@@ -157,7 +159,7 @@ def acceleration_dose_z(peaks) -> float:
     The sum is scaled by the largest peak, so that no sixth power overflows."""
     a = np.asarray(peaks, dtype=float).ravel()
     if not np.all(np.isfinite(a)) or np.any(a < 0):
-        raise ValueError(f"peaks: allowed finite values >= 0 [m/s^2] (the positive peaks A_z,i), got "
+        raise InputError(f"peaks: allowed finite values >= 0 [m/s^2] (the positive peaks A_z,i), got "
                          f"min {a.min() if a.size else 'n/a'}")
     largest = float(a.max()) if a.size else 0.0
     if largest == 0.0:
@@ -195,9 +197,9 @@ def risk_factor(S_ed_mpa: float, start_age_years: float, exposure_years: int, da
                   text=f"an age in [{low_age}, {high_age - 1}] years")
     _check_number("exposure_years", exposure_years, low=1, text="an integer >= 1 [years]")
     if not float(exposure_years).is_integer():
-        raise ValueError(f"exposure_years = {exposure_years!r} is out of range: allowed an integer >= 1 [years]")
+        raise InputError(f"exposure_years = {exposure_years!r} is out of range: allowed an integer >= 1 [years]")
     if start_age_years + exposure_years > high_age:
-        raise ValueError(f"exposure_years = {exposure_years!r} is out of range: allowed <= "
+        raise InputError(f"exposure_years = {exposure_years!r} is out of range: allowed <= "
                          f"{high_age - start_age_years:g} with start_age_years = {start_age_years!r} (the exposure "
                          f"must end by age {high_age})")
     _check_number("days_per_year", days_per_year, low=0.0, high=366.0, open_low=True,
@@ -236,7 +238,7 @@ def _zone(value: float, limits: tuple[float, float]) -> str:
 def _checked_rate(fs_hz) -> float:
     if isinstance(fs_hz, bool) or not isinstance(fs_hz, (int, float, np.number)) or not math.isfinite(fs_hz) \
             or fs_hz < LUMBAR_SAMPLING_HZ:
-        raise ValueError(f"fs_hz = {fs_hz!r} is out of range: allowed a finite sampling rate >= "
+        raise InputError(f"fs_hz = {fs_hz!r} is out of range: allowed a finite sampling rate >= "
                          f"{LUMBAR_SAMPLING_HZ:g} Hz (the ISO 2631-5 network runs at {LUMBAR_SAMPLING_HZ:g} Hz)")
     return float(fs_hz)
 
@@ -244,10 +246,10 @@ def _checked_rate(fs_hz) -> float:
 def _checked_signal(values, name: str) -> np.ndarray:
     a = np.asarray(values, dtype=float)
     if a.ndim != 1 or a.size == 0:
-        raise ValueError(f"{name}: allowed a non-empty 1-D array, got shape {a.shape}")
+        raise InputError(f"{name}: allowed a non-empty 1-D array, got shape {a.shape}")
     bad = np.flatnonzero(~np.isfinite(a))
     if bad.size:
-        raise ValueError(f"{name} has {bad.size} non-finite samples (NaN or inf), the first at index {bad[0]}")
+        raise InputError(f"{name} has {bad.size} non-finite samples (NaN or inf), the first at index {bad[0]}")
     return a
 
 
@@ -258,4 +260,4 @@ def _check_number(name: str, value, low: float, text: str, high: float = math.in
     ok = not isinstance(value, bool) and isinstance(value, (int, float, np.number)) and math.isfinite(value) \
         and (value > low if open_low else value >= low) and (value < high if open_high else value <= high)
     if not ok:
-        raise ValueError(f"{name} = {value!r} is out of range: allowed {text}")
+        raise InputError(f"{name} = {value!r} is out of range: allowed {text}")

@@ -6,6 +6,8 @@ import functools
 
 import numpy as np
 
+from exudyn_models.core.errors import InputError
+
 MAX_PERIOD = 30
 """Longest period n T_E looked for."""
 AMBIGUITY = 10.0
@@ -87,7 +89,7 @@ def zero_one_test(observable: np.ndarray, count: int = 100, seed: int = 0) -> fl
     phi = phi - phi.mean()
     N = len(phi)
     if N < 100:
-        raise ValueError(f"the 0-1 test needs at least 100 samples, got {N}")
+        raise InputError(f"the 0-1 test needs at least 100 samples, got {N}")
     n_max = N // 10
     j = np.arange(1, N + 1)
     n = np.arange(1, n_max + 1)

@@ -3,6 +3,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from exudyn_models.core.errors import InputError
+
 G_M_S2 = 9.81
 """Acceleration of gravity used to express accelerations in g (eq. (9))."""
 
@@ -23,12 +25,12 @@ def head_injury_criterion(t: np.ndarray, acceleration_m_s2: np.ndarray, max_wind
     t = np.asarray(t, dtype=float)
     a = np.abs(np.asarray(acceleration_m_s2, dtype=float)) / g
     if t.ndim != 1 or t.shape != a.shape or len(t) < 2:
-        raise ValueError("t and acceleration must be 1-D arrays of the same length >= 2")
+        raise InputError("t and acceleration must be 1-D arrays of the same length >= 2")
     dt = (t[-1] - t[0]) / (len(t) - 1)
     if not np.allclose(np.diff(t), dt, rtol=1e-6, atol=1e-12 * max(1.0, abs(t[-1]))):
-        raise ValueError("head_injury_criterion needs a uniform time grid")
+        raise InputError("head_injury_criterion needs a uniform time grid")
     if not max_window_s > 0:
-        raise ValueError(f"max_window_s = {max_window_s} is out of range: allowed > 0")
+        raise InputError(f"max_window_s = {max_window_s} is out of range: allowed > 0")
     velocity = np.concatenate([[0.0], np.cumsum(0.5 * (a[1:] + a[:-1]) * dt)])   # int |a|/g dt, in g s
     best, window = 0.0, (float(t[0]), float(t[0]))
     for lag in range(1, min(int(np.floor(max_window_s / dt * (1 + 1e-9))), len(t) - 1) + 1):

@@ -22,6 +22,7 @@ from matplotlib.ticker import FuncFormatter, NullLocator  # noqa: E402
 
 # the one import from the model package (tests/test_layers.py allows exactly this): the paper's
 # road-class levels and eq. (10), drawn as reference lines; random_road needs only numpy
+from exudyn_models.core.files import save_figure
 from postprocess.iso2631.part1 import wk_weighting  # noqa: E402
 
 STYLE = {"figure.dpi": 110, "savefig.dpi": 200, "font.size": 9, "axes.grid": True, "grid.alpha": 0.3,
@@ -46,7 +47,7 @@ TITLE_WIDTH = 90
 def _save(fig, path: Path, title: str | None = None) -> Path:
     if title:
         fig.suptitle(textwrap.fill(title, TITLE_WIDTH))
-    fig.savefig(path)
+    save_figure(fig, path)
     plt.close(fig)
     return Path(path)
 

@@ -9,6 +9,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from exudyn_models.core.files import save_figure
 from postprocess.exposure.daily import EVDV_FACTOR, HGCZ_FIGURE_RANGE_S, estimated_vdv, health_guidance_zone  # noqa: E402
 
 
@@ -49,7 +50,7 @@ def plot_health_zone(verdicts: dict, path: Path, title: str) -> Path:
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7, loc="upper right")
     fig.tight_layout()
-    fig.savefig(path, dpi=150)
+    save_figure(fig, path, dpi=150)
     plt.close(fig)
     return path
 
@@ -71,6 +72,6 @@ def plot_spine_peaks(verdicts: dict, path: Path, title: str) -> Path:
     axes[0][0].set_ylabel("peaks above the level, per journey")
     fig.suptitle(f"{title}: per-shock peaks, ISO 2631-5 against the paper's spine (element 5)", fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=150)
+    save_figure(fig, path, dpi=150)
     plt.close(fig)
     return path

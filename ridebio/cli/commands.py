@@ -8,8 +8,8 @@ from pathlib import Path
 from exudyn_models.analyses.transient import (
     DEFAULT_STEP_S,
 )
-from exudyn_models.core import json_output
 from exudyn_models.core.errors import InputError
+from exudyn_models.core.files import save_table, write_json, write_text
 from exudyn_models.core.limits import MAX_CASES
 from exudyn_models.model.parameters import ParameterError
 from exudyn_models.studies.case_spec import named_model
@@ -134,7 +134,7 @@ def bump_command(args) -> dict:
             files.append(plot_transient_histories(
                 [result], [f"{model.name} model"], args.out / "histories.png", f"{model.name} model: {case}",
                 t_max_s=args.duration, summaries=[summary]))
-        (args.out / "summary.json").write_text(json_output.dumps(summary, indent=2))
+        write_json(args.out / "summary.json", summary, indent=2)
         summary["files"] = [str(f) for f in files] + [str(args.out / "summary.json")]
     if not args.json:
         for line in render.bump_lines(summary, args):
@@ -158,7 +158,7 @@ def run_command(args) -> dict:
                     "exposure": study.journeys[0]["pattern"].as_dict()} if study.journeys else {}
         return dry_run_plan("run", study=study.name, cases=len(study.cases), grid_axes=study.grid_axes,
                      analysis=study.cases[0].spec["analysis"] if study.cases else None, **journeys)
-    (args.out / "study.toml").write_text(study.attributes["study_file"])
+    write_text(args.out / "study.toml", study.attributes["study_file"])
     sweeps = [c for c in study.cases if c.spec["analysis"] == "harmonic-sweep"]
     per_frequency = bool(sweeps) and not (args.quiet or args.json)
     # a sweep is one case: count its frequencies, as `ridebio sweep` does, not the sweeps
@@ -391,7 +391,7 @@ def random_command(args) -> dict:
     from ridebio.paper.section33 import write_ensemble
 
     if (args.road_class is None) == (args.sg_ref is None):
-        raise ValueError("give --road-class or --sg-ref (one of them)")
+        raise InputError("give --road-class or --sg-ref (one of them)")
     road = {"speed_kmh": args.speed_kmh, "length_m": args.length, "f_max_hz": args.fmax}
     road.update({"road_class": args.road_class} if args.road_class else {"sg_ref": args.sg_ref})
     if args.sg_unit != "cycle":
@@ -419,7 +419,7 @@ def random_command(args) -> dict:
         summary = {**ensemble.as_dict(), "wall_time_s": run.wall_time_s, "failed": run.failed}
         if args.out:
             summary["files"] = [str(f) for f in files]
-            (out / "ensemble.json").write_text(json_output.dumps(summary, indent=1))
+            write_json(out / "ensemble.json", summary, indent=1)
     if not args.json:
         large = summary["large_amplitude_indices"]
         seat = summary["seat_separation_sample_indices"]
@@ -452,9 +452,9 @@ def _rerun_sample(args, road: dict) -> dict:
     from postprocess.datasets.histories import write_histories
 
     if not 0 <= args.sample < args.samples:
-        raise ValueError(f"--sample = {args.sample} is out of range: allowed 0 .. {args.samples - 1} (--samples {args.samples})")
+        raise InputError(f"--sample = {args.sample} is out of range: allowed 0 .. {args.samples - 1} (--samples {args.samples})")
     if args.out is None:
-        raise ValueError("--sample needs --out (it writes the sample's histories)")
+        raise InputError("--sample needs --out (it writes the sample's histories)")
     case = ensemble_cases(args.model, road, args.samples, args.seed, {"damper": args.damper},
                           vehicle=_vehicle(args), max_steps=args.max_steps,
                           max_cases=args.max_cases or MAX_CASES)[args.sample]
@@ -464,7 +464,7 @@ def _rerun_sample(args, road: dict) -> dict:
     files = write_histories(result, args.out, stem=f"sample_{args.sample}_histories")
     path = args.out / f"sample_{args.sample}_harmonics.csv"
     columns = ["n", "omega_rad_s", "amplitude_m", "phase_rad", "phase2_rad", "cross_spectral_ratio"]   # two tracks: 6
-    np.savetxt(path, harmonics, delimiter=",", header=",".join(columns[:harmonics.shape[1]]))
+    save_table(path, harmonics, delimiter=",", header=",".join(columns[:harmonics.shape[1]]))
     files.append(path)
     rms = {m: float(np.sqrt(np.mean(result.of_mass("a", m)[result.t >= DISCARD_S] ** 2))) for m in model.mass_names}
     out = {"sample": args.sample, "seed": case.spec["sample"]["seed"], "road": road, "damper": args.damper,
@@ -505,7 +505,7 @@ def profile_command(args) -> dict:
                                       f"{args.damper} damper", class_densities=road_class_densities))
         files.append(args.out / "summary.json")
         summary["files"] = [str(f) for f in files]
-        (args.out / "summary.json").write_text(json_output.dumps(summary, indent=2))
+        write_json(args.out / "summary.json", summary, indent=2)
     if not args.json:
         r = summary["roughness"]
         print(f"{args.file.name}: {summary['road']['length_m']:.1f} m, {summary['road']['points']} points at "

@@ -204,7 +204,7 @@ def build_parser() -> argparse.ArgumentParser:
     m.set_defaults(run=commands.modes_command)
 
     b = sub.add_parser("bump", help="one transient bump or pothole run (eq. (8))",
-                       description="Run a model (the coupled quarter car, or the half or full car with its passengers) "
+                       description="Run a model (the coupled quarter car, the half car or the full car, with their passengers) "
                                    "over an isolated road irregularity, eq. (8): a bump, a pothole or a phase "
                                    "between.", parents=[OUTPUT, VEHICLE, DAMPER])
     b.add_argument("--amplitude", type=_number("--amplitude", strict=False), required=True,

@@ -14,6 +14,7 @@ import xarray as xr
 from exudyn_models.analyses.harmonic import steady_state, track_attributes
 from exudyn_models.analyses.harmonic_results import MULTIPLIER_DESCRIPTIONS, per_mass, response_descriptions
 from exudyn_models.analyses.shooting import continue_branch, orbit_response
+from exudyn_models.core.files import write_netcdf
 from exudyn_models.roads.harmonic import harmonic_road
 from exudyn_models.studies.case_spec import spec_model
 from postprocess.datasets.described import describe
@@ -167,7 +168,7 @@ def follow_branch(out: Path | None, amplitude_m: float, f_start_hz: float, f_sto
         return branch
     out = Path(out)
     ds = branch.to_dataset()
-    ds.to_netcdf(out / "branch.nc", engine="scipy")
+    write_netcdf(out / "branch.nc", ds)
     at = "" if speed_kmh is None else f", {speed_kmh:g} km/h"
     return replace(branch, files=(out / "branch.nc", plot_branch(
         ds, out / "branch.png", f"{model} model{at}, x_g = {1e3 * amplitude_m:g} mm, period {period} T_E, {damper} damper",

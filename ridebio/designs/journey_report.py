@@ -4,10 +4,9 @@ report a seat engineer reads), ``<label>_segments.csv`` (per seat and segment) a
 ISO 2631-5's lumbar response beside the model's own spine)."""
 from __future__ import annotations
 
-import csv
 from pathlib import Path
 
-from exudyn_models.core import json_output
+from exudyn_models.core.files import write_json, write_rows, write_text
 from exudyn_models.studies.journey import journey_verdicts
 from postprocess.plots.journey import plot_health_zone, plot_spine_peaks
 
@@ -23,12 +22,9 @@ def write_journey(out: Path, journey: dict, cases: list, title: str) -> tuple[di
         raise RuntimeError(f"{journey['label']}: no finished record (every record failed or has not run)")
     label = verdicts["label"]
     files = [out / f"{label}.json", out / f"{label}.md", out / f"{label}_segments.csv"]
-    files[0].write_text(json_output.dumps(verdicts, indent=1))
-    files[1].write_text(journey_markdown(verdicts, title))
-    with open(files[2], "w", newline="") as f:
-        writer = csv.writer(f)
-        writer.writerow(SEGMENT_COLUMNS)
-        writer.writerows(_segment_rows(verdicts))
+    write_json(files[0], verdicts, indent=1)
+    write_text(files[1], journey_markdown(verdicts, title))
+    write_rows(files[2], SEGMENT_COLUMNS, _segment_rows(verdicts))
     files.append(plot_health_zone(verdicts, out / f"{label}_health_zone.png", title))
     files.append(plot_spine_peaks(verdicts, out / f"{label}_spine_peaks.png", title))
     return verdicts, files

@@ -11,7 +11,8 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from exudyn_models.core import json_output
+from exudyn_models.core.errors import InputError
+from exudyn_models.core.files import write_json, write_netcdf
 from exudyn_models.core.limits import MAX_CASES, check_count
 from exudyn_models.model.parameters import seat_stiffness_from_kappa3
 from exudyn_models.studies.cases import TransientCase, run_case
@@ -46,14 +47,14 @@ def seat_grid(kappa3=(0.1, 2.0, 20), zeta3=(0.05, 2.0, 12), max_cases=MAX_CASES)
     logarithmic, rounded to 6 digits; ValueError for a range or N that cannot give a grid."""
     for name, (lo, hi, n) in (("kappa3", kappa3), ("zeta3", zeta3)):
         if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi and float(n).is_integer() and n >= 2):
-            raise ValueError(f"--{name} {lo} {hi} {n} is out of range: allowed 0 < MIN < MAX and N >= 2")
+            raise InputError(f"--{name} {lo} {hi} {n} is out of range: allowed 0 < MIN < MAX and N >= 2")
     check_count("cases", kappa3[2] * zeta3[2], max_cases, f"a grid of {kappa3[2]:g} kappa3 x {zeta3[2]:g} zeta3 values",
                 "--max-cases")
     k_values = np.round(np.linspace(kappa3[0], kappa3[1], int(kappa3[2])), 6)
     z_values = np.round(np.geomspace(zeta3[0], zeta3[1], int(zeta3[2])), 6)
     for name, values in (("kappa3", k_values), ("zeta3", z_values)):
         if len(np.unique(values)) < len(values):
-            raise ValueError(f"--{name}: the grid's values coincide at 6 digits: allowed a wider range or a smaller N")
+            raise InputError(f"--{name}: the grid's values coincide at 6 digits: allowed a wider range or a smaller N")
     return k_values, z_values
 
 
@@ -147,6 +148,6 @@ def seat_map(out: Path, amplitude_m=0.10, frequency_hz=10.0, kappa3=(0.1, 2.0, 2
     result = SeatMap(amplitude_m, frequency_hz, damper, hic_limit, pelvis_load_limit_N, seat_travel_limit_m, ds,
                      feasible, best, summary.wall_time_s, summary.failed,
                      (figure, out / "seat_map.nc", out / "seat_map.json"))
-    result.to_dataset().to_netcdf(out / "seat_map.nc", engine="scipy")
-    (out / "seat_map.json").write_text(json_output.dumps(result.as_dict(), indent=1))
+    write_netcdf(out / "seat_map.nc", result.to_dataset())
+    write_json(out / "seat_map.json", result.as_dict(), indent=1)
     return result

@@ -18,7 +18,7 @@ import xarray as xr
 from exudyn_models.analyses.frequency_response import linear_harmonic_response
 from exudyn_models.analyses.harmonic import check_settling, sweep_frequencies
 from exudyn_models.analyses.harmonic_results import Sweep, per_mass, response_descriptions, sweep_descriptions
-from exudyn_models.core import json_output
+from exudyn_models.core.files import write_json, write_netcdf
 from exudyn_models.model.statics import static_equilibrium
 from exudyn_models.roads.harmonic import check_left_right_phase
 from exudyn_models.studies.cases import HarmonicSweepCase, run_case, spec_model
@@ -219,7 +219,7 @@ def harmonic_sweep(out: Path, amplitude_m: float, fmin_hz: float, fmax_hz: float
     files = []
     for (_, direction), sweep in sweeps.items():
         path = out / f"sweep_{direction}.nc"
-        sweep.to_dataset().to_netcdf(path, engine="scipy")
+        write_netcdf(path, sweep.to_dataset())
         files.append(path)
     built = spec_model({"model": {"name": model}, "parameters": {"damper": damper}, "vehicle": vehicle})
     linear = {calibration: linear_curves(built, [amplitude_m], fmin_hz, fmax_hz, calibration, speed_kmh,
@@ -229,5 +229,5 @@ def harmonic_sweep(out: Path, amplitude_m: float, fmin_hz: float, fmax_hz: float
     files += sweep_figures(out, sweeps, linear, f"{model} model{at}, {damper} damper", "sweep", built)
     files.append(out / "sweep_points.json")
     run = HarmonicSweep(sweeps, files, summary)
-    files[-1].write_text(json_output.dumps(run.points, indent=1))
+    write_json(files[-1], run.points, indent=1)
     return run

@@ -7,6 +7,8 @@ import os
 import shutil
 from pathlib import Path
 
+from exudyn_models.core.errors import InputError
+from exudyn_models.core.files import write_text
 from ridebio.paper.reproduction import Reproduction, log_progress, run_reproduction, section_31_statements
 from ridebio.paper.road_start_report import section33_road_start
 from ridebio.paper.section31 import statements_5_9
@@ -22,7 +24,7 @@ def reproduce(out: Path, progress: bool = True, workers: int | None = None, harm
     (:func:`~ridebio.paper.reproduction.run_reproduction` computes, :func:`reproduction_report` writes)."""
     out = Path(out)
     run = run_reproduction(out, progress, workers, harmonic, random, road_start, settling)
-    (out / "report.md").write_text(reproduction_report(run, out))
+    write_text(out / "report.md", reproduction_report(run, out))
     files = run.files + [out / "report.md"]
     log_progress(progress, f"wrote {len(files)} files to {out} in {run.elapsed_s:.1f} s: " + ", ".join(
         f"{name} {t['wall_s']:.0f} s ({100 * t['busy_fraction']:.0f} % busy)" for name, t in run.sections.items()))
@@ -72,7 +74,7 @@ def write_docs_page(report_dir: Path, docs_dir: Path) -> list[Path]:
     removed first; nothing else in ``docs_dir`` is touched."""
     report_dir, docs_dir = Path(report_dir), Path(docs_dir)
     if report_dir.resolve() == docs_dir.resolve():
-        raise ValueError(f"docs page folder {docs_dir} is the run's own folder: allowed another folder")
+        raise InputError(f"docs page folder {docs_dir} is the run's own folder: allowed another folder")
     text = (report_dir / "report.md").read_text()
     earlier = docs_dir / "report.md"
     if earlier.is_file():
@@ -85,7 +87,7 @@ def write_docs_page(report_dir: Path, docs_dir: Path) -> list[Path]:
         target.parent.mkdir(parents=True, exist_ok=True)
         shutil.copyfile(report_dir / name, target)
         written.append(target)
-    earlier.write_text(text)
+    write_text(earlier, text)
     return written
 
 

@@ -21,7 +21,7 @@ import numpy as np
 
 from exudyn_models.analyses.modes import modes, natural_frequencies_versus
 from exudyn_models.analyses.transient import run_transient
-from exudyn_models.core import json_output
+from exudyn_models.core.files import save_table, write_json
 from exudyn_models.model.compositions import coupled_model
 from exudyn_models.model.parameters import PAPER_DEFAULTS, ModelParameters
 from exudyn_models.model.registry import build_model
@@ -81,17 +81,17 @@ def figure_2(out: Path, progress: bool) -> list[Path]:
             f = natural_frequencies_versus(name, values, "coupled", calibration)
             stem = f"fig02{panel}_{name}_{calibration}"
             header = f"{name}_N_per_m," + ",".join(f"mode{i + 1}_Hz" for i in range(f.shape[1]))
-            np.savetxt(out / "data" / f"{stem}.csv", np.column_stack([values, f]), delimiter=",",
+            save_table(out / "data" / f"{stem}.csv", np.column_stack([values, f]), delimiter=",",
                        header=header, comments="", fmt="%.8g")
             paper = PAPER_FREQUENCIES_HZ["coupled"] if calibration == "paper" else None
             files.append(plot_frequencies_versus(
                 values, f, out / f"{stem}.png", label,
                 f"Fig. 2{panel}: coupled model, {calibration} calibration",
                 marker_value=getattr(PAPER_DEFAULTS, name), paper_hz=paper))
-    files[0].write_text(json_output.dumps({"model": "coupled", "base_parameters": PAPER_DEFAULTS.as_dict(),
-                                    "sweeps": {k: {"min": float(v[0].min()), "max": float(v[0].max()),
-                                                   "points": len(v[0]), "calibrations": list(v[3])}
-                                               for k, v in sweeps.items()}}, indent=1))
+    write_json(files[0], {"model": "coupled", "base_parameters": PAPER_DEFAULTS.as_dict(),
+                          "sweeps": {k: {"min": float(v[0].min()), "max": float(v[0].max()),
+                                         "points": len(v[0]), "calibrations": list(v[3])}
+                                     for k, v in sweeps.items()}})
     return files
 
 
@@ -117,7 +117,7 @@ def figures_3_4(out: Path, progress: bool) -> tuple[list[Path], dict]:
                 results, [f"{f:g} Hz" for f in BUMP_FREQUENCIES_HZ], out / f"{figure}_xg{amplitude:g}_{damper}.png",
                 rf"Fig. {figure[-1]}: bump $\hat{{x}}_g$ = {amplitude:g} m, {damper} suspension damper",
                 t_over_tau_max=10.0))
-    (out / "data" / "figs03_04_summaries.json").write_text(json_output.dumps(summaries, indent=1))
+    write_json(out / "data" / "figs03_04_summaries.json", summaries, indent=1)
     return files, summaries
 
 
@@ -272,7 +272,7 @@ def run_reproduction(out: Path, progress: bool = True, workers: int | None = Non
         (out / "data").mkdir(parents=True, exist_ok=True)
         with section_clock(sections, "Fig. 2"):
             table, freq_data = natural_frequency_table()
-            (out / "data" / "natural_frequencies.json").write_text(json_output.dumps(freq_data, indent=1))
+            write_json(out / "data" / "natural_frequencies.json", freq_data, indent=1)
             files = figure_2(out, progress)
         with section_clock(sections, "Figs. 3-4"):
             bump_files, summaries = figures_3_4(out, progress)

@@ -15,7 +15,6 @@ report), road_start_samples.csv (per sample: start variables and flags) and the 
 """
 from __future__ import annotations
 
-import csv
 import json
 import math
 import time
@@ -33,7 +32,7 @@ from exudyn_models.analyses.road_start import (
     start_spread,
     tyre_force_jump_N,
 )
-from exudyn_models.core import json_output
+from exudyn_models.core.files import write_json, write_rows, write_text
 from exudyn_models.core.limits import MAX_CASES
 from exudyn_models.model.statics import static_equilibrium
 from exudyn_models.solver.integration import DEFAULT_STEP_S
@@ -187,10 +186,10 @@ def run_road_start(out: Path, samples: int = SAMPLES, dampers=DAMPERS, lengths=L
         all_rows += [{"ensemble": c["label"], **r} for r in rows]
     numbers["length_dependence"] = _length_dependence(numbers, lengths, samples)
     out.mkdir(parents=True, exist_ok=True)
-    (out / "road_start.json").write_text(json_output.dumps(numbers, indent=1))
+    write_json(out / "road_start.json", numbers, indent=1)
     _write_rows(out / "road_start_samples.csv", all_rows)
     files = _figures(out, numbers, all_rows)
-    (out / "road_start.md").write_text(road_start_report(numbers, [f.name for f in files]))
+    write_text(out / "road_start.md", road_start_report(numbers, [f.name for f in files]))
     return numbers
 
 
@@ -212,10 +211,7 @@ def _length_dependence(numbers, lengths, samples) -> list[dict]:
 
 def _write_rows(path: Path, rows) -> None:
     columns = list(dict.fromkeys(k for r in rows for k in r))
-    with open(path, "w", newline="") as fh:
-        writer = csv.DictWriter(fh, columns)
-        writer.writeheader()
-        writer.writerows(rows)
+    write_rows(path, columns, ([r.get(c, "") for c in columns] for r in rows))
 
 
 def _figures(out: Path, numbers, rows) -> list[Path]:

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from exudyn_models.analyses.transient import run_transient
-from exudyn_models.core import json_output
+from exudyn_models.core.files import write_json
 from exudyn_models.model.compositions import coupled_model
 from exudyn_models.model.linearization import linearized
 from exudyn_models.model.parameters import ModelParameters
@@ -105,7 +105,7 @@ def figures_7_8_9(out: Path, workers=None, progress=True, dampers=("constant", "
                 "change_zeta3_0.2_to_2": {q: {str(k): change(ds[q].sel(kappa3=k).values, high) for k in KAPPA3_CURVES}
                                           for q in SWEEP_QUANTITIES},
             }
-        (out / "data" / "figs07_09_numbers.json").write_text(json_output.dumps(numbers, indent=1))
+        write_json(out / "data" / "figs07_09_numbers.json", numbers, indent=1)
     return files, numbers
 
 
@@ -151,7 +151,7 @@ def figures_5_6(out: Path, dampers=("constant", "bilinear")):
             "small_bump_biodynamic_linearized": deviation(run_transient(model, small, 2.0),
                                                           run_transient(bio, small, 2.0)),
         }
-    (out / "data" / "figs05_06_numbers.json").write_text(json_output.dumps(numbers, indent=1))
+    write_json(out / "data" / "figs05_06_numbers.json", numbers, indent=1)
     return files, numbers
 
 

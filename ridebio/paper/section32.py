@@ -17,7 +17,7 @@ import numpy as np
 from exudyn_models.analyses.frequency_response import linear_harmonic_response
 from exudyn_models.analyses.harmonic import frequency_sweep, poincare_section, strobe_coordinate, sweep_frequencies
 from exudyn_models.analyses.harmonic_results import Sweep
-from exudyn_models.core import json_output
+from exudyn_models.core.files import write_json, write_netcdf
 from exudyn_models.model.registry import build_model
 from exudyn_models.model.statics import static_equilibrium
 from exudyn_models.studies.cases import case_parameters
@@ -92,7 +92,7 @@ def _figures_10_13(out, workers, progress, damper, settling, branch_job):
                                f"Fig. 13b: Poincare sections, x_g = 0.02 m, {damper} damper", static))
     ds_branch, branch_numbers, brute_numbers = (branch_job.result() if branch_job else
                                                 branch_and_brute_force(damper, settling))
-    ds_branch.to_netcdf(out / "data" / f"branch_0.02_{damper}.nc", engine="scipy")
+    write_netcdf(out / "data" / f"branch_0.02_{damper}.nc", ds_branch)
     files.append(plot_branch(ds_branch, out / f"fig12_branch_{damper}.png",
                              f"Period-1 branch by shooting, x_g = 0.02 m, {damper} damper",
                              sweeps=[(up.to_dataset(), "sequential sweep up", "C0"),
@@ -109,7 +109,7 @@ def _figures_10_13(out, workers, progress, damper, settling, branch_job):
         numbers[f"small_amplitude_vs_linear_{calibration}"] = {
             "amplitude_m": min(AMPLITUDES_M), "max_rel_difference_pelvis_transmissibility": float(rel[regular].max()),
             "points_compared": int(regular.sum()), "points": int(len(rel))}
-    (out / "data" / f"figs10_13_numbers_{damper}.json").write_text(json_output.dumps(numbers, indent=1))
+    write_json(out / "data" / f"figs10_13_numbers_{damper}.json", numbers, indent=1)
     return files, numbers
 
 

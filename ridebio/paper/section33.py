@@ -10,11 +10,9 @@ import json
 import time
 from pathlib import Path
 
-import numpy as np
-
 from exudyn_models.analyses.ensemble_bands import ensemble_band_ratios
 from exudyn_models.analyses.random_ensemble import Ensemble, ensemble_summary, road_track_width_m, sample_road
-from exudyn_models.core import json_output
+from exudyn_models.core.files import save_table, write_json, write_netcdf
 from exudyn_models.model.registry import build_model
 from exudyn_models.solver.integration import DEFAULT_STEP_S
 from exudyn_models.studies.cases import case_parameters, ensemble_cases, run_case
@@ -51,7 +49,7 @@ def write_ensemble(out: Path, cases, model, road: dict, label: str, title: str) 
     ensemble = ensemble_summary(cases, out, model, road)
     ds = ensemble.to_dataset()
     files = [out / f"{label}.nc", out / f"{label}.json"]
-    ds.to_netcdf(files[0], engine="scipy")
+    write_netcdf(files[0], ds)
     rows, seats = _psd_panels(model)
     files.append(plot_ensemble_psd(ds, rows, out / f"{label}_psd.png", title, weighted=seats))
     step = cases[0].spec.get("run", {}).get("step_s")
@@ -65,9 +63,9 @@ def write_ensemble(out: Path, cases, model, road: dict, label: str, title: str) 
         folder.mkdir(exist_ok=True)
         _, _, harmonics = sample_road(road, seed, step, width)
         path = folder / f"sample_{index}_harmonics.csv"
-        np.savetxt(path, harmonics, delimiter=",", header=f"sample {index}, seed {seed}, road {json.dumps(road)}\n{columns}")
+        save_table(path, harmonics, delimiter=",", header=f"sample {index}, seed {seed}, road {json.dumps(road)}\n{columns}")
         files.append(path)
-    files[1].write_text(json_output.dumps(ensemble.as_dict(), indent=1))
+    write_json(files[1], ensemble.as_dict(), indent=1)
     return ensemble, files
 
 
@@ -127,7 +125,7 @@ def figures_14_16(out: Path, workers=None, progress=True, damper="constant", sg_
                 "rms": s300["rms_acceleration_m_s2"], "linear_rms": s300["linear_rms_acceleration_m_s2"],
                 "rms_without_large": s300["rms_acceleration_without_large_m_s2"], "iso2631": s300["iso2631"],
             }
-            d300.to_netcdf(out / "data" / f"ensemble_{name}_{variant}.nc", engine="scipy")
+            write_netcdf(out / "data" / f"ensemble_{name}_{variant}.nc", d300)
     a = results["A_120"]
     unit = "" if sg_unit == "cycle" else f", S_g per {sg_unit}/m"
     files.append(plot_psd_family([(f"mean of m = {m} samples", ds) for m, (_, ds) in a.items()], ("wheel", "pelvis"),
@@ -141,7 +139,7 @@ def figures_14_16(out: Path, workers=None, progress=True, damper="constant", sg_
                                  ("wheel", "pelvis"), out / f"fig16_{variant}.png",
                                  f"Fig. 16: class B-C road (S_g = 32e-6 m^2/({sg_unit}/m)), 60 and 120 km/h, "
                                  f"{damper} damper"))
-    (out / "data" / f"figs14_16_numbers_{variant}.json").write_text(json_output.dumps(numbers, indent=1))
+    write_json(out / "data" / f"figs14_16_numbers_{variant}.json", numbers, indent=1)
     return files, numbers
 
 
