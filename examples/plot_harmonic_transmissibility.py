@@ -12,7 +12,6 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import ridebio as rb
-from exudyn_models.analyses.frequency_response import linear_harmonic_response
 
 model = rb.biodynamic_model()
 frequencies = np.arange(1.0, 8.01, 0.25)
@@ -21,7 +20,7 @@ for amplitude, colour in ((0.005, "tab:blue"), (0.02, "tab:red")):
     points = rb.frequency_sweep(model, amplitude, frequencies)
     ax.plot(frequencies, [p["transmissibility"]["pelvis"] for p in points], "o", ms=3, color=colour,
             label=f"nonlinear, x_g = {amplitude * 1e3:g} mm")
-linear = linear_harmonic_response(model, 0.005, frequencies)
+linear = rb.linear_harmonic_response(model, 0.005, frequencies)
 ax.plot(frequencies, linear["transmissibility"]["pelvis"], "k-", lw=1, label="linearized (tangent)")
 ax.set_xlabel("forcing frequency f [Hz]")
 ax.set_ylabel("pelvis / seat RMS acceleration [-]")

@@ -12,16 +12,13 @@ from pathlib import Path
 
 import matplotlib.pyplot as plt
 
-from exudyn_models.analyses.random_ensemble import ensemble_summary
-from exudyn_models.model.compositions import quarter_car_model
-from exudyn_models.studies.cases import ensemble_cases, run_case
-from exudyn_models.studies.engine import run_study
+import ridebio as rb
 
 road = {"road_class": "B", "speed_kmh": 60.0, "length_m": 400.0, "f_max_hz": 20.0}
-cases = ensemble_cases("quarter-car", road, samples=4, seed=1)
+cases = rb.ensemble_cases("quarter-car", road, samples=4, seed=1)
 with tempfile.TemporaryDirectory() as folder:
-    run_study(cases, Path(folder), run_case, workers=1, progress=False)
-    ensemble = ensemble_summary(cases, Path(folder), quarter_car_model(), road)
+    rb.run_study(cases, Path(folder), rb.run_case, workers=1, progress=False)
+    ensemble = rb.ensemble_summary(cases, Path(folder), rb.quarter_car_model(), road)
 ds = ensemble.to_dataset()
 band = (ds.frequency > 0.3) & (ds.frequency <= road["f_max_hz"])
 fig, ax = plt.subplots(figsize=(7, 4.2))

@@ -4,18 +4,18 @@ Seat stiffness and damping against the pelvis load (Figs. 7 and 9)
 
 A small study: the 10 cm bump at 10 Hz over a grid of seat suspensions, normalised as in
 Section 3.1 (kappa3 = sqrt(k3 / k_s), k_s = 500 kN/m; zeta3 the seat's damping ratio). Each
-grid point is a typed :class:`~exudyn_models.studies.cases.TransientCase`, run here in this process;
-the same cases run on a cluster through :func:`~exudyn_models.studies.engine.run_study`.
+grid point is a typed :class:`~ridebio.TransientCase`, run here in this process;
+the same cases run on a cluster through :func:`~ridebio.run_study`.
 """
 import matplotlib.pyplot as plt
 import numpy as np
 
-from exudyn_models.studies.cases import TransientCase
+import ridebio as rb
 
 kappa3 = np.round(np.arange(0.2, 2.01, 0.2), 2)
 fig, (load, hic) = plt.subplots(1, 2, figsize=(9, 3.8))
 for zeta3 in (0.1, 0.5, 1.0):
-    scalars = [TransientCase(parameters={"kappa3": float(k), "zeta3": zeta3}, duration_s=1.5).run()["scalars"]
+    scalars = [rb.TransientCase(parameters={"kappa3": float(k), "zeta3": zeta3}, duration_s=1.5).run()["scalars"]
                for k in kappa3]
     load.plot(kappa3, [s["peak_load_pelvis_N"] for s in scalars], "o-", ms=3, label=f"zeta3 = {zeta3:g}")
     hic.plot(kappa3, [s["hic15"] for s in scalars], "o-", ms=3, label=f"zeta3 = {zeta3:g}")

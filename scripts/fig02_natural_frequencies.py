@@ -6,7 +6,7 @@ import argparse
 import json
 from pathlib import Path
 
-from ridebio.paper.reproduction import figure_2, natural_frequency_table
+from ridebio import figure_2, natural_frequency_table
 
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)

@@ -5,7 +5,7 @@
 import argparse
 from pathlib import Path
 
-from ridebio.paper.reproduction import figures_3_4, section_31_statements
+from ridebio import figures_3_4, section_31_statements
 
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)

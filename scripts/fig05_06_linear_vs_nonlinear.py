@@ -5,7 +5,7 @@
 import argparse
 from pathlib import Path
 
-from ridebio.paper.section31 import figures_5_6
+from ridebio import figures_5_6
 
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)

@@ -7,7 +7,7 @@ Runs through the study engine (resumable; the grids are in OUT/data/fig0*_*/resu
 import argparse
 from pathlib import Path
 
-from ridebio.paper.section31 import figures_7_8_9
+from ridebio import figures_7_8_9
 
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)

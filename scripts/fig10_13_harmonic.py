@@ -9,7 +9,7 @@ About 3 minutes on 2 cores.
 import argparse
 from pathlib import Path
 
-from ridebio.paper.section32 import figures_10_13, statements_section32
+from ridebio import figures_10_13, statements_section32
 
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)

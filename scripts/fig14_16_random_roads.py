@@ -11,7 +11,7 @@ the spectra. ``--sg-unit rad`` reads the paper's road values per rad/m instead o
 import argparse
 from pathlib import Path
 
-from ridebio.paper.section33 import figures_14_16, statements_section33
+from ridebio import figures_14_16, statements_section33
 
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)

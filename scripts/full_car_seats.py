@@ -35,13 +35,17 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from exudyn_models.analyses.random_ensemble import DISCARD_S, sample_road_input  # noqa: E402
-from exudyn_models.analyses.transient import run_transient  # noqa: E402
-from exudyn_models.model.compositions import full_car_model  # noqa: E402
-from exudyn_models.model.parameters import FULL_CAR_DEFAULTS  # noqa: E402
-from exudyn_models.roads.inputs import IsolatedIrregularity, TwoTrackRoad  # noqa: E402
-from postprocess.iso2631.part1 import comfort_measures  # noqa: E402
-from postprocess.measures.summary import transient_summary  # noqa: E402
+from ridebio import (  # noqa: E402
+    DISCARD_S,
+    FULL_CAR_DEFAULTS,
+    IsolatedIrregularity,
+    TwoTrackRoad,
+    comfort_measures,
+    full_car_model,
+    run_transient,
+    sample_road_input,
+    transient_summary,
+)
 
 SEATS = (("driver", 0.35, 0.37), ("front_passenger", 0.35, -0.37),
          ("rear_left_passenger", -0.75, 0.37), ("rear_right_passenger", -0.75, -0.37))

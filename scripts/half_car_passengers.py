@@ -14,14 +14,17 @@ import csv
 import json
 from pathlib import Path
 
-from exudyn_models.analyses.random_ensemble import ensemble_summary
-from exudyn_models.analyses.transient import run_transient
-from exudyn_models.model.compositions import half_car_model
-from exudyn_models.roads.inputs import IsolatedIrregularity
-from exudyn_models.studies.cases import ensemble_cases, run_case
-from exudyn_models.studies.engine import run_study
-from postprocess.measures.summary import transient_summary
-from postprocess.plots.figures import plot_passenger_histories
+from ridebio import (
+    IsolatedIrregularity,
+    ensemble_cases,
+    ensemble_summary,
+    half_car_model,
+    plot_passenger_histories,
+    run_case,
+    run_study,
+    run_transient,
+    transient_summary,
+)
 
 BUMP_AMPLITUDE_M, BUMP_LENGTH_M = 0.05, 0.5
 SPEEDS_KMH = (20.0, 40.0)

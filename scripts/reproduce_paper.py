@@ -5,7 +5,7 @@
 import argparse
 from pathlib import Path
 
-from ridebio.paper.report import reproduce
+from ridebio import reproduce
 
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)

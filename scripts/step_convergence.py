@@ -38,12 +38,23 @@ from pathlib import Path
 
 import numpy as np
 
-from exudyn_models.analyses.accuracy import errors_against, stoppers_engaged, worst_peak_error
-from exudyn_models.analyses.scipy_reference import integrate_with_scipy
-from exudyn_models.analyses.transient import highest_frequency_hz, run_transient
-from exudyn_models.model.compositions import coupled_model, full_car_model, half_car_model
-from exudyn_models.model.parameters import FULL_CAR_DEFAULTS, HALF_CAR_DEFAULTS, ModelParameters, ParameterError
-from exudyn_models.roads.inputs import IsolatedIrregularity, TwoTrackRoad
+from ridebio import (
+    FULL_CAR_DEFAULTS,
+    HALF_CAR_DEFAULTS,
+    IsolatedIrregularity,
+    ModelParameters,
+    ParameterError,
+    TwoTrackRoad,
+    coupled_model,
+    errors_against,
+    full_car_model,
+    half_car_model,
+    highest_frequency_hz,
+    integrate_with_scipy,
+    run_transient,
+    stoppers_engaged,
+    worst_peak_error,
+)
 
 QUARTER_CAR_CASES = ([(xg, f, 0.0) for xg in (0.02, 0.10) for f in (1.0, 5.0, 10.0, 20.0)]
                      + [(0.14, 10.0, 0.0), (0.14, 10.0, math.pi)])
