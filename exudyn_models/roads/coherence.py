@@ -2,7 +2,7 @@
 wheels of a car with track width B), as functions of the spatial frequency Omega [rad/m].
 
 Definition used throughout. Both tracks have the one-sided spectral density G(Omega)
-[m^2/(rad/m)] of :mod:`.random_road`; their one-sided cross-spectral density G_LR(Omega) is real
+[m^2/(rad/m)] of :mod:`exudyn_models.roads.random`; their one-sided cross-spectral density G_LR(Omega) is real
 for a road that looks the same mirrored left to right (an isotropic road does). The quantity used
 for synthesis is the normalised real cross-spectrum, the *cross-spectral ratio*
 
@@ -13,7 +13,7 @@ rho, never gamma^2.
 
 Isotropic road (Dodds and Robson 1973, J. Sound Vib. 31(2) 175-183; Kamash and Robson 1978,
 J. Sound Vib. 57(1) 89-100). A homogeneous isotropic surface has a two-sided 2-D spectrum
-S2(|k|); a track is a line through it, so (projection-slice) its two-sided spectrum is
+S2(abs(k)); a track is a line through it, so (projection-slice) its two-sided spectrum is
 S(Omega) = int S2(sqrt(Omega^2 + kappa^2)) dkappa over the lateral wavenumber kappa, and a track
 B to the side multiplies each lateral wave by e^{i kappa B}:
 S_LR(Omega) = int S2(sqrt(Omega^2 + kappa^2)) cos(kappa B) dkappa (real). Inverting the first
@@ -44,7 +44,7 @@ The two-slope rho of eq. (10) is 1 at Omega B = 0 and tends to 0; for car track 
 spacings the kink of eq. (10) at Omega_ref makes it ripple around zero once rho is small (below
 Omega_ref, by at most about 6e-3: -5.5e-3 near B = 10 m), so rho >= 0 is not exact there.
 Empirical coherence models fitted to measured tracks can be given to
-:func:`.random_road.cross_spectral_ratio` as a callable.
+:func:`exudyn_models.roads.random.cross_spectral_ratio` as a callable.
 """
 from __future__ import annotations
 

@@ -13,7 +13,7 @@ temporal frequency is omega = Omega v0 and the density of x_g(t) per Hz is
 
 A full car needs a left and a right track B (the track width) apart: both have the spectrum of
 eq. (10), and their cross-spectral density is G_LR = rho G with the cross-spectral ratio rho of
-:mod:`.road_coherence` (:func:`synthesise_two_tracks`, :func:`track_cross_density`).
+:mod:`exudyn_models.roads.coherence` (:func:`synthesise_two_tracks`, :func:`track_cross_density`).
 """
 from __future__ import annotations
 
@@ -111,13 +111,13 @@ def _sum_of_sines(n, amplitudes, phases, samples: int) -> np.ndarray:
 
 def cross_spectral_ratio(omega_rad_m, track_width_m: float, coherence="isotropic") -> np.ndarray:
     """rho(Omega) = G_LR(Omega) / G(Omega) [-] of two tracks of the road of eq. (10) a track width
-    B = ``track_width_m`` apart (the coherence is rho^2; see :mod:`.road_coherence`).
+    B = ``track_width_m`` apart (the coherence is rho^2; see :mod:`exudyn_models.roads.coherence`).
 
     ``coherence``: ``"isotropic"`` (default) follows from eq. (10) itself on an isotropic surface
     (both slopes n1, n2); ``"power-law"`` is the parametric single-slope form rho = Omega B
     K_1(Omega B) (isotropic, waviness w = 2 of ISO 8608); a callable rho(omega_rad_m,
     track_width_m) gives any other model, e.g. ``functools.partial(power_law_cross_spectral_ratio,
-    waviness=2.5)`` with the function of :mod:`.road_coherence`.
+    waviness=2.5)`` with the function of :mod:`exudyn_models.roads.coherence`.
     """
     from exudyn_models.roads.coherence import (  # scipy on first use: this module stays numpy-only for postprocess.plots.figures
         isotropic_cross_spectral_ratio,

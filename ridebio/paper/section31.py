@@ -5,6 +5,7 @@
 - Figs. 7-9: peak loads and HIC15 versus kappa3 = sqrt(k3 / k_s) for four zeta3 (10 Hz and
   1 Hz), and versus zeta3 for three kappa3, x_g = 0.10 m, through the study engine
   (:func:`ridebio.designs.seat_map.run_seat_grid`).
+
 The seat designer's map is :func:`ridebio.designs.seat_map.seat_map`.
 The paper does not list its kappa3 and zeta3 values; ours are in the constants below.
 """
