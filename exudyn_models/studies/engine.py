@@ -44,10 +44,10 @@ from typing import Callable
 
 import numpy as np
 from scipy.io import netcdf_file
-from tqdm import tqdm
 
 from exudyn_models.core.errors import InputError, RidebioError
 from exudyn_models.core.files import write_json, write_netcdf
+from exudyn_models.core.progress import ProgressFactory, progress_factory
 from exudyn_models.model.parameters import HalfCarParameters, ModelParameters
 from postprocess.datasets.described import describe, scalar_attributes
 
@@ -313,11 +313,6 @@ class _Store:
 
     def failure(self, case: Case) -> dict | None:
         return self._failed.get(case.case_id)
-
-
-def _progress(total: int, initial: int, enabled: bool, name: str):
-    return tqdm(total=total, initial=initial, unit="case", desc=name, disable=not enabled,
-                file=sys.stderr, dynamic_ncols=True, smoothing=0.1)
 
 
 def _timeout_record(case_timeout_s: float, wall_time_s: float, pid: int) -> dict:
@@ -645,7 +640,7 @@ def _check_case_timeout(case_timeout_s) -> None:
 
 
 def run_study(cases: list[Case], out: Path, runner: Callable[[dict], dict], workers: int | None = None,
-              scheduler=None, progress: bool = True, name: str = "study",
+              scheduler=None, progress: bool | ProgressFactory = True, name: str = "study",
               attributes: dict | None = None, grid_axes: list | None = None,
               case_timeout_s: float | None = None) -> StudySummary:
     """Run every case not yet finished in ``out``, then gather the results (module docstring).
@@ -653,7 +648,8 @@ def run_study(cases: list[Case], out: Path, runner: Callable[[dict], dict], work
     ``runner(spec)`` returns {"scalars": {name: number}, "dataset": xarray.Dataset or None}; it must
     be importable by the workers. ``scheduler`` is an address or a ``distributed.Client``. ``grid_axes`` names the coordinates that span a full grid.
     A case running longer than ``case_timeout_s`` [s] is ended (its worker, or with ``workers=1``
-    its child process, is replaced) and recorded as a failure with a TimeoutError.
+    its child process, is replaced) and recorded as a failure with a TimeoutError. ``progress``:
+    True a bar over the cases, False none, or a factory of :mod:`exudyn_models.core.progress`.
     """
     out = Path(out)
     if len({c.case_id for c in cases}) != len(cases):
@@ -666,7 +662,7 @@ def run_study(cases: list[Case], out: Path, runner: Callable[[dict], dict], work
     where = f"scheduler {getattr(scheduler, 'scheduler', scheduler)}" if scheduler else ("serial, in-process" if n_workers == 1 else
                                                          f"LocalCluster, {n_workers} workers")
     start = time.perf_counter()
-    with _progress(len(cases), len(cases) - len(todo), progress, name) as bar:
+    with progress_factory(progress)(len(cases), len(cases) - len(todo), "case", name) as bar:
         if todo and (n_workers == 1 and not scheduler):
             _run_serial(todo, runner, store, bar, case_timeout_s)
         elif todo:

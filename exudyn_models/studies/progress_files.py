@@ -14,13 +14,11 @@ skipped: the files change no result, and a case that dies leaves only its last c
 from __future__ import annotations
 
 import os
-import sys
 import threading
 from pathlib import Path
 
-from tqdm import tqdm
-
 from exudyn_models.core.files import write_text
+from exudyn_models.core.progress import progress_factory
 
 PROGRESS_DIR_ENV = "RIDEBIO_PROGRESS_DIR"
 """Environment variable naming the folder of the progress files (unset: no files written)."""
@@ -57,15 +55,17 @@ def steps_done(path: Path) -> int:
 
 
 class ProgressFiles:
-    """One tqdm bar (on stderr) over the steps of the study cases ``totals`` {case_id: steps},
+    """One progress bar (``progress``: :func:`~exudyn_models.core.progress.progress_factory`; a
+    tqdm bar on stderr by default) over the steps of the study cases ``totals`` {case_id: steps},
     redrawn every POLL_S by a daemon thread from their progress files in ``out/progress/``; a
     case whose record ``out/cases/<case_id>.json`` exists (finished now or by an earlier run)
     counts whole. Use as a context manager around the study: it sets PROGRESS_DIR_ENV for the
     processes started inside, and on leaving restores it, draws the last count and removes the
     folder."""
 
-    def __init__(self, out: Path, totals: dict, desc: str, unit: str = "step"):
+    def __init__(self, out: Path, totals: dict, desc: str, unit: str = "step", progress=True):
         self.out, self.totals, self.desc, self.unit = Path(out), dict(totals), desc, unit
+        self.progress = progress_factory(progress)
         self.folder = self.out / "progress"
         self._stop = threading.Event()
 
@@ -80,8 +80,7 @@ class ProgressFiles:
             (self.folder / f"{case_id}.txt").unlink(missing_ok=True)
         self._previous = os.environ.get(PROGRESS_DIR_ENV)
         os.environ[PROGRESS_DIR_ENV] = str(self.folder)
-        self.bar = tqdm(total=sum(self.totals.values()), initial=self.done(), unit=self.unit, desc=self.desc,
-                        file=sys.stderr, dynamic_ncols=True, smoothing=0.1)
+        self.bar = self.progress(sum(self.totals.values()), self.done(), self.unit, self.desc)
         self.thread = threading.Thread(target=self._poll, daemon=True)
         self.thread.start()
         return self
