@@ -5,6 +5,7 @@ import pytest
 from exudyn_models.model.components import PAPER_NUMBERS
 from exudyn_models.model.compositions import biodynamic_model, coupled_model, half_car_model, quarter_car_model
 from exudyn_models.model.linearization import linearized
+from exudyn_models.model.registry import build_model
 from exudyn_models.model.parameters import HalfCarParameters
 
 
@@ -40,3 +41,16 @@ def test_linearized_elements_keep_role_group_and_clearances():
     front = lin.element_of("suspension", "front")
     assert front.clearances_m == model.element_of("suspension", "front").clearances_m and not front.has_stoppers
     assert lin.passenger_names() == model.passenger_names()
+
+
+@pytest.mark.parametrize("name, wheels, pelvises, seats", [
+    ("coupled", ("wheel",), ("pelvis",), 1), ("biodynamic", (), ("pelvis",), 1), ("quarter-car", ("wheel",), (), 0),
+    ("half-car", ("front_wheel", "rear_wheel"), ("driver_pelvis", "rear_pelvis"), 2),
+    ("full-car", ("front_left_wheel", "front_right_wheel", "rear_left_wheel", "rear_right_wheel"),
+     ("driver_pelvis", "rear_left_passenger_pelvis"), 2)])
+def test_wheels_and_passengers_are_found_by_role_not_by_name(name, wheels, pelvises, seats):
+    model = build_model(name)
+    assert model.wheel_coordinates() == wheels
+    assert model.passenger_coordinates("pelvis") == pelvises
+    assert len(model.seat_contacts()) == seats
+    assert all(model.element(n).role == "seat-pelvis" for n in model.seat_contacts())

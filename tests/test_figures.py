@@ -206,7 +206,8 @@ def test_profile_run_windows_the_wheel_and_limits_the_spectrum(tmp_path, figures
     rng = np.random.default_rng(0)
     signals = {"wheel": rng.standard_normal(len(t)), "pelvis": 0.1 * rng.standard_normal(len(t))}
     result = _Run(t=t, signals=signals, mass_names=("wheel", "body", "pelvis"), x_base=0.01 * np.sin(t),
-                  model=SimpleNamespace(tracks=lambda: ("",)))
+                  model=SimpleNamespace(tracks=lambda: ("",), wheel_coordinates=lambda: ("wheel",),
+                                        passenger_coordinates=lambda part: (part,)))
     w = np.geomspace(0.05, 30.0, 200)
     g = 1.6e-5 / (2 * np.pi) * w ** -2.0
     g_measured = np.where(w > 25, 1e-15, g)                    # beyond the profile's resolution

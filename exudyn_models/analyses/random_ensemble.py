@@ -277,7 +277,7 @@ def seat_separation_samples(model, records) -> np.ndarray:
     seat-pelvis contact-loss interval (``contact_loss_<element>_s`` > 0 of an element that
     :meth:`~exudyn_models.model.compositions.ChainModel.contact_elements` calls a seat separation) at any time,
     the start-up included."""
-    seats = [n for key, n in model.contact_elements().items() if key.endswith("seat_separation")]
+    seats = model.seat_contacts()
     return np.array([any(r.get(f"contact_loss_{n}_s", 0.0) > 0 for n in seats) for r in records], dtype=bool)
 
 
@@ -424,7 +424,7 @@ def ensemble_summary(cases, out, model, road: dict) -> Ensemble:
     names = model.mass_names
     rms_names = [f"rms_acceleration_{m}_m_s2" for m in names]
     rms = np.array([[r[k] for k in rms_names] for r in records], dtype=float)
-    wheels = [i for i, m in enumerate(names) if m.endswith("wheel")] or [0]        # every axle of a half car
+    wheels = [names.index(m) for m in model.wheel_coordinates()] or [0]        # every axle of a half car
     flags = np.any([large_amplitude_samples(rms[:, i]) for i in wheels], axis=0)
     v0 = road["speed_kmh"] / 3.6
     band = (f > v0 * 2 * math.pi / road["length_m"] / (2 * math.pi)) & (f <= road["f_max_hz"])

@@ -79,7 +79,7 @@ def separation_details(model, res, faded=None) -> SeparationDetails:
     """:class:`SeparationDetails` of a TransientResult ``res`` of ``model`` (the coupled model's
     seat-pelvis contact; every passenger's on a car); ``faded``: the run of the same sample with
     the road faded in, on the same time grid, for ``excessive_until_s``."""
-    seats = [n for key, n in model.contact_elements().items() if key.endswith("seat_separation")]
+    seats = model.seat_contacts()
     intervals = sorted(iv for n in seats for iv in res.contact_loss.get(n, []))
     until = math.nan
     if faded is not None:

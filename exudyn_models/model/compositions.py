@@ -123,6 +123,21 @@ class ChainModel:
         A passenger's masses are "<name>_seat" ... (plain "seat" ... for the name "")."""
         return tuple(dict.fromkeys(e.group for e in self.elements_with("seat suspension")))
 
+    def wheel_coordinates(self) -> tuple[str, ...]:
+        """Coordinates of the wheels, the bodies the tyres carry, in model order ("wheel";
+        "front_wheel", "rear_wheel"; four corners on the full car); () on the biodynamic model."""
+        on_tyres = {e.upper for e in self.elements_with("tyre")}
+        return tuple(n for n in self.mass_names if n in on_tyres)
+
+    def passenger_coordinates(self, part: str) -> tuple[str, ...]:
+        """Coordinate of ``part`` ("seat", "pelvis", ...) of every passenger, in model order."""
+        return tuple(self.passenger_coordinate(p, part) for p in self.passenger_names())
+
+    def seat_contacts(self) -> tuple[int, ...]:
+        """Element numbers of the seat-pelvis contacts (one per passenger), whose contact loss is
+        a pelvis off its seat."""
+        return tuple(e.number for e in self.elements_with("seat-pelvis") if e.unilateral)
+
     def passenger_coordinate(self, passenger: str, part: str) -> str:
         """Coordinate name of a passenger's body part ("seat", "pelvis", ...): "<name>_<part>",
         or the plain part for the unnamed passenger of the quarter-car models."""

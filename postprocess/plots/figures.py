@@ -572,8 +572,7 @@ def plot_profile_run(result, rough: dict, path: Path, title: str, window_s: floa
     the fit band, and the road classes' lines of eq. (10): ``class_densities(omega_rad_m)``
     returns {class: G(Omega) [m^2/(rad/m)]} (:func:`exudyn_models.roads.random.road_class_densities`
     gives the paper's A-H); None draws none."""
-    names = result.mass_names
-    wheels = [n for n in names if n.endswith("wheel")]
+    wheels = result.model.wheel_coordinates()
     t = result.t
     peak = int(np.argmax(np.max(np.abs(np.column_stack([result.of_mass("a", m) for m in wheels])), axis=1)))
     start = float(np.clip(t[peak] - window_s / 2, t[0], max(t[0], t[-1] - window_s)))
@@ -592,7 +591,7 @@ def plot_profile_run(result, rough: dict, path: Path, title: str, window_s: floa
         axes[0, 0].set_ylabel("elevation [mm]")
         for m in wheels:
             axes[0, 1].plot(t[window], result.of_mass("a", m)[window], lw=0.8, label=m.replace("_", " "))
-        for m in [n for n in names if n.endswith("pelvis")]:
+        for m in model.passenger_coordinates("pelvis"):
             axes[1, 0].plot(t, result.of_mass("a", m), lw=0.6, label=m.replace("_", " "))
         for ax in (axes[0, 0], axes[1, 0]):
             ax.axvspan(start, start + window_s, color="C1", alpha=0.15, lw=0, label="window of (b)")

@@ -110,7 +110,7 @@ def response_panels(model) -> tuple[list, list]:
     letters = iter("abcdefghijklmnop")
     trans = [(f"{n}_{part}", f"({next(letters)}) {n} {part}") for n in named for part in ("pelvis", "head")]
     letters = iter("abcdefghijklmnop")
-    wheels = [m for m in model.mass_names if m.endswith("wheel")]
+    wheels = list(model.wheel_coordinates())
     rms = [(m, f"({next(letters)}) {m.replace('_', ' ')}") for m in wheels + [f"{n}_pelvis" for n in named]]
     return trans, rms
 

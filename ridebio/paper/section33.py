@@ -72,7 +72,7 @@ def write_ensemble(out: Path, cases, model, road: dict, label: str, title: str) 
 def _psd_panels(model) -> tuple[list, list]:
     """(rows of masses, seats) of an ensemble's PSD figure: per axle and passenger, the wheel,
     the seat (also Wk-weighted) and the pelvis; the wheel and the body of a car without passengers."""
-    wheels = [m for m in model.mass_names if m.endswith("wheel")]
+    wheels = list(model.wheel_coordinates())
     seats = [model.passenger_coordinate(p, "seat") for p in model.passenger_names()]
     pelvises = [model.passenger_coordinate(p, "pelvis") for p in model.passenger_names()]
     columns = [wheels, seats, pelvises] if seats else [wheels, [m for m in model.mass_names if m == "body"]]
