@@ -425,18 +425,45 @@ class Tyre(CompliantElement):
 
 
 @dataclass(frozen=True)
+class ConstantDamper:
+    """A linear damper, F = c d_dot [N] (the paper's nominal suspension damper, c2 = 475 N s/m)."""
+
+    c_N_s_m: float
+    law = "constant"
+
+    def force(self, d_dot, ops: MathOps):
+        return self.c_N_s_m * d_dot
+
+
+@dataclass(frozen=True)
+class BilinearDamper:
+    """Eq. (4): c2c d_dot in compression (d_dot >= 0), c2e d_dot in extension [N]."""
+
+    c_compression_N_s_m: float
+    c_extension_N_s_m: float
+    law = "bilinear"
+
+    def force(self, d_dot, ops: MathOps):
+        return law.bilinear_damper_force(d_dot, self.c_compression_N_s_m, self.c_extension_N_s_m, ops)
+
+
+DAMPERS = {"constant": lambda c, c_compression, c_extension: ConstantDamper(c),
+           "bilinear": lambda c, c_compression, c_extension: BilinearDamper(c_compression, c_extension)}
+"""The suspension damper of each damper law (:data:`~exudyn_models.model.parameters.DAMPER_LAWS`),
+from the constant coefficient and the compression and extension ones [N s/m]."""
+
+
+@dataclass(frozen=True)
 class CarSuspension(CompliantElement):
-    """Suspension F2: spring with bump stops, eq. (3), and a constant or bilinear damper, eq. (4)."""
+    """Suspension F2: spring with bump stops, eq. (3), and its damper (a component:
+    :class:`ConstantDamper` or the bilinear one of eq. (4), :class:`BilinearDamper`)."""
 
     k2: float = 0.0
     k2c: float = 0.0
     k2e: float = 0.0
     d2c: float = 0.0
     d2e: float = 0.0
-    damper: str = "constant"
-    c2: float = 0.0
-    c2c: float = 0.0
-    c2e: float = 0.0
+    damper: ConstantDamper | BilinearDamper = ConstantDamper(0.0)
     role: str = field(default="suspension", kw_only=True)
     has_stoppers = True
 
@@ -446,9 +473,7 @@ class CarSuspension(CompliantElement):
 
     def force(self, d, d_dot, ops: MathOps):
         spring = law.suspension_spring_force(d, self.k2, self.k2c, self.k2e, self.d2c, self.d2e, ops)
-        if self.damper == "bilinear":
-            return spring + law.bilinear_damper_force(d_dot, self.c2c, self.c2e, ops)
-        return spring + self.c2 * d_dot
+        return spring + self.damper.force(d_dot, ops)
 
 
 @dataclass(frozen=True)

@@ -17,6 +17,7 @@ from exudyn_models.core.errors import InputError
 from exudyn_models.core.mathops import NUMPY, MathOps
 from exudyn_models.model.components import (
     BASE,
+    DAMPERS,
     PAPER_NUMBERS,
     AntiRollBar,
     CarSuspension,
@@ -282,7 +283,7 @@ def _car_elements(p: ModelParameters) -> list[CompliantElement]:
     return [
         Tyre(_label(0, "tyre"), "tyre", BASE, "wheel", stiffness_N_m=p.k1, damping_N_s_m=p.c1),
         CarSuspension(_label(0, "suspension"), "car suspension", "wheel", "body", k2=p.k2, k2c=p.k2c, k2e=p.k2e,
-                      d2c=p.d2c, d2e=p.d2e, damper=p.damper, c2=p.c2, c2c=p.c2c, c2e=p.c2e),
+                      d2c=p.d2c, d2e=p.d2e, damper=DAMPERS[p.damper](p.c2, p.c2c, p.c2e)),
     ]
 
 
@@ -326,7 +327,8 @@ def _corner_elements(p: ModelParameters, block: int, group: str, wheel: str, x_m
                  lower_x_m=x_m, lower_y_m=y_m, group=group, track=track),
             CarSuspension(_label(block, "suspension"), f"{where} suspension", wheel, "body",
                           k2=k_spring, k2c=p.k2c, k2e=p.k2e, d2c=static_d2_m + travel[0], d2e=static_d2_m - travel[1],
-                          damper=p.damper, c2=c, c2c=c, c2e=c * p.c2e / p.c2c, upper_x_m=x_m, upper_y_m=y_m, group=group)]
+                          damper=DAMPERS[p.damper](c, c, c * p.c2e / p.c2c), upper_x_m=x_m, upper_y_m=y_m,
+                          group=group)]
 
 
 def half_car_model(p: ModelParameters = PAPER_DEFAULTS, car: HalfCarParameters = HALF_CAR_DEFAULTS) -> ChainModel:
