@@ -186,5 +186,11 @@ def _comfort_places(model, res):
         body = model.body(mount.lower)
         floor = sum(c * res.of_mass("a", coordinate) for c, coordinate in
                     zip(body.point_coefficients(mount.lower_x_m, mount.lower_y_m), body.coordinate_names))
-        places.append((f"{name}_" if name else "", seat, floor))
+        places.append((seat_prefix(name), seat, floor))
     return places
+
+
+def seat_prefix(passenger: str) -> str:
+    """The prefix of a passenger's ISO 2631-1 names (``driver_`` in ``driver_seat_vdv_m_s1_75``;
+    none for the unnamed passenger of the quarter-car models)."""
+    return f"{passenger}_" if passenger else ""

@@ -434,10 +434,8 @@ def random_command(args) -> dict:
             unit = acceleration_unit(m)
             print(f"  RMS {m:<{width}} {v:8.3f} {unit:<7}  linear, eq. (11): "
                   f"{summary['linear_rms_acceleration_m_s2'][m]:8.3f} {unit}")
-        iso = summary["iso2631"]
-        for seat in [k.removesuffix("seat_weighted_rms_m_s2") for k in iso if k.endswith("seat_weighted_rms_m_s2")]:
-            print(f"  ISO 2631-1 {seat.replace('_', ' ')}seat: weighted RMS {iso[seat + 'seat_weighted_rms_m_s2']:.3f} m/s^2, "
-                  f"VDV {iso[seat + 'seat_vdv_m_s1_75']:.3f} m/s^1.75, SEAT {iso[seat + 'seat_percent']:.1f} %")
+        for line in render.iso2631_seat_lines(model, summary["iso2631"], indent="  "):
+            print(line)
         for f in summary.get("files", []):
             print(f"wrote {f}")
     return summary
@@ -524,11 +522,8 @@ def profile_command(args) -> dict:
         nonlinear, linear = summary["linear"]["rms_acceleration_m_s2"], summary["linear"]["linear_rms_acceleration_m_s2"]
         print("RMS acceleration [m/s^2], nonlinear / linearized model: " + ", ".join(
             f"{m} {nonlinear[m]:.3f} / {linear[m]:.3f}" for m in nonlinear if m.endswith(("wheel", "pelvis"))))
-        for seat in [k.removesuffix("seat_weighted_rms_m_s2") for k in summary["iso2631"]
-                     if k.endswith("seat_weighted_rms_m_s2")]:
-            iso = summary["iso2631"]
-            print(f"ISO 2631-1 {seat.replace('_', ' ')}seat: weighted RMS {iso[seat + 'seat_weighted_rms_m_s2']:.3f} "
-                  f"m/s^2, VDV {iso[seat + 'seat_vdv_m_s1_75']:.3f} m/s^1.75, SEAT {iso[seat + 'seat_percent']:.1f} %")
+        for line in render.iso2631_seat_lines(model, summary["iso2631"]):
+            print(line)
         for f in summary.get("files", []):
             print(f"wrote {f}")
     return summary

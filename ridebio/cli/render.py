@@ -132,3 +132,18 @@ def bump_lines(summary: dict, args) -> list[str]:
     for f in summary.get("files", []):
         lines.append(f"wrote {f}")
     return lines
+
+
+def iso2631_seat_lines(model, iso: dict, indent: str = "") -> list[str]:
+    """One line per seat of ``model`` with a seat on a car (the passengers' order): the Wk
+    weighted RMS, VDV and SEAT of ISO 2631-1, from ``iso`` (a summary's ``iso2631``)."""
+    from postprocess.iso2631.part1 import seat_prefix  # noqa: PLC0415 - numpy and scipy: only when printed
+
+    lines = []
+    for passenger in model.passenger_names():
+        key = seat_prefix(passenger)
+        if key + "seat_weighted_rms_m_s2" not in iso:          # a seat on a moving floor: no car body under it
+            continue
+        lines.append(f"{indent}ISO 2631-1 {key.replace('_', ' ')}seat: weighted RMS {iso[key + 'seat_weighted_rms_m_s2']:.3f} "
+                     f"m/s^2, VDV {iso[key + 'seat_vdv_m_s1_75']:.3f} m/s^1.75, SEAT {iso[key + 'seat_percent']:.1f} %")
+    return lines
