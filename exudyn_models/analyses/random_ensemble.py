@@ -245,12 +245,18 @@ def sample_record(model, res, seed: int, discard_s: float = DISCARD_S) -> dict:
                              coords={"mass": model.mass_names, "frequency": f}),
                   {"psd": (ACCELERATION_PSD_UNITS, f"Welch PSD of the absolute acceleration after {discard_s:g} s"),
                    "mass": (None, "mass (coordinate) of the model"), "frequency": ("Hz", "frequency")})
-    scalars = {f"rms_acceleration_{m}_m_s2": float(np.sqrt(np.mean(res.a[keep, i] ** 2)))
-               for i, m in enumerate(model.mass_names)}
+    scalars = {f"rms_acceleration_{m}_m_s2": v for m, v in rms_accelerations(model, res, discard_s).items()}
     scalars.update({f"contact_loss_{n}_s": float(sum(e - s for s, e in iv)) for n, iv in res.contact_loss.items()})
     scalars.update(comfort_scalars(model, res, discard_s))
     return {"scalars": scalars, "dataset": ds, "settings": {"phases_seed": seed, **res.settings},
             "warnings": physics_warnings(res)}
+
+
+def rms_accelerations(model, res, discard_s: float) -> dict[str, float]:
+    """RMS of each coordinate's absolute acceleration after ``discard_s`` [s] (m/s^2; rad/s^2
+    for a body's pitch and roll), by coordinate name."""
+    keep = res.t >= discard_s
+    return {m: float(np.sqrt(np.mean(res.a[keep, i] ** 2))) for i, m in enumerate(model.mass_names)}
 
 
 def check_sample_step(model, step_s: float | None) -> None:

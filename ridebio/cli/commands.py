@@ -210,7 +210,7 @@ def run_command(args) -> dict:
 def _study_ensembles(study, out: Path, quiet: bool) -> list:
     """Reduce each ensemble of a random-road study (mean PSDs against eq. (11), large-amplitude
     samples, ISO 2631-1) into ``out/<label>.*``; an ensemble without finished samples is skipped."""
-    from ridebio.paper.section33 import write_ensemble
+    from ridebio.designs.ensembles import write_ensemble
 
     reports = []
     for e in study.ensembles:
@@ -388,7 +388,7 @@ def random_command(args) -> dict:
     from exudyn_models.analyses.random_ensemble import canonical_road
     from exudyn_models.studies.cases import ensemble_cases, run_case
     from exudyn_models.studies.engine import run_study
-    from ridebio.paper.section33 import write_ensemble
+    from ridebio.designs.ensembles import write_ensemble
 
     if (args.road_class is None) == (args.sg_ref is None):
         raise InputError("give --road-class or --sg-ref (one of them)")
@@ -443,9 +443,8 @@ def random_command(args) -> dict:
 
 def _rerun_sample(args, road: dict) -> dict:
     """One sample of the ensemble (``--sample K``) with its histories, road and harmonics."""
-    import numpy as np
 
-    from exudyn_models.analyses.random_ensemble import DISCARD_S
+    from exudyn_models.analyses.random_ensemble import rms_accelerations, sample_discard_s
     from exudyn_models.studies.cases import RandomRoadCase, ensemble_cases
     from postprocess.datasets.histories import write_histories
 
@@ -464,7 +463,7 @@ def _rerun_sample(args, road: dict) -> dict:
     columns = ["n", "omega_rad_s", "amplitude_m", "phase_rad", "phase2_rad", "cross_spectral_ratio"]   # two tracks: 6
     save_table(path, harmonics, delimiter=",", header=",".join(columns[:harmonics.shape[1]]))
     files.append(path)
-    rms = {m: float(np.sqrt(np.mean(result.of_mass("a", m)[result.t >= DISCARD_S] ** 2))) for m in model.mass_names}
+    rms = rms_accelerations(model, result, sample_discard_s(road))
     out = {"sample": args.sample, "seed": case.spec["sample"]["seed"], "road": road, "damper": args.damper,
            "rms_acceleration_m_s2": rms, "contact_loss_s": {k: float(sum(e - s for s, e in v))
                                                            for k, v in result.contact_loss.items()},

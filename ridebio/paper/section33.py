@@ -11,8 +11,8 @@ import time
 from pathlib import Path
 
 from exudyn_models.analyses.ensemble_bands import ensemble_band_ratios
-from exudyn_models.analyses.random_ensemble import Ensemble, ensemble_summary, road_track_width_m, sample_road
-from exudyn_models.core.files import save_table, write_json, write_netcdf
+from exudyn_models.analyses.random_ensemble import ensemble_summary, road_track_width_m
+from exudyn_models.core.files import write_json, write_netcdf
 from exudyn_models.model.registry import build_model
 from exudyn_models.solver.integration import DEFAULT_STEP_S
 from exudyn_models.studies.cases import case_parameters, ensemble_cases, run_case
@@ -35,50 +35,6 @@ def run_ensemble(out: Path, name: str, road: dict, samples=SAMPLES, seed=0, damp
     if summary.failed:
         raise CasesFailed(f"{name}: {len(summary.failed)} samples failed, first: {summary.failed[0]['error']}")
     return cases, build_model("coupled", case_parameters({"damper": damper}))
-
-
-def write_ensemble(out: Path, cases, model, road: dict, label: str, title: str) -> tuple[Ensemble, list[Path]]:
-    """Summarise the finished samples of an ensemble whose cases are in ``out/cases`` (the
-    :class:`~exudyn_models.analyses.random_ensemble.Ensemble`) and write ``<label>.nc`` (its Dataset: mean
-    PSDs, standard errors, eq. (11), per-sample RMS), ``<label>.json`` (its summary),
-    ``<label>_psd.png`` and, per large-amplitude sample, the harmonics (n, omega, amplitude,
-    phase) of its road in ``<label>_large_amplitude/sample_<index>_harmonics.csv``."""
-    from postprocess.plots.figures import plot_ensemble_psd  # matplotlib: only when figures are drawn
-
-    out = Path(out)
-    ensemble = ensemble_summary(cases, out, model, road)
-    ds = ensemble.to_dataset()
-    files = [out / f"{label}.nc", out / f"{label}.json"]
-    write_netcdf(files[0], ds)
-    rows, seats = _psd_panels(model)
-    files.append(plot_ensemble_psd(ds, rows, out / f"{label}_psd.png", title, weighted=seats))
-    step = cases[0].spec.get("run", {}).get("step_s")
-    width = road_track_width_m(model, road)
-    columns = "n,omega_rad_s,amplitude_m,phase_rad (eq. (12): x_g = sum amplitude sin(omega t + phase))" if width is None \
-        else ("n,omega_rad_s,amplitude_m,phase_rad,phase2_rad,cross_spectral_ratio (eq. (12) on two tracks: x_left = "
-              "sum amplitude sin(omega t + phase), x_right = sum amplitude (rho sin(omega t + phase) + sqrt(1 - rho^2) "
-              f"sin(omega t + phase2)), track width {width:g} m)")
-    for index, seed in zip(ensemble.sample[ensemble.large_amplitude], ensemble.large_amplitude_seeds):
-        folder = out / f"{label}_large_amplitude"
-        folder.mkdir(exist_ok=True)
-        _, _, harmonics = sample_road(road, seed, step, width)
-        path = folder / f"sample_{index}_harmonics.csv"
-        save_table(path, harmonics, delimiter=",", header=f"sample {index}, seed {seed}, road {json.dumps(road)}\n{columns}")
-        files.append(path)
-    write_json(files[1], ensemble.as_dict(), indent=1)
-    return ensemble, files
-
-
-def _psd_panels(model) -> tuple[list, list]:
-    """(rows of masses, seats) of an ensemble's PSD figure: per axle and passenger, the wheel,
-    the seat (also Wk-weighted) and the pelvis; the wheel and the body of a car without passengers."""
-    wheels = list(model.wheel_coordinates())
-    seats = [model.passenger_coordinate(p, "seat") for p in model.passenger_names()]
-    pelvises = [model.passenger_coordinate(p, "pelvis") for p in model.passenger_names()]
-    columns = [wheels, seats, pelvises] if seats else [wheels, [m for m in model.mass_names if m == "body"]]
-    columns = [c for c in columns if c]
-    rows = [[c[i] if i < len(c) else None for c in columns] for i in range(max(len(c) for c in columns))]
-    return rows, seats
 
 
 def _band_ratios(ensemble, model, cases) -> dict:
