@@ -31,11 +31,14 @@ def road_contacts(model: ChainModel) -> tuple:
     return tuple(e for e in model.elements if e.lower == BASE)
 
 
-def model_track_width_m(model: ChainModel) -> float | None:
-    """The lateral distance [m] between the front-most left and right road contacts (the full
-    car's front track), or None for a model on one track."""
+def model_track_width_m(model: ChainModel, given: float | None = None) -> float | None:
+    """The track width B [m] between a model's two road tracks: ``given``, else the lateral
+    distance between the front-most left and right road contacts (the full car's front track);
+    None for a model on one track."""
     if len(model.tracks()) < 2:
         return None
+    if given is not None:
+        return float(given)
     front = max(e.lower_x_m for e in road_contacts(model))
     y = {e.track: e.lower_y_m for e in road_contacts(model) if e.lower_x_m == front}
     return float(y["left"] - y["right"])
@@ -93,11 +96,6 @@ def linear_harmonic_response(model: ChainModel, amplitude_m: float, frequencies_
     return {"frequency_hz": f, "rms_acceleration_m_s2": rms, "transmissibility": transmissibility}
 
 
-def _track_width(model: ChainModel, track_width_m: float | None) -> float | None:
-    """The track width B [m] of eq. (11) on two tracks: the one given, else the model's front track."""
-    return model_track_width_m(model) if track_width_m is None else track_width_m
-
-
 def _track_factors(model: ChainModel, frequencies_hz, speed_m_s: float, coherence, track_width_m) -> list:
     """Cholesky factor of the tracks' spectral matrix per unit S(f): [[1, 0], [rho, sqrt(1 - rho^2)]]
     (left, right) as one column of element weights per frequency, (frequencies x elements) each;
@@ -106,7 +104,7 @@ def _track_factors(model: ChainModel, frequencies_hz, speed_m_s: float, coherenc
     on_road = np.array([e.lower == BASE for e in model.elements], dtype=float)
     if len(model.tracks()) < 2:
         return [np.broadcast_to(on_road, (len(f), len(on_road)))]
-    rho = cross_spectral_ratio(2 * np.pi * f / speed_m_s, _track_width(model, track_width_m), coherence)[:, None]
+    rho = cross_spectral_ratio(2 * np.pi * f / speed_m_s, model_track_width_m(model, track_width_m), coherence)[:, None]
     right = _right_track(model)
     left = on_road * ~right
     return [left + rho * right, np.sqrt(1 - rho**2) * right]

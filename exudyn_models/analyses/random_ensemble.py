@@ -164,9 +164,7 @@ def check_road_tracks(model, road: dict) -> None:
 def road_track_width_m(model, road: dict) -> float | None:
     """The track width B [m] between the two tracks of ``road`` under ``model``: the road's
     ``track_width_m``, else the model's front track; None for a model on one track."""
-    if len(model.tracks()) < 2:
-        return None
-    return float(road["track_width_m"]) if "track_width_m" in road else model_track_width_m(model)
+    return model_track_width_m(model, road.get("track_width_m"))
 
 
 def sample_road(road: dict, seed: int, step_s: float | None = None, track_width_m: float | None = None):
