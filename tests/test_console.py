@@ -9,6 +9,7 @@ import sys
 import numpy as np
 import pytest
 
+from exudyn_models.model.registry import build_model
 from ridebio.cli.commands import dry_run_plan as _plan
 from ridebio.cli.options import build_parser
 from ridebio.cli.render import per_unit as _per_unit
@@ -95,14 +96,14 @@ def test_the_sweep_table_has_a_header_with_units_and_fixed_decimals():
     points = [_point("up", 4.0, ["driver_pelvis", "driver_head", "rear_pelvis"], ["front_wheel", "rear_wheel"]),
               _point("up", 4.05, ["driver_pelvis", "driver_head", "rear_pelvis"], ["front_wheel", "rear_wheel"],
                      period=None, lost=True)]
-    head, first, second = _sweep_table(points)
+    head, first, second = _sweep_table(points, build_model("half-car"))
     for column in ("f [Hz]", "T driver_pelvis [-]", "T rear_pelvis [-]", "RMS front_wheel [m/s^2]",
                    "RMS rear_wheel [m/s^2]", "contact loss"):
         assert column in head
     assert "head" not in head and "body" not in head             # pelvises and wheels only
     assert first.split()[:5] == ["up", "4.000", "periodic", "(n", "="] and "1.235" in first and "10.074" in first
     assert "chaotic (K = 0.91)" in second and second.endswith("tyre liftoff")
-    assert _sweep_table([]) == []
+    assert _sweep_table([], build_model("half-car")) == []
 
 
 def test_a_dry_run_plan_reads_on_one_line():

@@ -137,7 +137,7 @@ def bump_command(args) -> dict:
         write_json(args.out / "summary.json", summary, indent=2)
         summary["files"] = [str(f) for f in files] + [str(args.out / "summary.json")]
     if not args.json:
-        for line in render.bump_lines(summary, args):
+        for line in render.bump_lines(summary, args, model):
             print(line)
     return summary
 
@@ -227,7 +227,8 @@ def _study_ensembles(study, out: Path, quiet: bool) -> list:
                         "files": [str(f) for f in files]})
         if not quiet:
             rms, lin = summary["rms_acceleration_m_s2"], summary["linear_rms_acceleration_m_s2"]
-            masses = [m for m in rms if m.endswith(("wheel", "pelvis"))]
+            shown = {*model.wheel_coordinates(), *model.passenger_coordinates("pelvis")}
+            masses = [m for m in rms if m in shown]
             print(f"{e['label']}: {render.plural(summary['samples'], 'sample')}, {summary['large_amplitude_samples']} of large amplitude; "
                   + ", ".join(f"RMS {m} {rms[m]:.3f} (eq. (11) {lin[m]:.3f}) m/s^2" for m in masses))
             for f in files:
@@ -345,7 +346,7 @@ def sweep_command(args):
                              left_right_phase_rad=args.left_right_phase, settling=args.settling)
     points = run.points
     if not args.json:
-        for line in render.sweep_table(points):
+        for line in render.sweep_table(points, _model(args)):
             print(line)
         print(f"{render.plural(len(points), 'point')}, {run.summary.wall_time_s:.1f} s ({run.summary.workers}); "
               f"damper {args.damper}")
@@ -515,12 +516,13 @@ def profile_command(args) -> dict:
             print("right track: " + (f"S_g(Omega_ref) = {right['sg_ref_m2_per_cycle_m']:.3g} m^2/(cycle/m): class "
                                      f"{right['paper_class']} (paper), ISO 8608 class {right['iso_8608_class']}"
                                      if "error" not in right else f"not classified: {right['error']}"))
+        wheels_and_pelvises = {*model.wheel_coordinates(), *model.passenger_coordinates("pelvis")}
+        peaks = wheels_and_pelvises | set(model.passenger_coordinates("head"))
         print("peak |acceleration| [m/s^2]: " + ", ".join(f"{k} {v:.2f}" for k, v in
-                                                         summary["peak_abs_acceleration_m_s2"].items()
-                                                         if k.endswith(("wheel", "pelvis", "head"))))
+                                                         summary["peak_abs_acceleration_m_s2"].items() if k in peaks))
         nonlinear, linear = summary["linear"]["rms_acceleration_m_s2"], summary["linear"]["linear_rms_acceleration_m_s2"]
         print("RMS acceleration [m/s^2], nonlinear / linearized model: " + ", ".join(
-            f"{m} {nonlinear[m]:.3f} / {linear[m]:.3f}" for m in nonlinear if m.endswith(("wheel", "pelvis"))))
+            f"{m} {nonlinear[m]:.3f} / {linear[m]:.3f}" for m in nonlinear if m in wheels_and_pelvises))
         for line in render.iso2631_seat_lines(model, summary["iso2631"]):
             print(line)
         for f in summary.get("files", []):

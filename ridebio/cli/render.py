@@ -67,14 +67,14 @@ def headline_text(h: dict) -> str:
             f"{h['spine_dose_over_iso2631_5']:.2f} x ISO 2631-5's")
 
 
-def sweep_table(points: list) -> list[str]:
+def sweep_table(points: list, model) -> list[str]:
     """``ridebio sweep``'s table: a header with the units, then one row per (direction, frequency):
     the motion (period n in forcing periods, or the 0-1 test's K), the pelvis transmissibilities,
     the wheels' RMS accelerations and the contacts lost."""
     if not points:
         return []
-    trans = [m for m in points[0]["transmissibility"] if m.endswith("pelvis")]
-    wheels = [m for m in points[0]["rms_acceleration_m_s2"] if m.endswith("wheel")]
+    trans = list(model.passenger_coordinates("pelvis"))
+    wheels = list(model.wheel_coordinates())
     columns = [f"T {m} [-]" for m in trans] + [f"RMS {m} [m/s^2]" for m in wheels]
     widths = [max(len(c), 8) for c in columns]
     lines = [f"{'dir':>4} {'f [Hz]':>7}  {'motion':<26}" + "".join(f" {c:>{w}}" for c, w in zip(columns, widths))
@@ -91,7 +91,7 @@ def sweep_table(points: list) -> list[str]:
     return lines
 
 
-def bump_lines(summary: dict, args) -> list[str]:
+def bump_lines(summary: dict, args, model) -> list[str]:
     """``ridebio bump``'s text: the case, the peaks, per axle (or corner) and passenger the
     suspension travel, contact losses and HIC15, the wall time, the step-halving estimates and
     the files written."""
@@ -124,10 +124,10 @@ def bump_lines(summary: dict, args) -> list[str]:
     lines.append(f"wall time {summary['settings']['wall_time_s']:.3f} s at step {summary['settings']['step_s'] * 1e3:g} ms")
     if args.check_accuracy:
         a = summary["accuracy"]
-        pelvis = ", ".join(f"peak {k[5:-4].replace('_', ' ')} {v * 100:.3f} %" for k, v in a.items()
-                           if k.endswith("pelvis_rel"))
-        times = ", ".join(f"{k[:-7].replace('_', ' ')} times {v * 1e3:.3f} ms" for k, v in a.items()
-                          if k.endswith("_time_s"))
+        pelvis = ", ".join(f"peak {m.replace('_', ' ')} {a[f'peak_{m}_rel'] * 100:.3f} %"
+                           for m in model.passenger_coordinates("pelvis"))
+        times = ", ".join(f"{key.replace('_', ' ')} times {a[f'{key}_time_s'] * 1e3:.3f} ms"
+                          for key in model.contact_elements() if f"{key}_time_s" in a)
         lines.append(f"estimated error (step halving): {pelvis}, {times}")
     for f in summary.get("files", []):
         lines.append(f"wrote {f}")
