@@ -20,50 +20,13 @@ from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 from matplotlib.ticker import FuncFormatter, NullLocator  # noqa: E402
 
-# the one import from the model package (tests/test_layers.py allows exactly this): the paper's
-# road-class levels and eq. (10), drawn as reference lines; random_road needs only numpy
-from exudyn_models.core.files import save_figure
 from postprocess.iso2631.part1 import wk_weighting  # noqa: E402
-
-STYLE = {"figure.dpi": 110, "savefig.dpi": 200, "font.size": 9, "axes.grid": True, "grid.alpha": 0.3,
-         "legend.fontsize": 8, "axes.titlesize": 9, "figure.titlesize": 10, "hatch.linewidth": 0.7}
+from postprocess.plots.style import STYLE, legend_below as _legend_below, panels as _figure, save as _save  # noqa: E402
 
 LIFTOFF_COLOR, SEPARATION_COLOR, HIC_COLOR = "0.45", "C4", "C3"
 """Shading of tyre lift-off and pelvis-seat separation intervals, and of the HIC15 window."""
 PSD_DECADES = 6
 """A log-scaled spectrum shows this many decades below its largest value in the road's band."""
-
-
-def _figure(rows: int, cols: int, figsize, **kwargs):
-    """A figure of rows x cols panels (a 2-D array), laid out by constrained layout so that
-    titles, colour bars and a legend below the panels never overlap."""
-    return plt.subplots(rows, cols, figsize=figsize, layout="constrained", squeeze=False, **kwargs)
-
-
-TITLE_WIDTH = 90
-"""Characters per line of a figure title (a longer one wraps instead of running off the page)."""
-
-
-def _save(fig, path: Path, title: str | None = None) -> Path:
-    if title:
-        fig.suptitle(textwrap.fill(title, TITLE_WIDTH))
-    save_figure(fig, path)
-    plt.close(fig)
-    return Path(path)
-
-
-def _legend_below(fig, axes, ncol: int = 4, handles=None) -> None:
-    """One legend for the figure, below its panels: every labelled artist of ``axes`` once (or ``handles``)."""
-    if handles is None:
-        pairs = [pair for ax in np.ravel(axes) for pair in zip(*ax.get_legend_handles_labels())]
-    else:
-        pairs = [(handle, handle.get_label()) for handle in handles]
-    entries = {}
-    for handle, label in pairs:
-        entries.setdefault(label, handle)
-    if entries:
-        fig.legend(list(entries.values()), list(entries.keys()), loc="outside lower center",
-                   ncol=min(ncol, len(entries)))
 
 
 def _shade(ax, intervals, scale: float, color, label: str, alpha: float = 0.2) -> None:

@@ -3,14 +3,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from exudyn_models.core.files import save_figure
-from postprocess.exposure.daily import EVDV_FACTOR, HGCZ_FIGURE_RANGE_S, estimated_vdv, health_guidance_zone  # noqa: E402
+from postprocess.exposure.daily import EVDV_FACTOR, HGCZ_FIGURE_RANGE_S, estimated_vdv, health_guidance_zone
+from postprocess.plots.style import STYLE, panels, plt, save
 
 
 def _seat_name(seat: dict) -> str:
@@ -22,7 +18,13 @@ def plot_health_zone(verdicts: dict, path: Path, title: str) -> Path:
     the daily exposure time, with each seat's day (its Wk-weighted equivalent RMS)."""
     durations = np.geomspace(*HGCZ_FIGURE_RANGE_S, 200)
     zones = [health_guidance_zone(1.0, float(t)) for t in durations]
-    fig, ax = plt.subplots(figsize=(7.5, 5.2))
+    with plt.rc_context(STYLE):
+        fig, axes = panels(1, 1, (7.5, 5.6))
+        _health_zone(axes[0, 0], verdicts, durations, zones)
+        return save(fig, path, f"{title}: ISO 2631-1 Annex B health guidance caution zone, seat surface z")
+
+
+def _health_zone(ax, verdicts: dict, durations, zones) -> None:
     styles = {"B.1": ("tab:orange", "eq. (B.1): a_w T^1/2"), "B.2": ("tab:blue", "eq. (B.2): a_w T^1/4")}
     for line, (colour, label) in styles.items():
         lower = [z[line]["lower_m_s2"] for z in zones]
@@ -44,23 +46,24 @@ def plot_health_zone(verdicts: dict, path: Path, title: str) -> Path:
                 label=f"{_seat_name(seat)}: VDV {vdv:.2f} m/s^1.75 (eVDV {estimated_vdv(a, day_h * 3600):.2f}), "
                       f"B.2 {b2['zone']}")
     ax.set(xscale="log", yscale="log", xlabel="daily exposure time [h]",
-           ylabel="Wk-weighted equivalent RMS acceleration a_w [m/s^2]",
-           title=f"{title}\nISO 2631-1 Annex B health guidance caution zone, seat surface z")
+           ylabel="Wk-weighted equivalent RMS acceleration a_w [m/s^2]")
     ax.set_xticks([1 / 6, 0.5, 1, 2, 4, 8, 24], ["10 min", "30 min", "1", "2", "4", "8", "24"])
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7, loc="upper right")
-    fig.tight_layout()
-    save_figure(fig, path, dpi=150)
-    plt.close(fig)
-    return path
 
 
 def plot_spine_peaks(verdicts: dict, path: Path, title: str) -> Path:
     """Per seat, the number of shocks per journey whose peak exceeds a level: ISO 2631-5's
     lumbar response A_z,i beside the model's own spinal load over the mass it carries."""
     seats = verdicts["seats"]
-    fig, axes = plt.subplots(1, len(seats), figsize=(4.2 * len(seats) + 1, 4.6), squeeze=False, sharey=True)
-    for ax, seat in zip(axes[0], seats):
+    with plt.rc_context(STYLE):
+        fig, axes = panels(1, len(seats), (4.2 * len(seats) + 1, 4.8), sharey=True)
+        _spine_peaks(axes[0], seats)
+        return save(fig, path, f"{title}: per-shock peaks, ISO 2631-5 and the model's spine")
+
+
+def _spine_peaks(axes, seats) -> None:
+    for ax, seat in zip(axes, seats):
         for key, colour, label in (("iso2631_5", "tab:red", "ISO 2631-5 lumbar response A_z,i"),
                                    ("model_spine", "tab:green", "model spine: dF5 / (m5 + m6 + m7)")):
             curve = seat[key]["peaks"]["exceedance"]
@@ -69,9 +72,4 @@ def plot_spine_peaks(verdicts: dict, path: Path, title: str) -> Path:
         ax.set(xlabel="peak level [m/s^2]", yscale="log", title=_seat_name(seat))
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=7, loc="upper right")
-    axes[0][0].set_ylabel("peaks above the level, per journey")
-    fig.suptitle(f"{title}: per-shock peaks, ISO 2631-5 against the paper's spine (element 5)", fontsize=10)
-    fig.tight_layout()
-    save_figure(fig, path, dpi=150)
-    plt.close(fig)
-    return path
+    axes[0].set_ylabel("peaks above the level, per journey")

@@ -1,0 +1,49 @@
+"""The one figure style of ridebio: the rc settings, a figure of panels laid out so nothing
+overlaps, a wrapped title, one legend below the panels, and the atomic save."""
+from __future__ import annotations
+
+import textwrap
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from exudyn_models.core.files import save_figure  # noqa: E402
+
+STYLE = {"figure.dpi": 110, "savefig.dpi": 200, "font.size": 9, "axes.grid": True, "grid.alpha": 0.3,
+         "legend.fontsize": 8, "axes.titlesize": 9, "figure.titlesize": 10, "hatch.linewidth": 0.7}
+
+
+def panels(rows: int, cols: int, figsize, **kwargs):
+    """A figure of rows x cols panels (a 2-D array), laid out by constrained layout so that
+    titles, colour bars and a legend below the panels never overlap."""
+    return plt.subplots(rows, cols, figsize=figsize, layout="constrained", squeeze=False, **kwargs)
+
+
+TITLE_WIDTH = 90
+"""Characters per line of a figure title (a longer one wraps instead of running off the page)."""
+
+
+def save(fig, path: Path, title: str | None = None) -> Path:
+    if title:
+        fig.suptitle(textwrap.fill(title, TITLE_WIDTH))
+    save_figure(fig, path)
+    plt.close(fig)
+    return Path(path)
+
+
+def legend_below(fig, axes, ncol: int = 4, handles=None) -> None:
+    """One legend for the figure, below its panels: every labelled artist of ``axes`` once (or ``handles``)."""
+    if handles is None:
+        pairs = [pair for ax in np.ravel(axes) for pair in zip(*ax.get_legend_handles_labels())]
+    else:
+        pairs = [(handle, handle.get_label()) for handle in handles]
+    entries = {}
+    for handle, label in pairs:
+        entries.setdefault(label, handle)
+    if entries:
+        fig.legend(list(entries.values()), list(entries.keys()), loc="outside lower center",
+                   ncol=min(ncol, len(entries)))
