@@ -99,7 +99,7 @@ def sample_discard_s(road: dict) -> float:
 
 
 def check_random_road(road: dict, step_s: float | None = None, max_steps: int | None = None) -> None:
-    """Raise ValueError (naming the key, its value and the allowed range) if the road of an
+    """Raise InputError (naming the key, its value and the allowed range) if the road of an
     ensemble cannot give a sample: all keys present, a known class or a positive S_g, a sample
     long enough for the statistics, a step that resolves f_max, and a sample of at most
     ``max_steps`` steps (default :data:`~exudyn_models.analyses.transient.MAX_STEPS`), checked before

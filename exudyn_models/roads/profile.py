@@ -143,7 +143,7 @@ def elevation_in_metres(distance_m, elevation, elevation_scale: float | None = N
                         source: str = "profile") -> np.ndarray:
     """The elevation [m] of a profile: ``elevation`` times ``elevation_scale`` if one is given
     (0.001 for a file in mm, 1 to take the values as metres whatever they look like); without
-    one the values must be metres, and ValueError (naming ``source``) says when they evidently
+    one the values must be metres, and InputError (naming ``source``) says when they evidently
     are not: an elevation range above MAX_ELEVATION_RANGE_M after a linear detrend together with a
     median grade above MAX_MEDIAN_GRADE (half of the road steeper than any street). A
     two-track ``elevation`` (n, 2) is checked track by track."""

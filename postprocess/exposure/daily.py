@@ -13,7 +13,7 @@ throughout: weighted RMS a_w [m/s^2], durations T [s], vibration dose values VDV
   basic RMS method suffices (:func:`rms_method_adequacy`, clauses 6.2.1 and 6.3.3).
 
 Each guidance function returns a dict with ``method`` (standard and clause) and ``inputs``. Bad
-input raises ValueError naming the parameter, its value and the allowed range.
+input raises InputError (a ValueError) naming the parameter, its value and the allowed range.
 """
 from __future__ import annotations
 

@@ -97,7 +97,7 @@ def wk_weighting(frequency_hz) -> np.ndarray:
 
 
 def check_wk_sampling(fs_hz: float, weighting: str = "Wk") -> None:
-    """Raise ValueError unless fs_hz >= WK_MIN_SAMPLING_HZ: a coarser signal cannot represent
+    """Raise InputError unless fs_hz >= WK_MIN_SAMPLING_HZ: a coarser signal cannot represent
     the Wk band (the filter would return silently wrong values, or diverge). The floor holds for
     Wb too (``weighting="Wb"``; within 3.3 % of the analog Wb up to WK_BAND_EDGE_HZ at 160 Hz,
     tests/test_comfort.py)."""
