@@ -3,8 +3,6 @@ per-frequency progress of a sweep, and a profile in the wrong unit refused with 
 import argparse
 import json
 import re
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -16,11 +14,10 @@ from ridebio.cli.render import plan_text as _plan_text
 from ridebio.cli.render import plural as _plural
 from ridebio.cli.render import sweep_table as _sweep_table
 
-RIDEBIO = [sys.executable, "-m", "ridebio.cli"]
-
-
-def run(*args, timeout=300):
-    return subprocess.run(RIDEBIO + [str(a) for a in args], capture_output=True, text=True, timeout=timeout)
+@pytest.fixture
+def run(ridebio_cli):
+    """``run(*args)``: ``ridebio ARGS`` in a subprocess (conftest's runner), allowed 300 s."""
+    return lambda *args: ridebio_cli(*args, timeout=300)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -114,7 +111,7 @@ def test_a_dry_run_plan_reads_on_one_line():
 # ---------------------------------------------------------------------------------------------
 # command output
 
-def test_bump_output_is_rounded_and_counts_intervals_in_the_singular_or_plural():
+def test_bump_output_is_rounded_and_counts_intervals_in_the_singular_or_plural(run):
     p = run("bump", "--amplitude", "0.05", "--frequency", "8.333333333333334", "--pothole", "--duration", "1")
     assert p.returncode == 0, p.stderr
     assert "pothole x_g = 0.05 m at 8.333 Hz, phi = 3.14 rad" in p.stdout
@@ -123,7 +120,7 @@ def test_bump_output_is_rounded_and_counts_intervals_in_the_singular_or_plural()
     assert len(counts) == 2 and all((n == "1") == (word == "interval") for n, word in counts), counts
 
 
-def test_half_car_pitch_is_not_listed_under_m_s2():
+def test_half_car_pitch_is_not_listed_under_m_s2(run):
     p = run("bump", "--model", "half-car", "--amplitude", "0.05", "--speed-kmh", "30", "--length", "1",
             "--duration", "1.5")
     assert p.returncode == 0, p.stderr
@@ -133,14 +130,14 @@ def test_half_car_pitch_is_not_listed_under_m_s2():
     assert any(line.startswith("peak |acceleration| [rad/s^2]: body_pitch") for line in lines)
 
 
-def test_a_dry_run_without_json_says_what_would_run(tmp_path):
+def test_a_dry_run_without_json_says_what_would_run(run, tmp_path):
     p = run("bump", "--amplitude", "0.1", "--frequency", "10", "--out", tmp_path / "o", "--dry-run")
     assert p.returncode == 0, p.stderr
     assert p.stdout.startswith("bump, dry run (nothing run): ") and "steps = 6000" in p.stdout
     assert not list((tmp_path / "o").iterdir())
 
 
-def test_the_sweep_shows_progress_per_frequency_and_a_table_with_units(tmp_path):
+def test_the_sweep_shows_progress_per_frequency_and_a_table_with_units(run, tmp_path):
     """Two directions of 3 frequencies: one bar over the 6 frequencies (the engine's bar would
     count the 2 sweeps), its progress files gone at the end; the JSON run prints the same points."""
     args = ["sweep", "--amplitude", "0.001", "--fmin", "3.0", "--fmax", "3.2", "--df", "0.1", "--workers", "1"]
@@ -211,7 +208,7 @@ def profiles(tmp_path_factory):
     return d
 
 
-def test_a_profile_in_mm_is_refused_with_a_hint_also_with_json(profiles):
+def test_a_profile_in_mm_is_refused_with_a_hint_also_with_json(run, profiles):
     for extra in ([], ["--json"], ["--json", "--dry-run"]):
         p = run("profile", profiles / "road_mm.csv", "--speed-kmh", "40", *extra)
         assert p.returncode == 2, p.stdout
@@ -222,7 +219,7 @@ def test_a_profile_in_mm_is_refused_with_a_hint_also_with_json(profiles):
         assert p.stdout == ""
 
 
-def test_the_elevation_scale_reads_a_profile_in_mm(profiles):
+def test_the_elevation_scale_reads_a_profile_in_mm(run, profiles):
     mm = json.loads(run("profile", profiles / "road_mm.csv", "--speed-kmh", "40", "--elevation-scale", "0.001",
                         "--json").stdout)
     m = json.loads(run("profile", profiles / "road_m.csv", "--speed-kmh", "40", "--json").stdout)

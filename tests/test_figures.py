@@ -6,8 +6,6 @@ The figures are inspected as matplotlib objects, kept by wrapping ``plots._save`
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -280,14 +278,12 @@ def test_study_grid_without_values_draws_nothing(tmp_path):
     assert plots.plot_study_grid(ds, tmp_path / "results.png") is None and not (tmp_path / "results.png").exists()
 
 
-def test_run_of_a_transient_grid_writes_its_figure(tmp_path):
+def test_run_of_a_transient_grid_writes_its_figure(tmp_path, ridebio_cli):
     study = tmp_path / "study.toml"
     study.write_text('[study]\nname = "tiny"\n\n[road]\ntype = "bump"\namplitude_m = 0.02\nfrequency_hz = 10.0\n\n'
                      '[run]\nduration_s = 0.5\n\n[sweep.parameters]\nzeta3 = [0.2, 0.8]\n')
-    p = subprocess.run([sys.executable, "-m", "ridebio.cli", "run", str(study), "--out", str(tmp_path / "out"),
-                        "--workers", "1", "--quiet", "--json"], capture_output=True, text=True, cwd=ROOT, timeout=120)
-    assert p.returncode == 0, p.stderr
-    figures = json.loads(p.stdout)["figures"]
+    figures = ridebio_cli.json("run", study, "--out", tmp_path / "out", "--workers", "1", "--quiet", "--json",
+                               cwd=ROOT)["figures"]
     assert figures == [str(tmp_path / "out" / "results.png")] and _written(figures[0])
 
 

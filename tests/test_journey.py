@@ -1,8 +1,6 @@
 """Journeys: seat records of synthetic signals against closed forms, their composition over a day
 against hand calculations, the store round trip, the study file's checks, and one run end to end."""
 import json
-import subprocess
-import sys
 from types import SimpleNamespace
 
 import numpy as np
@@ -202,13 +200,10 @@ def test_bad_exposure_patterns_are_refused(table, words):
         ExposurePattern.from_table(table)
 
 
-def test_a_journey_runs_end_to_end_and_a_missing_record_marks_it_incomplete(tmp_path):
+def test_a_journey_runs_end_to_end_and_a_missing_record_marks_it_incomplete(tmp_path, ridebio_cli):
     study = _write(tmp_path)
     out = tmp_path / "out"
-    run = subprocess.run([sys.executable, "-m", "ridebio.cli", "journey", str(study), "--out", str(out), "--workers",
-                          "1", "--json"], capture_output=True, text=True, timeout=300)
-    assert run.returncode == 0, run.stderr
-    report = json.loads(run.stdout)["journeys"][0]
+    report = ridebio_cli.json("journey", study, "--out", out, "--workers", "1", "--json", timeout=300)["journeys"][0]
     assert {p.rsplit(".", 1)[-1] for p in report["files"]} == {"json", "md", "csv", "png"}
     verdicts = json.loads((out / "journey.json").read_text())
     (seat,) = verdicts["seats"]

@@ -2,8 +2,6 @@
 against the same road given analytically."""
 import copy
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -127,14 +125,12 @@ def test_elevation_is_relative_to_the_start_and_detrended():
         prepared_elevation(z, e, "quadratic")
 
 
-def test_profile_command(tmp_path):
+def test_profile_command(tmp_path, ridebio_cli):
     z, e, _ = synthesise_profile(density_per_rad(16e-6), 1.0, 300.0, 5.0, 0.05, seed=3)
     path = tmp_path / "road.csv"
     np.savetxt(path, np.column_stack([z, e]), delimiter=",", header="distance_m,elevation_m")
-    p = subprocess.run([sys.executable, "-m", "ridebio.cli", "profile", str(path), "--speed-kmh", "60", "--model",
-                        "half-car", "--out", str(tmp_path / "out"), "--json"], capture_output=True, text=True, timeout=300)
-    assert p.returncode == 0, p.stderr
-    s = json.loads(p.stdout)
+    s = ridebio_cli.json("profile", path, "--speed-kmh", "60", "--model", "half-car", "--out", tmp_path / "out", "--json",
+                         timeout=300)
     assert s["roughness"]["paper_class"] == "B" and s["road"]["points"] == len(z)
     assert s["linear"]["rms_acceleration_m_s2"]["rear_pelvis"] == pytest.approx(
         s["linear"]["linear_rms_acceleration_m_s2"]["rear_pelvis"], rel=0.01)         # class B: nearly linear
@@ -143,8 +139,7 @@ def test_profile_command(tmp_path):
         assert (tmp_path / "out" / name).stat().st_size > 0
     short = tmp_path / "short.csv"
     short.write_text("0 0\n10 0.01\n")
-    p = subprocess.run([sys.executable, "-m", "ridebio.cli", "profile", str(short), "--speed-kmh", "60"],
-                       capture_output=True, text=True, timeout=300)
+    p = ridebio_cli("profile", short, "--speed-kmh", "60", timeout=300)
     assert p.returncode == 2 and "allowed more than 4 s" in p.stderr
 
 

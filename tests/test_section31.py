@@ -1,7 +1,5 @@
 """Section 3.1 tools: the unilateral tangent contact, seat sweeps, the seat map (ridebio.designs.seat_map)."""
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -68,15 +66,11 @@ def test_seat_map_best_point_is_the_lightest_feasible_one(tmp_path):
     assert best["hic15"] <= 0.11 and (tmp_path / "seat_map.png").stat().st_size > 0
 
 
-def test_seat_map_cli_json(tmp_path):
-    p = subprocess.run([sys.executable, "-m", "ridebio.cli", "seat-map", "--kappa3", "0.5", "1.0", "2",
-                        "--zeta3", "0.2", "0.5", "2", "--workers", "1", "--pelvis-load-limit", "1",
-                        "--out", str(tmp_path), "--json"], capture_output=True, text=True, timeout=120)
-    assert p.returncode == 0, p.stderr
-    report = json.loads(p.stdout)
+def test_seat_map_cli_json(tmp_path, ridebio_cli):
+    report = ridebio_cli.json("seat-map", "--kappa3", "0.5", "1.0", "2", "--zeta3", "0.2", "0.5", "2", "--workers", "1",
+                              "--pelvis-load-limit", "1", "--out", tmp_path, "--json")
     assert report["total_points"] == 4 and report["feasible_points"] == 0 and report["best"] is None
-    bad = subprocess.run([sys.executable, "-m", "ridebio.cli", "seat-map", "--kappa3", "1.0", "0.5", "3",
-                          "--out", str(tmp_path)], capture_output=True, text=True, timeout=60)
+    bad = ridebio_cli("seat-map", "--kappa3", "1.0", "0.5", "3", "--out", tmp_path, timeout=60)
     assert bad.returncode == 2 and "--kappa3" in bad.stderr and "Traceback" not in bad.stderr
 
 
