@@ -1,21 +1,13 @@
 """The ridebio command line: JSON outputs and one-line errors."""
 import json
 import os
-import subprocess
-import sys
 
 import pytest
 
-RIDEBIO = [sys.executable, "-m", "ridebio.cli"]
-
-
-def run(*args):
-    return subprocess.run(RIDEBIO + list(args), capture_output=True, text=True, timeout=120)
-
 
 @pytest.mark.parametrize("model, n", [("coupled", 7), ("biodynamic", 5), ("quarter-car", 2)])
-def test_modes_json(model, n):
-    p = run("modes", "--model", model, "--json")
+def test_modes_json(ridebio_cli, model, n):
+    p = ridebio_cli("modes", "--model", model, "--json")
     assert p.returncode == 0, p.stderr
     out = json.loads(p.stdout)
     f = out["frequencies_hz"]
@@ -23,15 +15,15 @@ def test_modes_json(model, n):
     assert out["calibration"] == "tangent"
 
 
-def test_modes_paper_calibration_and_text_output():
-    out = json.loads(run("modes", "--calibration", "paper", "--json").stdout)
+def test_modes_paper_calibration_and_text_output(ridebio_cli):
+    out = ridebio_cli.json("modes", "--calibration", "paper", "--json")
     assert out["frequencies_hz"][2] == pytest.approx(5.36, rel=5e-3)
-    text = run("modes").stdout
+    text = ridebio_cli("modes").stdout
     assert "natural frequencies" in text and "paper" in text
 
 
-def test_bump_json_keys_and_files(tmp_path):
-    p = run("bump", "--amplitude", "0.1", "--frequency", "10", "--duration", "1", "--out", str(tmp_path), "--json")
+def test_bump_json_keys_and_files(ridebio_cli, tmp_path):
+    p = ridebio_cli("bump", "--amplitude", "0.1", "--frequency", "10", "--duration", "1", "--out", tmp_path, "--json")
     assert p.returncode == 0, p.stderr
     s = json.loads(p.stdout)
     for key in ("peak_abs_acceleration_m_s2", "peak_load_N", "hic15", "hic15_window_s", "d2_max_m", "d2_min_m", "tyre_liftoff_s",
@@ -53,40 +45,41 @@ def test_bump_json_keys_and_files(tmp_path):
     (["bump", "--amplitude", "0.1", "--frequency", "10", "--phase", "nan"], "--phase"),
     (["bump", "--amplitude", "0.1", "--frequency", "10", "--step", "0.05"], "step_s"),
 ])
-def test_bad_input_one_line_error(args, words):
-    p = run(*args)
+def test_bad_input_one_line_error(ridebio_cli, args, words):
+    p = ridebio_cli(*args)
     assert p.returncode != 0
     lines = p.stderr.strip().splitlines()
     assert len(lines) == 1 and words in lines[0] and "Traceback" not in p.stderr
 
 
-def test_speed_and_length_give_the_same_run_as_frequency():
+def test_speed_and_length_give_the_same_run_as_frequency(ridebio_cli):
     # 36 km/h over a 0.5 m irregularity: omega = pi v0 / l = 2 pi 10 rad/s
-    a = json.loads(run("bump", "--amplitude", "0.02", "--speed-kmh", "36", "--length", "0.5", "--duration", "0.5", "--json").stdout)
-    b = json.loads(run("bump", "--amplitude", "0.02", "--frequency", "10", "--duration", "0.5", "--json").stdout)
+    a = ridebio_cli.json("bump", "--amplitude", "0.02", "--speed-kmh", "36", "--length", "0.5", "--duration", "0.5",
+                         "--json")
+    b = ridebio_cli.json("bump", "--amplitude", "0.02", "--frequency", "10", "--duration", "0.5", "--json")
     assert a["road"]["frequency_hz"] == pytest.approx(10.0)
     assert a["peak_abs_acceleration_m_s2"]["pelvis"] == pytest.approx(b["peak_abs_acceleration_m_s2"]["pelvis"], rel=1e-9)
-    p = run("bump", "--amplitude", "0.02", "--speed-kmh", "36")
+    p = ridebio_cli("bump", "--amplitude", "0.02", "--speed-kmh", "36")
     assert p.returncode != 0 and "--length" in p.stderr
 
 
-def test_unwritable_output_folder(tmp_path):
+def test_unwritable_output_folder(ridebio_cli, tmp_path):
     blocker = tmp_path / "a-file"
     blocker.write_text("")
-    p = run("bump", "--amplitude", "0.1", "--frequency", "10", "--out", str(blocker / "sub"))
+    p = ridebio_cli("bump", "--amplitude", "0.1", "--frequency", "10", "--out", str(blocker / "sub"))
     assert p.returncode != 0
     assert len(p.stderr.strip().splitlines()) == 1 and "cannot write" in p.stderr
 
 
-def test_every_command_has_help():
+def test_every_command_has_help(ridebio_cli):
     for cmd in ([], ["modes"], ["bump"], ["reproduce"]):
-        p = run(*cmd, "--help")
+        p = ridebio_cli(*cmd, "--help")
         assert p.returncode == 0 and "usage" in p.stdout
 
 
-def test_sweep_json(tmp_path):
-    p = run("sweep", "--amplitude", "0.001", "--fmin", "3.0", "--fmax", "3.2", "--df", "0.1", "--workers", "1",
-            "--out", str(tmp_path), "--json")
+def test_sweep_json(ridebio_cli, tmp_path):
+    p = ridebio_cli("sweep", "--amplitude", "0.001", "--fmin", "3.0", "--fmax", "3.2", "--df", "0.1", "--workers", "1",
+                    "--out", tmp_path, "--json")
     assert p.returncode == 0, p.stderr
     points = json.loads(p.stdout)
     assert len(points) == 6 and {q["direction"] for q in points} == {"up", "down"}
@@ -99,17 +92,17 @@ def test_sweep_json(tmp_path):
         assert (tmp_path / name).stat().st_size > 0
 
 
-def test_branch_json(tmp_path):
-    p = run("branch", "--amplitude", "0.005", "--fstart", "5.0", "--fstop", "5.15", "--out", str(tmp_path), "--json")
+def test_branch_json(ridebio_cli, tmp_path):
+    p = ridebio_cli("branch", "--amplitude", "0.005", "--fstart", "5.0", "--fstop", "5.15", "--out", tmp_path, "--json")
     assert p.returncode == 0, p.stderr
     out = json.loads(p.stdout)
     assert len(out["points"]) >= 2 and all(q["stable"] for q in out["points"]) and out["bifurcations"] == []
     assert (tmp_path / "branch.png").stat().st_size > 0
 
 
-def test_random_json(tmp_path):
-    p = run("random", "--road-class", "A", "--speed-kmh", "120", "--samples", "2", "--length", "800",
-            "--model", "quarter-car", "--workers", "1", "--out", str(tmp_path), "--json")
+def test_random_json(ridebio_cli, tmp_path):
+    p = ridebio_cli("random", "--road-class", "A", "--speed-kmh", "120", "--samples", "2", "--length", "800",
+                    "--model", "quarter-car", "--workers", "1", "--out", tmp_path, "--json")
     assert p.returncode == 0, p.stderr
     s = json.loads(p.stdout)
     assert s["samples"] == 2 and s["large_amplitude_samples"] == 0 and s["damper"] == "constant"
@@ -118,16 +111,16 @@ def test_random_json(tmp_path):
         # class A: the nonlinear ensemble and eq. (11) agree within the sampling error of 2 samples
         assert s["rms_acceleration_m_s2"][m] == pytest.approx(s["linear_rms_acceleration_m_s2"][m], rel=0.1)
     assert (tmp_path / "ensemble.nc").stat().st_size > 0 and (tmp_path / "ensemble_psd.png").stat().st_size > 0
-    bad = run("random", "--speed-kmh", "120")
+    bad = ridebio_cli("random", "--speed-kmh", "120")
     assert bad.returncode == 2 and "--road-class or --sg-ref" in bad.stderr
 
 
-def test_half_car_sweep_needs_the_speed_and_reports_both_passengers(tmp_path):
-    p = run("sweep", "--model", "half-car", "--amplitude", "0.001", "--fmin", "2.0", "--fmax", "2.0", "--df", "0.1",
-            "--direction", "up", "--workers", "1", "--json")
+def test_half_car_sweep_needs_the_speed_and_reports_both_passengers(ridebio_cli, tmp_path):
+    p = ridebio_cli("sweep", "--model", "half-car", "--amplitude", "0.001", "--fmin", "2.0", "--fmax", "2.0", "--df",
+                    "0.1", "--direction", "up", "--workers", "1", "--json")
     assert p.returncode == 2 and "needs the vehicle speed to delay the rear input" in p.stderr
-    p = run("sweep", "--model", "half-car", "--speed-kmh", "40", "--amplitude", "0.001", "--fmin", "2.0", "--fmax", "2.2",
-            "--df", "0.1", "--direction", "up", "--workers", "1", "--out", str(tmp_path), "--json")
+    p = ridebio_cli("sweep", "--model", "half-car", "--speed-kmh", "40", "--amplitude", "0.001", "--fmin", "2.0",
+                    "--fmax", "2.2", "--df", "0.1", "--direction", "up", "--workers", "1", "--out", tmp_path, "--json")
     assert p.returncode == 0, p.stderr
     points = json.loads(p.stdout)
     assert len(points) == 3
@@ -139,9 +132,9 @@ def test_half_car_sweep_needs_the_speed_and_reports_both_passengers(tmp_path):
         assert (tmp_path / name).stat().st_size > 0
 
 
-def test_half_car_bump_with_accuracy_check_reports_every_axle_and_passenger(tmp_path):
-    p = run("bump", "--model", "half-car", "--amplitude", "0.05", "--speed-kmh", "30", "--length", "0.5",
-            "--duration", "1.5", "--check-accuracy", "--out", str(tmp_path), "--json")
+def test_half_car_bump_with_accuracy_check_reports_every_axle_and_passenger(ridebio_cli, tmp_path):
+    p = ridebio_cli("bump", "--model", "half-car", "--amplitude", "0.05", "--speed-kmh", "30", "--length", "0.5",
+                    "--duration", "1.5", "--check-accuracy", "--out", tmp_path, "--json")
     assert p.returncode == 0, p.stderr
     s = json.loads(p.stdout)
     assert set(s["passengers"]) == {"driver", "rear"} and set(s["axles"]) == {"front", "rear"}
@@ -153,12 +146,12 @@ def test_half_car_bump_with_accuracy_check_reports_every_axle_and_passenger(tmp_
     assert (tmp_path / "histories.png").stat().st_size > 0
 
 
-def test_run_of_a_harmonic_study_writes_figures_per_grid_point(tmp_path):
+def test_run_of_a_harmonic_study_writes_figures_per_grid_point(ridebio_cli, tmp_path):
     study = tmp_path / "s.toml"
     study.write_text('[study]\nanalysis = "harmonic-sweep"\n[model]\nname = "half-car"\n[road]\namplitude_m = 0.001\n'
                      '[frequencies]\nfmin_hz = 2.0\nfmax_hz = 2.2\ndf_hz = 0.1\ndirection = "up"\n'
                      '[sweep.road]\nspeed_kmh = [40.0, 80.0]\n')
-    p = run("run", str(study), "--out", str(tmp_path / "out"), "--workers", "1", "--json")
+    p = ridebio_cli("run", study, "--out", tmp_path / "out", "--workers", "1", "--json")
     assert p.returncode == 0, p.stderr
     figures = json.loads(p.stdout)["figures"]
     for v in ("40.0", "80.0"):
@@ -167,88 +160,92 @@ def test_run_of_a_harmonic_study_writes_figures_per_grid_point(tmp_path):
     assert all(os.path.getsize(f) > 0 for f in figures)
 
 
-def test_vehicle_option_sets_the_half_car_and_is_refused_elsewhere():
-    p = run("modes", "--model", "half-car", "--vehicle", "body_mass_kg=800", "--json")
+def test_vehicle_option_sets_the_half_car_and_is_refused_elsewhere(ridebio_cli):
+    p = ridebio_cli("modes", "--model", "half-car", "--vehicle", "body_mass_kg=800", "--json")
     assert p.returncode == 0, p.stderr
     heavier = json.loads(p.stdout)["frequencies_hz"][0]
-    default = json.loads(run("modes", "--model", "half-car", "--json").stdout)["frequencies_hz"][0]
+    default = ridebio_cli.json("modes", "--model", "half-car", "--json")["frequencies_hz"][0]
     # bounce ~ sqrt(k / m): a heavier body lowers it
     assert heavier < default
-    p = run("bump", "--model", "half-car", "--vehicle", 'passengers=[["solo", 0.0]]', "--amplitude", "0.05",
-            "--speed-kmh", "20", "--length", "0.5", "--duration", "1.5", "--json")
+    p = ridebio_cli("bump", "--model", "half-car", "--vehicle", 'passengers=[["solo", 0.0]]', "--amplitude", "0.05",
+                    "--speed-kmh", "20", "--length", "0.5", "--duration", "1.5", "--json")
     assert p.returncode == 0, p.stderr
     assert set(json.loads(p.stdout)["passengers"]) == {"solo"}
-    p = run("modes", "--vehicle", "rear_x_m=-0.2")
+    p = ridebio_cli("modes", "--vehicle", "rear_x_m=-0.2")
     assert p.returncode == 2 and "the coupled model takes no vehicle parameters" in p.stderr
-    p = run("modes", "--model", "half-car", "--vehicle", "rear_x_m")
+    p = ridebio_cli("modes", "--model", "half-car", "--vehicle", "rear_x_m")
     assert p.returncode == 2 and "expected KEY=VALUE" in p.stderr
 
 
-STUDY_OF_THREE = """[road]
+STUDY_OF_TWO = """[road]
 type = "bump"
 amplitude_m = 0.05
 frequency_hz = 10.0
 [run]
 duration_s = 0.5
 [sweep.parameters]
-k3 = [2e5, 5e5, 1e6]
+k3 = [2e5, 5e5]
 """
+"""Two cases: with a deadline each one's process is ended and the next case gets a new one
+(a process start, a few seconds, per case past its deadline)."""
 
 
-def test_a_study_with_failed_cases_exits_1_after_writing_what_finished(tmp_path):
-    """Every case past its timeout fails: the study still writes results.nc and summary.json, and exits 1."""
+def test_a_study_with_failed_cases_exits_1_after_writing_what_finished(ridebio_cli, tmp_path):
+    """Every case past its timeout fails: the study still writes summary.json and the failure records,
+    and exits 1 (results.nc gathers finished cases only: none here)."""
     study = tmp_path / "study.toml"
-    study.write_text(STUDY_OF_THREE)
-    p = run("run", str(study), "--out", str(tmp_path / "out"), "--workers", "1", "--case-timeout", "0.001",
-            "--quiet", "--json")
+    study.write_text(STUDY_OF_TWO)
+    p = ridebio_cli("run", study, "--out", tmp_path / "out", "--workers", "1", "--case-timeout", "0.001", "--quiet",
+                    "--json")
     assert p.returncode == 1, p.stderr
     summary = json.loads(p.stdout)
-    assert summary["total"] == 3 and len(summary["failed"]) == 3
+    assert summary["total"] == 2 and len(summary["failed"]) == 2
     assert all("TimeoutError" in f["error"] for f in summary["failed"])
     assert json.loads((tmp_path / "out" / "summary.json").read_text())["failed"] == summary["failed"]
-    assert len(list((tmp_path / "out" / "failures").glob("*.json"))) == 3
-    p = run("run", str(study), "--out", str(tmp_path / "out"), "--workers", "1", "--quiet")    # no timeout: all done
+    assert len(list((tmp_path / "out" / "failures").glob("*.json"))) == 2
+    p = ridebio_cli("run", study, "--out", tmp_path / "out", "--workers", "1", "--quiet")    # no timeout: all done
     assert p.returncode == 0, p.stderr
     assert not list((tmp_path / "out" / "failures").glob("*.json"))
 
 
-def test_a_study_file_sets_the_case_timeout(tmp_path):
+def test_a_study_file_sets_the_case_timeout(ridebio_cli, tmp_path):
     """[run] case_timeout_s applies like --case-timeout; an invalid one is refused naming the key."""
     study = tmp_path / "study.toml"
-    study.write_text(STUDY_OF_THREE.replace("duration_s = 0.5", "duration_s = 0.5\ncase_timeout_s = 0.001"))
-    p = run("run", str(study), "--out", str(tmp_path / "out"), "--workers", "1", "--quiet", "--json")
-    assert p.returncode == 1 and len(json.loads(p.stdout)["failed"]) == 3, p.stderr
-    study.write_text(STUDY_OF_THREE.replace("duration_s = 0.5", "duration_s = 0.5\ncase_timeout_s = -1"))
-    p = run("run", str(study), "--out", str(tmp_path / "out2"), "--dry-run")
+    one_case = STUDY_OF_TWO.replace("k3 = [2e5, 5e5]", "k3 = [5e5]")
+    study.write_text(one_case.replace("duration_s = 0.5", "duration_s = 0.5\ncase_timeout_s = 0.001"))
+    p = ridebio_cli("run", study, "--out", tmp_path / "out", "--workers", "1", "--quiet", "--json")
+    assert p.returncode == 1 and len(json.loads(p.stdout)["failed"]) == 1, p.stderr
+    study.write_text(one_case.replace("duration_s = 0.5", "duration_s = 0.5\ncase_timeout_s = -1"))
+    p = ridebio_cli("run", study, "--out", tmp_path / "out2", "--dry-run")
     assert p.returncode == 2 and "run.case_timeout_s" in p.stderr
 
 
-def test_half_car_without_passengers_reports_its_axles(tmp_path):
+def test_half_car_without_passengers_reports_its_axles(ridebio_cli, tmp_path):
     """passengers=[] once raised KeyError 'd2_min_m' in the printout and lost the axles block in --json."""
     args = ["bump", "--model", "half-car", "--vehicle", "passengers=[]", "--amplitude", "0.05", "--speed-kmh", "20",
             "--length", "0.5", "--duration", "1.5"]
-    p = run(*args)
+    p = ridebio_cli(*args)
     assert p.returncode == 0, p.stderr
     assert "front axle" in p.stdout and "rear axle" in p.stdout
-    out = json.loads(run(*args, "--json").stdout)
+    out = ridebio_cli.json(*args, "--json")
     assert set(out["axles"]) == {"front", "rear"} and out["passengers"] == {}
     assert out["axles"]["front"]["tyre_liftoff_s"] >= 0 and out["warnings"] == []
 
 
-def test_json_output_is_strict_and_warnings_reach_stderr():
+def test_json_output_is_strict_and_warnings_reach_stderr(ridebio_cli):
     """A 1 m bump throws the car: the summary warns (also on stderr), and the JSON holds no NaN or Infinity."""
-    p = run("bump", "--amplitude", "1.0", "--frequency", "5", "--json")
+    p = ridebio_cli("bump", "--amplitude", "1.0", "--frequency", "5", "--json")
     assert p.returncode == 0, p.stderr
     out = json.loads(p.stdout, parse_constant=lambda c: pytest.fail(f"non-JSON constant {c}"))
     assert out["warnings"] and all(f"warning: {w}" in p.stderr for w in out["warnings"])
 
 
-def test_dry_run_checks_and_runs_nothing(tmp_path):
+def test_dry_run_checks_and_runs_nothing(ridebio_cli, tmp_path):
     """--dry-run prints the plan (with the run's size) and writes nothing; the same input without it runs."""
     out = tmp_path / "o"
-    p = run("bump", "--amplitude", "0.1", "--frequency", "10", "--out", str(out), "--dry-run", "--json")
+    p = ridebio_cli("bump", "--amplitude", "0.1", "--frequency", "10", "--out", str(out), "--dry-run", "--json")
     assert p.returncode == 0, p.stderr
     plan = json.loads(p.stdout)
     assert plan["dry_run"] and plan["steps"] == 6000 and not list(out.iterdir())   # 3 s at the 0.5 ms default
-    p = run("bump", "--amplitude", "0.1", "--frequency", "10", "--step", "1e-9", "--dry-run")
+    p = ridebio_cli("bump", "--amplitude", "0.1", "--frequency", "10", "--step", "1e-9", "--dry-run")
     assert p.returncode == 2 and "max_steps" in p.stderr and len(p.stderr.strip().splitlines()) == 1

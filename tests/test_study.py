@@ -3,8 +3,6 @@ import copy
 import json
 import os
 import signal
-import subprocess
-import sys
 import textwrap
 import time
 
@@ -75,12 +73,16 @@ zeta3 = [0.25, 0.5]
 """
 
 
-def test_killed_study_resumes_without_losing_or_repeating_a_case(tmp_path):
+@pytest.mark.slow
+def test_killed_study_resumes_without_losing_or_repeating_a_case(tmp_path, ridebio_cli):
+    """Slow: test_study_store.py's killed-and-damaged study asserts the same of a SIGKILLed
+    ``ridebio run`` (total, skipped and computed, the written cases unchanged, no stray files,
+    all cases finished) in the default run; this one is the undamaged two-axis grid."""
     study = tmp_path / "study.toml"
     study.write_text(STUDY)
     out = tmp_path / "out"
-    cmd = [sys.executable, "-m", "ridebio.cli", "run", str(study), "--out", str(out), "--workers", "1", "--quiet"]
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    args = ["run", study, "--out", out, "--workers", "1", "--quiet"]
+    proc = ridebio_cli.popen(*args)
     deadline = time.time() + 60
     while time.time() < deadline and len(list((out / "cases").glob("*.json"))) < 4:
         time.sleep(0.02)
@@ -88,8 +90,7 @@ def test_killed_study_resumes_without_losing_or_repeating_a_case(tmp_path):
     proc.wait()
     first = {p.name: p.read_text() for p in (out / "cases").glob("*.json")}
     assert 4 <= len(first) < 32, "the kill should land part-way"
-    done = subprocess.run(cmd + ["--json"], capture_output=True, text=True, timeout=300)
-    summary = json.loads(done.stdout)
+    summary = ridebio_cli.json(*args, "--json", timeout=300)
     assert summary["total"] == 32 and summary["skipped"] == len(first) and summary["computed"] == 32 - len(first)
     after = {p.name: p.read_text() for p in (out / "cases").glob("*.json")}
     assert len(after) == 32 and all(after[name] == text for name, text in first.items())   # none recomputed
@@ -154,10 +155,9 @@ def test_invalid_study_files_name_the_key(tmp_path, text, message):
     assert message in str(err.value)
 
 
-def test_cli_rejects_an_invalid_study_before_running(tmp_path):
+def test_cli_rejects_an_invalid_study_before_running(tmp_path, ridebio_cli):
     path = write(tmp_path, '[parameters]\nk3 = -1.0\n')
-    p = subprocess.run([sys.executable, "-m", "ridebio.cli", "run", str(path), "--out", str(tmp_path / "o")],
-                       capture_output=True, text=True, timeout=60)
+    p = ridebio_cli("run", path, "--out", tmp_path / "o", timeout=60)
     assert p.returncode == 2 and "k3 = -1.0" in p.stderr and "Traceback" not in p.stderr
     assert not (tmp_path / "o" / "cases").exists()
 
@@ -169,25 +169,27 @@ def crash_the_worker(spec):
     return run_case(spec)
 
 
-def check_a_case_that_kills_its_worker_harms_no_other_case(tmp_path):
-    cases = small_cases(6)
+def check_a_case_that_kills_its_worker_harms_no_other_case(tmp_path, n=6):
+    cases = small_cases(n)                       # zeta3 = 0.25, 1.0, 0.25, ...: every other case kills its worker
     summary = run_study(cases, tmp_path, crash_the_worker, workers=2, progress=False)
     failed = {f["case_id"] for f in summary.failed}
     assert failed == {c.case_id for c in cases if c.coordinates["zeta3"] == 1.0}
-    assert summary.computed == 3
+    assert summary.computed == (n + 1) // 2
 
 
-@pytest.mark.parametrize("repeat", range(3))
-def test_a_case_that_kills_its_worker_harms_no_other_case(tmp_path, repeat):
-    """Repeated: the hang it once caught (a replacement worker under the name of one its nanny
-    was restarting, refused by the scheduler: "name taken") came in one run of a few."""
-    check_a_case_that_kills_its_worker_harms_no_other_case(tmp_path)
+def test_a_case_that_kills_its_worker_harms_no_other_case(tmp_path):
+    """One killed worker (the case before it and the one after it are done) in the default run;
+    each killed worker costs a worker restart, a few seconds. The hang it once caught (a
+    replacement worker under the name of one its nanny was restarting, refused by the
+    scheduler: "name taken") came in one run of a few of 6 cases (3 killed workers), so the
+    slow run repeats those 20 times (below)."""
+    check_a_case_that_kills_its_worker_harms_no_other_case(tmp_path, n=3)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("repeat", range(20))
 def test_a_case_that_kills_its_worker_harms_no_other_case_many_times(tmp_path, repeat):
-    check_a_case_that_kills_its_worker_harms_no_other_case(tmp_path)
+    check_a_case_that_kills_its_worker_harms_no_other_case(tmp_path, n=6)
 
 
 def _pid(spec):
@@ -199,7 +201,7 @@ def test_studies_inside_a_shared_cluster_run_on_one_that_survives_a_dead_worker(
 
     started = []
     monkeypatch.setattr(study, "start_local_cluster", lambda n, start=study.start_local_cluster: started.append(n) or start(n))
-    cases = small_cases(6)
+    cases = small_cases(3)                       # the second one kills its worker
     with study.shared_local_cluster(2):
         cluster = study._shared_clusters[2]
         first = run_study(cases, tmp_path / "crash", crash_the_worker, workers=2, progress=False)
@@ -212,7 +214,7 @@ def test_studies_inside_a_shared_cluster_run_on_one_that_survives_a_dead_worker(
         pids = run_study(small_cases(6, 0.05), tmp_path / "pids", _pid, workers=2, progress=False)
     assert started == [2] and not study._shared_clusters and cluster.status.name == "closed"
     assert {f["case_id"] for f in first.failed} == {c.case_id for c in cases if c.coordinates["zeta3"] == 1.0}
-    assert second.computed == 6 and not second.failed and len(worker_pids) == 2   # the dead workers replaced
+    assert second.computed == 3 and not second.failed and len(worker_pids) == 2   # the dead worker replaced
     assert set(xr.open_dataset(pids.results_file).pid.values.astype(int)) <= worker_pids   # ran on the shared one
     serial = run_study(cases, tmp_path / "serial", run_case, workers=1, progress=False)
     a, b = xr.open_dataset(serial.results_file), xr.open_dataset(second.results_file)
@@ -252,7 +254,7 @@ def sleep_on_the_stiff_seat(spec):
 
 @pytest.mark.parametrize("workers", [1, 2])
 def test_a_case_past_its_timeout_is_recorded_and_the_others_carry_on(tmp_path, workers):
-    cases = small_cases(4)                       # zeta3 = 0.25, 1.0, 0.25, 1.0
+    cases = small_cases(3)                       # zeta3 = 0.25, 1.0, 0.25: a case after the hung one
     summary = run_study(cases, tmp_path, sleep_on_the_stiff_seat, workers=workers, progress=False, case_timeout_s=2)
     hung = [c for c in cases if c.coordinates["zeta3"] == 1.0]
     assert summary.computed == 2 and {f["case_id"] for f in summary.failed} == {c.case_id for c in hung}
@@ -260,7 +262,7 @@ def test_a_case_past_its_timeout_is_recorded_and_the_others_carry_on(tmp_path, w
     record = json.loads((tmp_path / "failures" / f"{hung[0].case_id}.json").read_text())
     assert record["spec"] == hung[0].spec and record["wall_time_s"] >= 2
     ds = xr.open_dataset(summary.results_file)
-    assert list(ds.status.values) == ["done", "failed", "done", "failed"]
+    assert list(ds.status.values) == ["done", "failed", "done"]
 
 
 @pytest.mark.parametrize("value", [0, -1.0, float("nan"), float("inf"), "5", True])
@@ -421,7 +423,7 @@ def test_half_car_harmonic_study_needs_the_speed_and_sweeps_over_it(tmp_path):
     assert {"front_tyre_liftoff", "rear_seat_separation", "transmissibility_driver_pelvis"} <= set(sweeps[0].data_vars)
 
 
-def test_random_road_study_file_runs_each_ensemble_and_a_sample_reruns(tmp_path):
+def test_random_road_study_file_runs_each_ensemble_and_a_sample_reruns(tmp_path, ridebio_cli):
     """`ridebio run` on a random-road study: one ensemble per swept speed, reduced to its files;
     `ridebio random --sample K` with the same seed rebuilds sample K exactly."""
     path = write(tmp_path, """
@@ -440,21 +442,15 @@ def test_random_road_study_file_runs_each_ensemble_and_a_sample_reruns(tmp_path)
         speed_kmh = [100.0, 120.0]
         """)
     out = tmp_path / "o"
-    p = subprocess.run([sys.executable, "-m", "ridebio.cli", "run", str(path), "--out", str(out), "--workers", "1",
-                        "--json"], capture_output=True, text=True, timeout=240)
-    assert p.returncode == 0, p.stderr
-    report = json.loads(p.stdout)
+    report = ridebio_cli.json("run", path, "--out", out, "--workers", "1", "--json", timeout=240)
     assert [e["coordinates"]["speed_kmh"] for e in report["ensembles"]] == [100.0, 120.0]
     assert all(e["samples"] == 2 and e["damper"] == "constant" for e in report["ensembles"])
     assert (out / "ensemble_speed_kmh_120.0.nc").exists() and (out / "ensemble_speed_kmh_120.0_psd.png").exists()
     ds = xr.open_dataset(out / "results.nc")
     assert dict(ds.sizes) == {"speed_kmh": 2, "sample": 2}
-    rerun = subprocess.run([sys.executable, "-m", "ridebio.cli", "random", "--road-class", "B", "--speed-kmh", "120",
-                            "--length", "800", "--samples", "2", "--seed", "4", "--model", "quarter-car",
-                            "--sample", "1", "--out", str(tmp_path / "s"), "--json"],
-                           capture_output=True, text=True, timeout=120)
-    assert rerun.returncode == 0, rerun.stderr
-    rms = json.loads(rerun.stdout)["rms_acceleration_m_s2"]["body"]
+    rerun = ridebio_cli.json("random", "--road-class", "B", "--speed-kmh", "120", "--length", "800", "--samples", "2",
+                             "--seed", "4", "--model", "quarter-car", "--sample", "1", "--out", tmp_path / "s", "--json")
+    rms = rerun["rms_acceleration_m_s2"]["body"]
     assert rms == pytest.approx(float(ds.rms_acceleration_body_m_s2.sel(speed_kmh=120.0, sample=1)), rel=1e-12)
 
 

@@ -4,8 +4,6 @@ import copy
 import json
 import shutil
 import signal
-import subprocess
-import sys
 import time
 
 import numpy as np
@@ -128,34 +126,40 @@ frequency_hz = 10.0
 duration_s = 2.0
 step_s = 0.0001
 [sweep.parameters]
-k3 = [1e5, 2e5, 3e5, 4e5, 5e5, 6e5, 7e5, 8e5, 9e5, 1e6, 1.1e6, 1.2e6]
+k3 = [1e5, 3e5, 5e5, 7e5, 9e5, 1.1e6, 1.3e6, 1.5e6]
 """
+"""8 cases of 20,000 steps each: the kill (once 4 are written) lands part-way."""
 
 
-def test_a_killed_and_damaged_study_reruns_to_the_uninterrupted_results(tmp_path):
+def test_a_killed_and_damaged_study_reruns_to_the_uninterrupted_results(tmp_path, ridebio_cli):
     """SIGKILL part-way, one case file truncated and another case's file copied over a third's
-    name: the rerun quarantines both, recomputes them, and gives the uninterrupted numbers."""
+    name: the rerun quarantines both, recomputes them and the cases the kill lost, keeps every
+    other case as it was written (none lost, none repeated), and gives the uninterrupted numbers."""
     study = tmp_path / "study.toml"
     study.write_text(STUDY)
     ids = {c.case_id for c in load_study(study).cases}
 
     def command(out):
-        return [sys.executable, "-m", "ridebio.cli", "run", str(study), "--out", str(out), "--workers", "1", "--quiet"]
+        return ["run", study, "--out", out, "--workers", "1", "--quiet"]
 
     out = tmp_path / "out"
-    proc = subprocess.Popen(command(out), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    proc = ridebio_cli.popen(*command(out))
     deadline = time.time() + 60
     while time.time() < deadline and len(list((out / "cases").glob("*.json"))) < 4:
         time.sleep(0.005)
     proc.send_signal(signal.SIGKILL)
     proc.wait()
     written = sorted((out / "cases").glob("*.json"))
-    assert 4 <= len(written) < 12, "the kill should land part-way"
+    assert 4 <= len(written) < 8, "the kill should land part-way"
     truncate(written[0])
     shutil.copy(written[1], written[2])
-    done = subprocess.run(command(out), capture_output=True, text=True, timeout=120)
+    kept = {path: path.read_text() for path in written if path not in (written[0], written[2])}
+    done = ridebio_cli(*command(out))
     assert done.returncode == 0, done.stderr
     summary = json.loads((out / "summary.json").read_text())
+    assert summary["total"] == 8 and summary["skipped"] == len(kept) and summary["computed"] == 8 - len(kept)
+    assert all(path.read_text() == text for path, text in kept.items())            # none recomputed
+    assert len(list((out / "cases").glob("*.json"))) == 8 and not list((out / "cases").glob("*.tmp*"))
     reasons = {e["file"]: e["reason"] for e in summary["quarantined"]}
     assert reasons.keys() == {str(written[0]), str(written[2])}
     assert "not valid JSON" in reasons[str(written[0])] and "is not the file's" in reasons[str(written[2])]
@@ -163,8 +167,10 @@ def test_a_killed_and_damaged_study_reruns_to_the_uninterrupted_results(tmp_path
         assert f"warning: {path}: " in done.stderr
     with xr.open_dataset(out / "results.nc") as ds:
         assert sorted(ds.case_id.values.tolist()) == sorted(ids) and set(ds.status.values) == {"done"}
+        assert ds.attrs["finished_cases"] == 8
     reference = tmp_path / "reference"
-    subprocess.run(command(reference), capture_output=True, text=True, timeout=120, check=True)
+    finished = ridebio_cli(*command(reference))
+    assert finished.returncode == 0, finished.stderr
     got, expected = scalars(out / "results.nc"), scalars(reference / "results.nc")
     assert got.keys() == expected.keys() and len(got) > 5
     for name in got:
