@@ -5,8 +5,11 @@ import os
 import pytest
 
 
-@pytest.mark.parametrize("model, n", [("coupled", 7), ("biodynamic", 5), ("quarter-car", 2)])
+@pytest.mark.parametrize("model, n", [("coupled", 7), pytest.param("biodynamic", 5, marks=pytest.mark.slow),
+                                      pytest.param("quarter-car", 2, marks=pytest.mark.slow)])
 def test_modes_json(ridebio_cli, model, n):
+    """The coupled model in the default run (the others slow: test_modes.py has every model's
+    frequencies, and the JSON of the command is the same for each)."""
     p = ridebio_cli("modes", "--model", model, "--json")
     assert p.returncode == 0, p.stderr
     out = json.loads(p.stdout)
@@ -77,7 +80,9 @@ def test_every_command_has_help(ridebio_cli):
         assert p.returncode == 0 and "usage" in p.stdout
 
 
+@pytest.mark.slow
 def test_sweep_json(ridebio_cli, tmp_path):
+    """Slow: test_console.py's sweep test runs the same sweep and asserts these points and files."""
     p = ridebio_cli("sweep", "--amplitude", "0.001", "--fmin", "3.0", "--fmax", "3.2", "--df", "0.1", "--workers", "1",
                     "--out", tmp_path, "--json")
     assert p.returncode == 0, p.stderr

@@ -139,7 +139,8 @@ def test_a_dry_run_without_json_says_what_would_run(run, tmp_path):
 
 def test_the_sweep_shows_progress_per_frequency_and_a_table_with_units(run, tmp_path):
     """Two directions of 3 frequencies: one bar over the 6 frequencies (the engine's bar would
-    count the 2 sweeps), its progress files gone at the end; the JSON run prints the same points."""
+    count the 2 sweeps), its progress files gone at the end, the files written; the JSON run
+    prints the same points, each with its classification, transmissibility and RMS."""
     args = ["sweep", "--amplitude", "0.001", "--fmin", "3.0", "--fmax", "3.2", "--df", "0.1", "--workers", "1"]
     p = run(*args, "--out", tmp_path / "text")
     assert p.returncode == 0, p.stderr
@@ -150,8 +151,18 @@ def test_the_sweep_shows_progress_per_frequency_and_a_table_with_units(run, tmp_
     assert "f [Hz]" in lines[0] and "T pelvis [-]" in lines[0] and "RMS wheel [m/s^2]" in lines[0]
     assert len([line for line in lines if re.match(r"\s*(up|down)\s+3\.\d{3}\s", line)]) == 6
     assert "6 points" in p.stdout
-    points = json.loads(run(*args, "--json").stdout)
+    for name in ("sweep_up.nc", "sweep_down.nc", "sweep_transmissibility.png", "sweep_points.json"):
+        assert (tmp_path / "text" / name).stat().st_size > 0
+    p = run(*args, "--json")
+    assert p.returncode == 0, p.stderr
+    points = json.loads(p.stdout)
     assert points == json.loads((tmp_path / "text" / "sweep_points.json").read_text())
+    assert len(points) == 6 and {q["direction"] for q in points} == {"up", "down"}
+    for q in points:
+        assert q["classification"] == "periodic" and q["period"] == 1 and q["damper"] == "constant"
+        assert set(q["transmissibility"]) == {"pelvis", "torso", "viscera", "head"}
+        assert q["contact_loss"] == {"tyre_liftoff": False, "seat_separation": False}
+        assert set(q["rms_acceleration_m_s2"]) == {"wheel", "body", "seat", "pelvis", "torso", "viscera", "head"}
 
 
 # ---------------------------------------------------------------------------------------------

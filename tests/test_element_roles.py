@@ -33,8 +33,8 @@ def test_quarter_car_models_use_the_empty_group(build, axles, passengers):
     assert all(e.group == "" and e.number == e.paper_number for e in model.elements)
 
 
-def test_linearized_elements_keep_role_group_and_clearances():
-    model = half_car_model()
+def test_linearized_elements_keep_role_group_and_clearances(half_car):
+    model = half_car
     lin = linearized(model, "paper")
     assert [(e.role, e.group, e.number) for e in lin.elements] == [(e.role, e.group, e.number) for e in model.elements]
     front = lin.element_of("suspension", "front")

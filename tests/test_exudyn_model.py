@@ -43,9 +43,9 @@ def test_contact_loss_opens_a_gap_and_returns_at_zero_deformation(damper):
             assert abs(np.interp(end, res.t, d)) < travel
 
 
-def test_step_longer_than_the_crossing_is_rejected():
+def test_step_longer_than_the_crossing_is_rejected(coupled):
     with pytest.raises(ParameterError, match="step_s = 0.05"):
-        run_transient(coupled_model(), BUMP, 1.0, step_s=0.05)
+        run_transient(coupled, BUMP, 1.0, step_s=0.05)
 
 
 def test_exudyn_accelerations_obey_newtons_second_law_with_our_forces():
@@ -59,11 +59,11 @@ def test_exudyn_accelerations_obey_newtons_second_law_with_our_forces():
     assert np.max(np.abs(m * res.a - net)) < 1e-6 * np.max(np.abs(net))
 
 
-def test_small_bump_nonlinear_against_linearized():
+def test_small_bump_nonlinear_against_linearized(coupled):
     # x_g = 1 mm: the nonlinear and tangent-linearized runs agree to 1e-3 of the peak, and the
     # difference shrinks linearly with the amplitude (it is the model's own nonlinearity,
     # measured 4.1e-4 at 1 mm and 4.1e-5 at 0.1 mm for 5 Hz)
-    model = coupled_model()
+    model = coupled
     lin = linearized(model)
     diffs = []
     for xg in (1e-3, 1e-4):
@@ -76,9 +76,9 @@ def test_small_bump_nonlinear_against_linearized():
     assert 8.0 < diffs[0] / diffs[1] < 12.0
 
 
-def test_linearized_exudyn_model_against_matrix_ode():
+def test_linearized_exudyn_model_against_matrix_ode(coupled):
     # the linearized connectors in Exudyn against M x'' + C x' + K x = k_b x_g + c_b x_g' (scipy)
-    model = coupled_model()
+    model = coupled
     lin = linearized(model)
     road = IsolatedIrregularity.bump(0.01, 5.0)
     res = run_transient(lin, road, 1.0, step_s=2.5e-4)
@@ -105,8 +105,8 @@ def test_linearized_exudyn_model_against_matrix_ode():
     assert _max_rel(x_rel, u) < 2e-4   # measured 8.9e-5 at the 0.25 ms step
 
 
-def test_partial_linearization_keeps_the_car_nonlinear():
-    lin = linearized(coupled_model(), elements={4, 5, 6, 7})
+def test_partial_linearization_keeps_the_car_nonlinear(coupled):
+    lin = linearized(coupled, elements={4, 5, 6, 7})
     assert isinstance(lin.element(1), Tyre)
     assert all(isinstance(lin.element(n), TangentSpringDamper) for n in (4, 5, 6, 7))
     assert lin.variant == "partly linearized"
@@ -118,7 +118,7 @@ def test_biodynamic_model_excited_at_its_base_runs_from_equilibrium():
     assert res.of_element("d", 3)[0] == pytest.approx(res.model.parameters.k3 ** -1 * 9.81 * 71.1, rel=1e-9)
 
 
-def test_exudyn_connector_forces_equal_the_element_laws():
+def test_exudyn_connector_forces_equal_the_element_laws(coupled):
     # native (built-in) and user-function connectors against each element's own force law,
     # for the nonlinear model, the linearized one and the unilateral tangent contact
     import exudyn as exu
@@ -128,7 +128,7 @@ def test_exudyn_connector_forces_equal_the_element_laws():
     from exudyn_models.solver.exudyn_system import build_exudyn_system
     from exudyn_models.solver.integration import case_context, solve
 
-    model = coupled_model()
+    model = coupled
     state = static_equilibrium(model)
     for variant in (model, linearized(model), linearized(model, elements={4, 5, 6, 7}, keep_contacts=True)):
         with build_exudyn_system(variant, state.x, base_motion=BUMP) as system:

@@ -182,22 +182,22 @@ def test_car_modes_match_the_hand_built_eigenproblem():
         np.testing.assert_allclose(modes(full_car_model(P, car)).frequencies_hz, expected, rtol=1e-6)
 
 
-def test_modes_with_passengers_match_the_hand_built_eigenproblem():
+def test_modes_with_passengers_match_the_hand_built_eigenproblem(full_car):
     """With the default driver and rear-left passenger (17 coordinates) the seat chains enter
     through their tangents at the static loads, from eqs. (5)-(6) in closed form here (the code
     takes finite differences of its force laws): agreement to 1e-6 (measured 5e-10)."""
     expected = hand_frequencies_hz(*full_matrices(FULL_CAR_DEFAULTS))
-    np.testing.assert_allclose(modes(full_car_model()).frequencies_hz, expected, rtol=1e-6)
+    np.testing.assert_allclose(modes(full_car).frequencies_hz, expected, rtol=1e-6)
 
 
-def test_exudyn_eigenvalues_agree_and_the_difference_is_the_static_attitude():
+def test_exudyn_eigenvalues_agree_and_the_difference_is_the_static_attitude(full_car):
     """Exudyn linearizes its exact rotation at the car's static attitude (pitch -1.1 deg, roll
     -1.4 deg): its tangent has an extra 5.3 N m/rad on pitch and on roll (second-order terms of
     the rotation, zero at zero attitude), which moves the 0.95 Hz mode by 6.5e-5; tolerance
     2e-4. A car at rest level (equal axles, centre of mass and passengers symmetric) has no
     such term: agreement to 2e-5 (measured 7e-6, the error of Exudyn's forward-difference
     Jacobian with the stiff seat springs; 5e-8 without passengers)."""
-    m = full_car_model()
+    m = full_car
     st = static_equilibrium(m)
     assert abs(st.x[m.mass_index("body_pitch")]) > 0.01 and abs(st.x[m.mass_index("body_roll")]) > 0.01
     expected = hand_frequencies_hz(*full_matrices(FULL_CAR_DEFAULTS))
@@ -240,9 +240,9 @@ def check_statics(model, car: FullCarParameters, p: ModelParameters = P) -> floa
     return float(np.abs(static_residual_N(model, st.x)).max() / weight)
 
 
-def test_statics_balance_the_weight_and_the_moments():
+def test_statics_balance_the_weight_and_the_moments(full_car):
     """Measured: Exudyn's residual 1.5e-13 of the weight (1.8e-9 N)."""
-    assert check_statics(full_car_model(), FULL_CAR_DEFAULTS) < 1e-11
+    assert check_statics(full_car, FULL_CAR_DEFAULTS) < 1e-11
 
 
 def test_statics_with_an_extreme_asymmetric_load():
@@ -255,7 +255,7 @@ def test_statics_with_an_extreme_asymmetric_load():
     assert min(tyres, key=tyres.get) == "rear_right" and max(tyres, key=tyres.get) == "front_left"
 
 
-def test_statics_with_a_stopper_engaged():
+def test_statics_with_a_stopper_engaged(full_car):
     """The front left compression stopper moved 2 cm below the static deflection: the Newton
     solution carries part of that corner's load on the 700 kN/m stopper, still in balance.
 
@@ -265,7 +265,7 @@ def test_statics_with_a_stopper_engaged():
     0.30 deg in pitch and 0.36 deg in roll away from it, where the exact rotation and the
     small-angle levers differ at second order. With the body frame at the new attitude the
     residual is round-off again."""
-    base = full_car_model()
+    base = full_car
     st = static_equilibrium(base)
     corner = base.element_of("suspension", "front_left")
     d_static = st.d[base.elements.index(corner)]
@@ -311,7 +311,7 @@ def contact_time_error_s(result, reference) -> float:
     return worst
 
 
-def test_one_sided_bump_agrees_with_the_scipy_small_angle_integration():
+def test_one_sided_bump_agrees_with_the_scipy_small_angle_integration(full_car):
     """LSODA (rtol 1e-9) on the small-angle equations with both tracks and the rear delay,
     against Exudyn: a 10 cm bump under the left wheels that lifts both left tyres off and
     separates the rear-left passenger from the seat. Targets: every mass's peak within 0.5 %,
@@ -320,7 +320,7 @@ def test_one_sided_bump_agrees_with_the_scipy_small_angle_integration():
     0.24 % and every time within 0.57 ms (measured), so the test runs at 0.5 ms. The times do
     not converge to zero (0.52 ms at 0.25 ms): the rear-left tyre's short second lift-off is
     sensitive to the small-angle against exact-rotation difference."""
-    model = full_car_model()
+    model = full_car
     reference = integrate_with_scipy(model, ONE_SIDED_BUMP, 1.5, 5e-4, rtol=1e-9)
     ours = run_transient(model, ONE_SIDED_BUMP, 1.5, 5e-4)
     assert reference.contact_loss[model.element_of("tyre", "front_left").number]
@@ -331,7 +331,7 @@ def test_one_sided_bump_agrees_with_the_scipy_small_angle_integration():
     assert contact_time_error_s(ours, reference) < 1e-3
 
 
-def test_small_angle_and_exact_rotation_differ_little_at_rest_and_on_a_one_sided_pothole():
+def test_small_angle_and_exact_rotation_differ_little_at_rest_and_on_a_one_sided_pothole(full_car):
     """At rest the two kinematics coincide (Exudyn's body frame is the static attitude):
     on a level road the state drifts by < 1e-9 m in 1 s (measured 1e-15 m). On a 10 cm pothole
     under the left wheels Exudyn at 0.1 ms against LSODA at rtol 1e-10 differs by the
@@ -339,7 +339,7 @@ def test_small_angle_and_exact_rotation_differ_little_at_rest_and_on_a_one_sided
     its largest peak difference is 0.31 % (measured: the front left wheel; every other mass
     within 0.012 %, the contact times within 0.03 ms), while halving Exudyn's step changes the
     peaks by 4e-5: a difference of the equations, not of the step."""
-    model = full_car_model()
+    model = full_car
     level = run_transient(model, LevelRoad(V_40), 1.0)
     assert np.abs(level.x - static_equilibrium(model).x).max() < 1e-9
     pothole = TwoTrackRoad.one_sided(IsolatedIrregularity.from_speed(0.10, V_40, 0.5, math.pi), "left")

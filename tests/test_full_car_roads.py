@@ -73,23 +73,23 @@ def _sides(full, half_name):
 
 # --- harmonic road on two tracks -------------------------------------------------------------
 
-def test_harmonic_road_is_one_track_unless_a_phase_is_given(symmetric):
+def test_harmonic_road_is_one_track_unless_a_phase_is_given(coupled, symmetric):
     half, full = symmetric
     plain = HarmonicRoad(0.01, 3.0, speed_m_s=SPEED)
-    for model in (coupled_model(), half, full):
+    for model in (coupled, half, full):
         assert harmonic_road(model, 0.01, 3.0, SPEED) == plain
         assert harmonic_road(model, 0.01, 3.0, SPEED, 0.0) == plain
     road = harmonic_road(full, 0.01, 3.0, SPEED, math.pi)
     assert isinstance(road, TwoTrackRoad)
     assert road.left == plain and road.right == HarmonicRoad(0.01, 3.0, math.pi, SPEED)
-    for model in (coupled_model(), half):
+    for model in (coupled, half):
         with pytest.raises(ParameterError, match="left_right_phase_rad = 3.14.* one track"):
             harmonic_road(model, 0.01, 3.0, SPEED, math.pi)
         with pytest.raises(ParameterError, match="left_right_phase_rad = 3.14"):
             receptance(model, [1.0], speed_m_s=SPEED, left_right_phase_rad=math.pi)
     with pytest.raises(ParameterError, match="left_right_phase_rad = nan"):
         harmonic_road(full, 0.01, 3.0, SPEED, float("nan"))
-    assert track_attributes(coupled_model(), None) == {} and track_attributes(half, None) == {}
+    assert track_attributes(coupled, None) == {} and track_attributes(half, None) == {}
     assert track_attributes(full, None) == {"left_right_phase_rad": 0.0}
 
 
@@ -213,10 +213,10 @@ def test_eq11_one_track_is_the_one_input_formula(model):
     assert road_track_width_m(model, {}) is None and model_track_width_m(model) is None
 
 
-def test_contact_spectral_matrix_and_receptance_compose_to_response_psd():
+def test_contact_spectral_matrix_and_receptance_compose_to_response_psd(full_car):
     """H S_gg H^* from the two functions (diagonal) equals response_psd; S_gg is Hermitian, its
     diagonal the track density, its left-right entries rho times it with the delay factor."""
-    model = full_car_model()
+    model = full_car
     f = np.linspace(0.5, 20.0, 30)
     v0 = 20.0
     H, S = contact_receptance(model, f), contact_spectral_matrix(model, f, 1e-6, v0)
@@ -294,12 +294,12 @@ def test_receptance_per_contact_reproduces_time_domain_response(two_track_run):
         assert np.abs(predicted[:, j] - coefficients[:, j]).max() < 2e-4 * scale, name
 
 
-def test_eq11_two_tracks_against_random_phase_ensemble():
+def test_eq11_two_tracks_against_random_phase_ensemble(full_car):
     """Eq. (11) on two tracks against the mean power of the exact linear response (receptance
     per contact) to 4000 random-phase samples of the two correlated eq. (12) tracks, harmonic by
     harmonic: |X_n|^2 / 2 per frequency step, times omega^4. Within 6 % (Monte Carlo scatter of
     about 1.5 %); one track (rho = 1) or independent ones (rho = 0) are further off for the roll."""
-    model = full_car_model()
+    model = full_car
     v0, length = 20.0, 100.0
     omega0 = 2 * np.pi * v0 / length
     harmonics = np.arange(1, 101)                       # to 20 Hz
@@ -332,13 +332,13 @@ def test_eq11_two_tracks_against_random_phase_ensemble():
 ROAD = {"road_class": "A", "speed_kmh": 72.0, "length_m": 430.0, "f_max_hz": 30.0}
 
 
-def test_one_track_sample_unchanged_and_two_track_keys_refused():
+def test_one_track_sample_unchanged_and_two_track_keys_refused(coupled, half_car):
     t, x, table = sample_road(ROAD, 42)
     t0, x0, phases = synthesise_profile(4e-6 / (2 * np.pi), 20.0, 430.0, 30.0, 1e-3, seed=42)
     assert np.array_equal(t, t0) and np.array_equal(x, ramp_in(t0, x0)) and np.array_equal(table[:, 3], phases)
-    base, same = sample_road_input(half_car_model(), ROAD, 42)
+    base, same = sample_road_input(half_car, ROAD, 42)
     assert isinstance(base, TabulatedRoad) and np.array_equal(base.x_m, x) and np.array_equal(same, table)
-    for model in (coupled_model(), half_car_model()):
+    for model in (coupled, half_car):
         for extra in ({"coherence": "isotropic"}, {"track_width_m": 1.5}):
             check_random_road({**ROAD, **extra})
             with pytest.raises(ParameterError, match=f"road.{next(iter(extra))} = .* two road tracks"):
@@ -349,8 +349,8 @@ def test_one_track_sample_unchanged_and_two_track_keys_refused():
         check_random_road({**ROAD, "track_width_m": -1.0})
 
 
-def test_full_car_sample_is_two_correlated_tabulated_tracks():
-    model = full_car_model()
+def test_full_car_sample_is_two_correlated_tabulated_tracks(full_car):
+    model = full_car
     assert road_track_width_m(model, ROAD) == pytest.approx(1.45)
     assert road_track_width_m(model, {**ROAD, "track_width_m": 2.0}) == 2.0
     base, table = sample_road_input(model, ROAD, 42)
@@ -367,7 +367,7 @@ def test_full_car_sample_is_two_correlated_tabulated_tracks():
 
 
 @pytest.mark.slow
-def test_eq11_two_tracks_against_long_nonlinear_run_class_a(tmp_path):
+def test_eq11_two_tracks_against_long_nonlinear_run_class_a(full_car, tmp_path):
     """The nonlinear full car (Exudyn) on 8 samples x 120 s of class A at 72 km/h, two tracks of
     isotropic coherence: the ensemble's mean Welch PSD over eq. (11) on two tracks, per seat and
     pelvis, median over 1..20 Hz within 10 % of 1, and the body roll's too."""
@@ -379,9 +379,9 @@ def test_eq11_two_tracks_against_long_nonlinear_run_class_a(tmp_path):
     cases = ensemble_cases("full-car", road, 8, 5)
     summary = run_study(cases, tmp_path, run_case, progress=False)
     assert not summary.failed
-    ensemble = ensemble_summary(cases, tmp_path, full_car_model(), road)
+    ensemble = ensemble_summary(cases, tmp_path, full_car, road)
     band = (ensemble.frequency_hz >= 1.0) & (ensemble.frequency_hz <= 20.0)
-    model = full_car_model()
+    model = full_car
     names = [model.passenger_coordinate(p, part) for p in model.passenger_names() for part in ("seat", "pelvis")]
     ratios = {}
     for name in names + ["body_roll", "body"]:

@@ -83,8 +83,8 @@ def test_half_car_modes_match_the_hand_built_eigenproblem():
     np.testing.assert_allclose(exudyn_natural_frequencies_hz(m, static_equilibrium(m).x), expected, rtol=2e-5)
 
 
-def test_half_car_with_passengers_statics_and_modes():
-    m = half_car_model()
+def test_half_car_with_passengers_statics_and_modes(half_car):
+    m = half_car
     st = static_equilibrium(m)
     # the axle loads by the lever rule carry the whole weight
     total = sum(np.array(m.mass_vector_kg)[[i for i, n in enumerate(m.mass_names) if not n.endswith("_pitch")]]) * P.g
@@ -121,7 +121,7 @@ def test_half_car_parameters_are_validated():
         HalfCarParameters(passengers=(("driver", 2.0),))
 
 
-def test_receptance_with_axle_delay_splits_into_bounce_and_pitch_quarter_cars():
+def test_receptance_with_axle_delay_splits_into_bounce_and_pitch_quarter_cars(coupled):
     """Closed form for the symmetric half car (pitch inertia m a^2, passenger at the centre of
     mass): with e = exp(-i omega wheelbase / v0) its linear response is the quarter car carrying
     half a passenger driven by the mean road (1 + e) / 2 (bounce, passenger) plus the quarter car
@@ -138,7 +138,7 @@ def test_receptance_with_axle_delay_splits_into_bounce_and_pitch_quarter_cars():
     H = receptance(half, f, speed_m_s=v0)
     bounce, pitch = receptance(coupled_model(half_passenger()), f), receptance(quarter_car_model(), f)
     col = {n: i for i, n in enumerate(half.mass_names)}
-    qb = {n: i for i, n in enumerate(coupled_model().mass_names)}
+    qb = {n: i for i, n in enumerate(coupled.mass_names)}
     expected = {
         "front_wheel": bounce[:, qb["wheel"]] * (1 + e) / 2 + pitch[:, 0] * (1 - e) / 2,
         "rear_wheel": bounce[:, qb["wheel"]] * (1 + e) / 2 - pitch[:, 0] * (1 - e) / 2,
@@ -152,13 +152,13 @@ def test_receptance_with_axle_delay_splits_into_bounce_and_pitch_quarter_cars():
     assert abs(H[antiphase, col["p_pelvis"]]) < 0.02 * np.abs(H[:, col["p_pelvis"]]).max()
 
 
-def test_weakly_excited_half_car_follows_the_delayed_linear_response():
+def test_weakly_excited_half_car_follows_the_delayed_linear_response(half_car):
     """Sequential continuation on a 0.5 mm sine road at 40 km/h (Exudyn, nonlinear) against the
     frequency-domain solution of the linearized half car with the axle delay."""
     from exudyn_models.analyses.frequency_response import linear_harmonic_response
     from exudyn_models.analyses.harmonic import frequency_sweep
 
-    model = half_car_model()
+    model = half_car
     f = [1.2, 3.0, 7.0]
     v0 = 40 / 3.6
     points = frequency_sweep(model, 0.0005, f, speed_m_s=v0)
@@ -173,13 +173,13 @@ def test_weakly_excited_half_car_follows_the_delayed_linear_response():
             assert p["transmissibility"][m] == pytest.approx(theory["transmissibility"][m][i], rel=5e-3), m
 
 
-def test_half_car_bump_agrees_with_the_independent_scipy_integrator():
+def test_half_car_bump_agrees_with_the_independent_scipy_integrator(half_car):
     """LSODA on the small-angle equations of motion (z + x theta, the rear road delayed) against
     Exudyn's rigid body (exact rotation, generalized-alpha at 0.5 ms): a 5 cm bump of 0.5 m at
     30 km/h that lifts both tyres off. Measured: peaks within 5e-4, lift-off times within 3 us."""
     from exudyn_models.analyses.scipy_reference import integrate_with_scipy
 
-    m = half_car_model()
+    m = half_car
     road = IsolatedIrregularity.from_speed(0.05, 30 / 3.6, 0.5)
     reference, ours = integrate_with_scipy(m, road, 1.5, 5e-4), run_transient(m, road, 1.5, 5e-4)
     for name in ("front_wheel", "rear_wheel", "body", "body_pitch", "driver_pelvis", "rear_pelvis", "rear_head"):
@@ -190,13 +190,13 @@ def test_half_car_bump_agrees_with_the_independent_scipy_integrator():
         np.testing.assert_allclose(ours.contact_loss[number], reference.contact_loss[number], atol=2e-5)
 
 
-def test_comfort_floor_under_each_seat_is_the_seat_mount_motion():
+def test_comfort_floor_under_each_seat_is_the_seat_mount_motion(half_car):
     """ISO 2631-1 weights the floor under each seat: heave + x pitch of the body. Checked
     against the second difference of the seat-mount position read from the seat suspension's
     deformation (d3 = floor - seat), which Exudyn's run gives independently."""
     from postprocess.iso2631.part1 import _comfort_places
 
-    m = half_car_model()
+    m = half_car
     r = run_transient(m, IsolatedIrregularity.from_speed(0.03, 20 / 3.6, 1.0), 2.0, step_s=1e-3)
     places = {prefix: (seat, floor) for prefix, seat, floor in _comfort_places(m, r)}
     assert set(places) == {"driver_", "rear_"}
@@ -207,7 +207,7 @@ def test_comfort_floor_under_each_seat_is_the_seat_mount_motion():
         np.testing.assert_allclose(floor[1:-1], second_difference, atol=0.03 * np.abs(floor).max())
 
 
-def test_linearized_half_car_variants():
+def test_linearized_half_car_variants(half_car):
     from exudyn_models.model.components import TangentContact, TangentSpringDamper
     from exudyn_models.model.linearization import linearized
     from exudyn_models.studies.cases import build_case_model, run_case
@@ -219,9 +219,9 @@ def test_linearized_half_car_variants():
     assert kinds[304] is TangentContact and not issubclass(kinds[101], TangentSpringDamper)
     assert not issubclass(kinds[303], TangentSpringDamper) and not issubclass(kinds[102], TangentSpringDamper)
     # the paper calibration stiffens every passenger's seat-pelvis element (58.3 kN/m)
-    paper = linearized(half_car_model(), "paper")
+    paper = linearized(half_car, "paper")
     assert paper.element(304).stiffness_N_m == paper.element(404).stiffness_N_m == pytest.approx(58.3e3)
-    assert modes(half_car_model(), "paper").frequencies_hz[5] > modes(half_car_model()).frequencies_hz[5] + 0.5
+    assert modes(half_car, "paper").frequencies_hz[5] > modes(half_car).frequencies_hz[5] + 0.5
     spec = {"analysis": "transient", "model": {"name": "half-car", "variant": "linearized", "calibration": "tangent"},
             "parameters": {}, "road": {"type": "bump", "amplitude_m": 0.05, "speed_kmh": 30.0, "length_m": 0.5},
             "run": {"duration_s": 1.5, "step_s": None, "user_functions": "symbolic"}}
@@ -229,12 +229,12 @@ def test_linearized_half_car_variants():
     assert scalars["front_tyre_liftoff_s"] == 0 and scalars["rear_seat_separation_count"] == 0
 
 
-def test_half_car_inputs_that_would_silently_do_nothing_are_rejected():
+def test_half_car_inputs_that_would_silently_do_nothing_are_rejected(half_car):
     from exudyn_models.studies.cases import case_parameters
 
     with pytest.raises(ParameterError, match="parameters.k2 = 20000.0 has no effect on the half car"):
         half_car_model(case_parameters({"k2": 2e4}))
     with pytest.raises(ParameterError, match="allowed >= 3.96 s .* rear axle meets the irregularity 3.36 s"):
-        run_transient(half_car_model(), IsolatedIrregularity.from_speed(0.05, 3 / 3.6, 0.5), 3.0)
+        run_transient(half_car, IsolatedIrregularity.from_speed(0.05, 3 / 3.6, 0.5), 3.0)
     with pytest.raises(ParameterError, match="a tuple of \\(name, x\\) pairs"):
         HalfCarParameters(passengers=("driver", 0.35))

@@ -27,8 +27,8 @@ def test_linearized_steady_state_against_its_frequency_response(builder, f):
     assert errors[0] < 2.5e-3 and errors[1] < max(1e-5, errors[0] / 8)
 
 
-def test_weakly_excited_nonlinear_model_follows_the_linear_one():
-    model = coupled_model()
+def test_weakly_excited_nonlinear_model_follows_the_linear_one(coupled):
+    model = coupled
     points = frequency_sweep(model, 0.0005, [2.0, 4.0, 8.0])
     theory = linear_harmonic_response(model, 0.0005, [2.0, 4.0, 8.0])
     for i, p in enumerate(points):
@@ -59,12 +59,12 @@ def test_a_step_equal_to_the_range_gives_both_ends():
         sweep_frequencies(4.0, 4.1, 0.2, "up")
 
 
-def test_a_slow_transient_is_cut_short_by_the_jump_to_its_extrapolated_limit():
+def test_a_slow_transient_is_cut_short_by_the_jump_to_its_extrapolated_limit(coupled):
     """12 Hz from the 11.75 Hz steady state (10 mm): the body mode's multiplier is 0.96 per
     period, and the integration alone took 267 periods to settle to the tolerance; the jump to
     the samples' extrapolated limit (then some ten periods for the restart's own disturbance to
     settle) takes 46, and lands on the orbit that shooting finds, its RMS accelerations too."""
-    model = coupled_model()
+    model = coupled
     start = steady_state(model, HarmonicRoad(0.01, 11.75))
     steady = steady_state(model, HarmonicRoad(0.01, 12.0), (start.position, start.velocity))
     assert steady.classification == "periodic" and steady.period == 1 and steady.periods_integrated < 60
@@ -75,11 +75,11 @@ def test_a_slow_transient_is_cut_short_by_the_jump_to_its_extrapolated_limit():
         assert rms == pytest.approx(response[mass], rel=1e-4)
 
 
-def test_integrated_settling_reaches_the_same_orbit_the_long_way():
+def test_integrated_settling_reaches_the_same_orbit_the_long_way(coupled):
     """The paper's settling (integration until the samples repeat) from the same start: the orbit
     shooting finds, after the body mode's slow decay (0.96 per period: some 270 periods where the
     jump takes under 60), and the same RMS accelerations as the jump's."""
-    model = coupled_model()
+    model = coupled
     start = steady_state(model, HarmonicRoad(0.01, 11.75), settling="integrated")
     plain = steady_state(model, HarmonicRoad(0.01, 12.0), (start.position, start.velocity), settling="integrated")
     assert plain.classification == "periodic" and plain.period == 1 and plain.periods_integrated > 200
@@ -90,17 +90,17 @@ def test_integrated_settling_reaches_the_same_orbit_the_long_way():
         assert jumped.rms_acceleration[mass] == pytest.approx(rms, rel=1e-3)
 
 
-def test_an_unknown_settling_is_refused_before_any_run():
+def test_an_unknown_settling_is_refused_before_any_run(coupled):
     from exudyn_models.model.parameters import ParameterError
     from ridebio.designs.sweeps import sweep_cases
 
     with pytest.raises(ParameterError, match="settling = 'shooting' is unknown: allowed extrapolated, integrated"):
-        steady_state(coupled_model(), HarmonicRoad(0.01, 3.0), settling="shooting")
+        steady_state(coupled, HarmonicRoad(0.01, 3.0), settling="shooting")
     with pytest.raises(ParameterError, match="settling = 'fast' is unknown"):
         sweep_cases([0.01], 3.0, 4.0, 0.5, settling="fast")
 
 
-def test_a_rerun_at_half_the_step_is_reported_in_the_result(monkeypatch):
+def test_a_rerun_at_half_the_step_is_reported_in_the_result(coupled, monkeypatch):
     """A Newton failure reruns the frequency at half the step; the result counts the rerun, the
     sweep's dataset keeps it per frequency and its scalars in all."""
     import exudyn_models.analyses.harmonic as harmonic
@@ -115,7 +115,7 @@ def test_a_rerun_at_half_the_step_is_reported_in_the_result(monkeypatch):
         return run(model, road, state, user_functions, max_step_s, settling)
 
     monkeypatch.setattr(harmonic, "_steady_state", failing_once)
-    model = coupled_model()
+    model = coupled
     steady = steady_state(model, HarmonicRoad(0.001, 3.0))
     assert steady.step_retries == 1 and steps == [1e-3, 5e-4]
     steps.clear()

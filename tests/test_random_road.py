@@ -81,14 +81,14 @@ def test_random_road_run_of_the_linear_model_matches_eq11():
     assert abs(np.median(ratio) - 1) < 0.05
 
 
-def test_nonlinear_coupled_model_on_a_class_a_road_follows_linear_theory():
+def test_nonlinear_coupled_model_on_a_class_a_road_follows_linear_theory(coupled):
     # the paper's Fig. 14 statement: for class A at 120 km/h the nonlinear model and eq. (11)
     # coincide (pelvis PSD median ratio measured at 1.0003 for this 200-s sample)
     from exudyn_models.analyses.transient import run_transient
     from exudyn_models.model.compositions import coupled_model
     from exudyn_models.roads.inputs import TabulatedRoad
 
-    model = coupled_model()
+    model = coupled
     sg, v0 = 4e-6, 120 / 3.6
     t, x, _ = synthesise_profile(sg, v0, 200 * v0, 25.0, 1e-3, seed=7)
     res = run_transient(model, TabulatedRoad(tuple(t), tuple(ramp_in(t, x)), "class A"), float(t[-1]), 1e-3)
@@ -189,7 +189,7 @@ def test_bad_ensemble_roads_are_rejected_before_running(road, message):
     assert message in str(err.value)
 
 
-def test_half_car_on_a_class_a_road_follows_eq11_with_the_axle_delay():
+def test_half_car_on_a_class_a_road_follows_eq11_with_the_axle_delay(half_car):
     # one 200-s run of the nonlinear half car at 80 km/h (the rear axle meets the road 0.126 s
     # later); eq. (11) with e^{-i omega Delta} on the rear contact against the Welch PSDs. The
     # same eq. (11) without the delay misses the pitch PSD by a factor of 45 (measured: 1.007 with it).
@@ -197,7 +197,7 @@ def test_half_car_on_a_class_a_road_follows_eq11_with_the_axle_delay():
     from exudyn_models.model.compositions import half_car_model
     from exudyn_models.roads.inputs import TabulatedRoad
 
-    model = half_car_model()
+    model = half_car
     sg, v0 = 4e-6, 80 / 3.6
     t, x, _ = synthesise_profile(sg, v0, 200 * v0, 25.0, 1e-3, seed=3)
     res = run_transient(model, TabulatedRoad(tuple(t), tuple(ramp_in(t, x)), "class A", v0), float(t[-1]), 1e-3)

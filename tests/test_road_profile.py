@@ -7,7 +7,6 @@ import numpy as np
 import pytest
 
 from exudyn_models.analyses.transient import default_step_s, run_transient
-from exudyn_models.model.compositions import coupled_model
 from exudyn_models.roads.inputs import Delayed, IsolatedIrregularity
 from exudyn_models.roads.profile import prepared_elevation, profile_road, read_profile, roughness
 from exudyn_models.roads.random import density_per_rad, synthesise_profile
@@ -85,17 +84,17 @@ def test_profile_warnings():
     assert "the spacing varies" in profile_warnings(uneven, 0.01 * np.sin(uneven))[0]
 
 
-def test_the_run_may_end_between_table_points():
+def test_the_run_may_end_between_table_points(coupled):
     """A step that does not divide the crossing time: the run ends a fraction of a step after
     the profile's last point, where the road holds its last value instead of dropping to 0."""
     z = np.arange(0.0, 100.0, 0.1)
     e = 0.02 * np.sin(2 * np.pi * z / 7.3)
     road = profile_road(z, e, 37 / 3.6, detrend="none")
-    res = run_transient(coupled_model(), road, road.t_s[-1] + 4e-4, step_s=1e-3)
+    res = run_transient(coupled, road, road.t_s[-1] + 4e-4, step_s=1e-3)
     assert res.x_base[-1] == pytest.approx(road.x_m[-1]) and np.abs(res.of_mass("a", "wheel")).max() < 40
 
 
-def test_run_over_a_profile_equals_the_analytic_road():
+def test_run_over_a_profile_equals_the_analytic_road(coupled):
     """A flat profile with the eq. (8) bump 25 m in, sampled every 2 mm and crossed at 30 km/h,
     against the analytic bump delayed by 25 m / v0 (3 s, after the 2-s fade-in), both at the
     step the profile needs (its point spacing in time). Measured at 1 ms: peaks within 1.5e-4,
@@ -104,7 +103,7 @@ def test_run_over_a_profile_equals_the_analytic_road():
     bump = IsolatedIrregularity.from_speed(0.05, v0, 0.5)
     z = np.arange(0.0, 60.0, 0.002)
     road = profile_road(z, bump.position((z - z0) / v0), v0, detrend="none")
-    model = coupled_model()
+    model = coupled
     step = default_step_s(road, model)              # the 0.24 ms point spacing: one step per point
     assert step == pytest.approx(0.002 / v0, rel=1e-6)
     ours, reference = run_transient(model, road, 6.0), run_transient(model, Delayed(bump, z0 / v0), 6.0, step)
@@ -175,7 +174,7 @@ def test_profile_road_in_a_study_file(tmp_path):
         assert message in str(err.value), str(err.value)
 
 
-def test_linear_comparison_on_a_profile():
+def test_linear_comparison_on_a_profile(coupled):
     """The nonlinear run against the linearized model on the same road: on a class A road the
     nonlinearities stay idle (RMS within 1 %); a class D road lifts the tyre off and hits the
     stoppers, and the pelvis RMS departs from linear theory (measured +31 % at 60 km/h, 600 m)."""
@@ -186,7 +185,7 @@ def test_linear_comparison_on_a_profile():
     for level, low, high in ((4e-6, 0.99, 1.01), (256e-6, 1.1, 2.0)):
         z, e, _ = synthesise_profile(density_per_rad(level), 1.0, 600.0, 5.0, 0.05, seed=2)
         road = profile_road(z, e, v0)
-        model = coupled_model()
+        model = coupled
         c = linear_comparison(model, run_transient(model, road, float(road.t_s[-1])))
         ratio = c["rms_acceleration_m_s2"]["pelvis"] / c["linear_rms_acceleration_m_s2"]["pelvis"]
         assert low < ratio < high, (level, ratio)
@@ -227,7 +226,7 @@ def test_only_regular_files_of_limited_size_are_read(tmp_path, monkeypatch):
         read_profile(path)
 
 
-def test_a_profile_run_from_arrays_or_a_file_is_the_same_run(tmp_path):
+def test_a_profile_run_from_arrays_or_a_file_is_the_same_run(coupled, tmp_path):
     """:func:`run_profile` takes a file or its arrays; its ISO 2631-1 values are those a study
     case over the same profile gives (one reduction, :func:`profile_comfort`)."""
     from exudyn_models.analyses.profile_run import plan_profile_run, run_profile
@@ -236,7 +235,7 @@ def test_a_profile_run_from_arrays_or_a_file_is_the_same_run(tmp_path):
     z, e, _ = synthesise_profile(density_per_rad(16e-6), 1.0, 150.0, 4.0, 0.1, seed=7)
     path = tmp_path / "road.csv"
     np.savetxt(path, np.column_stack([z, e]), delimiter=",")
-    model = coupled_model()
+    model = coupled
     from_file = plan_profile_run(path, 60.0, model)
     from_arrays = plan_profile_run(read_profile(path), 60.0, model)
     assert from_arrays.file is None and from_file.file == path

@@ -90,29 +90,29 @@ def test_absurd_parameters_are_refused_at_once_instead_of_hanging(parameter, val
 
 
 @pytest.mark.parametrize("step, count", [(1e-320, "more than 1e\\+308"), (3e-9, "1e\\+09")])
-def test_the_cost_limit_refuses_before_any_work(step, count):
+def test_the_cost_limit_refuses_before_any_work(coupled, step, count):
     with pytest.raises(ParameterError, match=rf"step_s = {step} for duration_s = 3.0 would take {count} steps"):
-        run_transient(coupled_model(), IsolatedIrregularity(0.1, 10.0), 3.0, step)
+        run_transient(coupled, IsolatedIrregularity(0.1, 10.0), 3.0, step)
 
 
-def test_the_cost_limit_estimates_the_memory_and_takes_max_steps():
+def test_the_cost_limit_estimates_the_memory_and_takes_max_steps(coupled):
     with pytest.raises(ParameterError, match=r"3e\+06 steps \(about [0-9.]+ GB of histories") as err:
-        check_run_grid(IsolatedIrregularity(0.1, 10.0), 3000.0, 1e-3, model=coupled_model())
+        check_run_grid(IsolatedIrregularity(0.1, 10.0), 3000.0, 1e-3, model=coupled)
     gigabytes = float(str(err.value).split("about ")[1].split(" GB")[0])
     assert 1.0 < gigabytes < 3.0        # 3e6 steps x (t + 7 x (x, v, a) in the sensors and the result, ...) x 8 B
     with pytest.raises(ParameterError, match="allowed max_steps = 100;"):
-        run_transient(coupled_model(), IsolatedIrregularity(0.1, 10.0), 1.0, 1e-3, max_steps=100)
+        run_transient(coupled, IsolatedIrregularity(0.1, 10.0), 1.0, 1e-3, max_steps=100)
     assert run_transient(quarter_car_model(), Stationary(), 0.1, 1e-3, max_steps=100).t.size == 101
     with pytest.raises(ParameterError, match="max_steps = 0 is out of range"):
         check_run_grid(Stationary(), 1.0, 1e-3, max_steps=0)
 
 
-def test_a_10_km_profile_at_60_kmh_fits_the_cost_limit():
+def test_a_10_km_profile_at_60_kmh_fits_the_cost_limit(coupled):
     v0 = 60 / 3.6
     t = np.arange(0, 10e3 / v0, 0.05 / v0)
     road = TabulatedRoad(tuple(t), tuple(np.zeros_like(t)), "10 km", v0)
     assert 10e3 / v0 / 1e-3 <= MAX_STEPS
-    check_run_grid(road, float(t[-1]), 1e-3, model=coupled_model(), comfort=True)
+    check_run_grid(road, float(t[-1]), 1e-3, model=coupled, comfort=True)
 
 
 def test_grid_indices_drop_the_duplicate_end_sample_and_off_grid_samples():
@@ -137,23 +137,23 @@ def test_a_run_longer_than_300_s_keeps_a_uniform_grid():
     assert head_injury_criterion(result.t, result.of_mass("a", "body"))[0] >= 0.0
 
 
-def test_divergence_is_reported_as_such():
+def test_divergence_is_reported_as_such(coupled):
     t = np.arange(10) * 1e-3
     x = np.zeros((10, 7))
     x[6, 2] = np.nan
     with pytest.raises(RuntimeError, match=r"solver diverged at t = 0.006 s .*step_s = 0.001"):
-        check_finite_states(coupled_model(), Stationary(), t, x, x * 0, x * 0, 1e-3)
+        check_finite_states(coupled, Stationary(), t, x, x * 0, x * 0, 1e-3)
     x[6, 2] = 5e3                                          # absurd: 5 km
     with pytest.raises(RuntimeError, match="diverged at t = 0.006 s"):
-        check_finite_states(coupled_model(), Stationary(), t, x, np.zeros_like(x), np.zeros_like(x), 1e-3)
+        check_finite_states(coupled, Stationary(), t, x, np.zeros_like(x), np.zeros_like(x), 1e-3)
 
 
-def test_the_summary_warns_of_flight_and_of_an_overloaded_car():
+def test_the_summary_warns_of_flight_and_of_an_overloaded_car(coupled):
     """A 1 m bump throws the car: the tyre is off the road most of the run and the body rises by
     metres; under g = 1e4 the car rests on its compression stopper. The paper's harshest case
     (14 cm at 10 Hz) warns of nothing."""
-    assert transient_summary(run_transient(coupled_model(), IsolatedIrregularity(0.14, 10.0), 3.0))["warnings"] == []
-    thrown = run_transient(coupled_model(), IsolatedIrregularity(1.0, 10.0), 3.0)
+    assert transient_summary(run_transient(coupled, IsolatedIrregularity(0.14, 10.0), 3.0))["warnings"] == []
+    thrown = run_transient(coupled, IsolatedIrregularity(1.0, 10.0), 3.0)
     warnings = transient_summary(thrown)["warnings"]
     x = thrown.of_mass("x", "body")
     rise = x.max() - x[0]
@@ -174,7 +174,7 @@ def test_half_car_warnings_name_the_axle_and_the_passenger():
 
 
 @pytest.mark.slow
-def test_a_10_km_profile_at_60_kmh_runs_and_reports(tmp_path):
+def test_a_10_km_profile_at_60_kmh_runs_and_reports(coupled, tmp_path):
     """10 km of a class B road (eq. (12), 0.05 m spacing) at 60 km/h: 600 s, 600,000 steps, through
     the path of ``ridebio profile`` (profile_road, run_transient, transient_summary,
     comfort_scalars). Checks the grid, HIC and comfort values against the run's own histories
@@ -188,7 +188,7 @@ def test_a_10_km_profile_at_60_kmh_runs_and_reports(tmp_path):
     path = tmp_path / "road_10km.csv"
     np.savetxt(path, np.column_stack([z, e]), delimiter=",", header="distance_m,elevation_m")
     distance, elevation = read_profile(path)
-    model = coupled_model()
+    model = coupled
     road = profile_road(distance, elevation, v0)
     start = time.perf_counter()
     result = run_transient(model, road, float(road.t_s[-1]), 1e-3, comfort=True)

@@ -7,7 +7,6 @@ import pytest
 from exudyn_models.analyses.transient import run_transient
 from exudyn_models.core.mathops import NUMPY
 from exudyn_models.model.components import TangentContact
-from exudyn_models.model.compositions import coupled_model
 from exudyn_models.model.linearization import linearized
 from exudyn_models.model.parameters import ParameterError
 from exudyn_models.roads.inputs import IsolatedIrregularity
@@ -25,8 +24,8 @@ def test_tangent_contact_is_the_tangent_while_loaded_and_never_pulls():
     np.testing.assert_allclose(c.force(d, v, NUMPY), expected, rtol=1e-9, atol=1e-9)
 
 
-def test_biodynamic_linearization_keeps_the_seat_separation():
-    model = coupled_model()
+def test_biodynamic_linearization_keeps_the_seat_separation(coupled):
+    model = coupled
     bio = linearized(model, elements={4, 5, 6, 7}, keep_contacts=True)
     res = run_transient(bio, IsolatedIrregularity.bump(0.14, 10.0), 1.0)
     assert res.contact_loss[4], "the pelvis should still leave the seat"

@@ -5,7 +5,7 @@ import pytest
 from exudyn_models.analyses.harmonic import steady_state
 from exudyn_models.analyses.modes import damped_eigenvalues
 from exudyn_models.analyses.shooting import classify_crossing, shoot, stroboscopic_map
-from exudyn_models.model.compositions import coupled_model, quarter_car_model
+from exudyn_models.model.compositions import quarter_car_model
 from exudyn_models.model.linearization import linearized, tangent_matrices
 from exudyn_models.roads.inputs import HarmonicRoad
 
@@ -26,8 +26,8 @@ def test_linear_orbit_multipliers_are_exp_lambda_T():
     np.testing.assert_allclose(np.sort(np.angle(mu)), np.sort(np.angle(expected)), atol=8e-3)
 
 
-def test_nonlinear_orbit_agrees_with_long_integration():
-    model = coupled_model()
+def test_nonlinear_orbit_agrees_with_long_integration(coupled):
+    model = coupled
     s0 = steady_state(model, HarmonicRoad(0.02, 5.0)).state
     orbit = shoot(model, 0.02, 5.0, s0)
     s = orbit.state
@@ -49,10 +49,10 @@ def test_bifurcation_kinds(before, after, kind):
     assert classify_crossing(np.array(before, dtype=complex), np.array(after, dtype=complex)) == kind
 
 
-def test_orbit_with_tyre_liftoff_agrees_with_long_integration():
+def test_orbit_with_tyre_liftoff_agrees_with_long_integration(coupled):
     # 20 mm at 14 Hz: the period-1 orbit lifts the tyre off once per period, so the map and its
     # finite-difference monodromy pass through contact switches
-    model = coupled_model()
+    model = coupled
     steady = steady_state(model, HarmonicRoad(0.02, 14.0))
     assert steady.period == 1 and steady.contact_loss["tyre_liftoff"]
     orbit = shoot(model, 0.02, 14.0, steady.state)
@@ -61,13 +61,13 @@ def test_orbit_with_tyre_liftoff_agrees_with_long_integration():
     assert np.max(np.abs(s - steady.state)) < 1e-5 and orbit.stable
 
 
-def test_half_car_orbit_with_axle_delay_agrees_with_long_integration():
+def test_half_car_orbit_with_axle_delay_agrees_with_long_integration(half_car):
     # 20 mm at 11 Hz and 40 km/h: both tyres lift off once per period, the rear one 0.252 s
     # (2.77 periods) after the front one; shooting on Exudyn's rigid-body half car with the
     # delayed rear road finds the orbit that sequential continuation settled to
     from exudyn_models.model.compositions import half_car_model
 
-    model, v0 = half_car_model(), 40 / 3.6
+    model, v0 = half_car, 40 / 3.6
     steady = steady_state(model, HarmonicRoad(0.02, 11.0, speed_m_s=v0))
     assert steady.period == 1 and steady.contact_loss["front_tyre_liftoff"] and steady.contact_loss["rear_tyre_liftoff"]
     s0 = steady.state
