@@ -223,4 +223,8 @@ def test_a_sample_whose_length_is_no_whole_number_of_steps_runs():
 
     road = {"road_class": "A", "speed_kmh": 21.0, "length_m": 130.0, "f_max_hz": 25.0}
     out = run_case(ensemble_cases("quarter-car", road, 1, seed=0)[0].spec)
-    assert out["scalars"]["rms_acceleration_wheel_m_s2"] > 0
+    duration = road["length_m"] / (road["speed_kmh"] / 3.6)
+    settings = out["settings"]
+    assert abs(settings["steps"] * settings["step_s"] - duration) <= settings["step_s"]      # the whole sample run
+    assert settings["solver_reduced_steps"] == 0 and out["warnings"] == []
+    assert all(np.isfinite(v) for v in out["scalars"].values()) and out["scalars"]["rms_acceleration_wheel_m_s2"] > 0
