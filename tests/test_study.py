@@ -169,27 +169,25 @@ def crash_the_worker(spec):
     return run_case(spec)
 
 
-def check_a_case_that_kills_its_worker_harms_no_other_case(tmp_path, n=6):
-    cases = small_cases(n)                       # zeta3 = 0.25, 1.0, 0.25, ...: every other case kills its worker
+def check_a_case_that_kills_its_worker_harms_no_other_case(tmp_path):
+    cases = small_cases(6)
     summary = run_study(cases, tmp_path, crash_the_worker, workers=2, progress=False)
     failed = {f["case_id"] for f in summary.failed}
     assert failed == {c.case_id for c in cases if c.coordinates["zeta3"] == 1.0}
-    assert summary.computed == (n + 1) // 2
+    assert summary.computed == 3
 
 
 def test_a_case_that_kills_its_worker_harms_no_other_case(tmp_path):
-    """One killed worker (the case before it and the one after it are done) in the default run;
-    each killed worker costs a worker restart, a few seconds. The hang it once caught (a
-    replacement worker under the name of one its nanny was restarting, refused by the
-    scheduler: "name taken") came in one run of a few of 6 cases (3 killed workers), so the
-    slow run repeats those 20 times (below)."""
-    check_a_case_that_kills_its_worker_harms_no_other_case(tmp_path, n=3)
+    """Once in the default run; the hang it once caught (a replacement worker under the name of
+    one its nanny was restarting, refused by the scheduler: "name taken") came in one run of a
+    few, so the slow run repeats it 20 times (below)."""
+    check_a_case_that_kills_its_worker_harms_no_other_case(tmp_path)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("repeat", range(20))
 def test_a_case_that_kills_its_worker_harms_no_other_case_many_times(tmp_path, repeat):
-    check_a_case_that_kills_its_worker_harms_no_other_case(tmp_path, n=6)
+    check_a_case_that_kills_its_worker_harms_no_other_case(tmp_path)
 
 
 def _pid(spec):
