@@ -168,10 +168,12 @@ def test_a_killed_and_damaged_study_reruns_to_the_uninterrupted_results(tmp_path
     with xr.open_dataset(out / "results.nc") as ds:
         assert sorted(ds.case_id.values.tolist()) == sorted(ids) and set(ds.status.values) == {"done"}
         assert ds.attrs["finished_cases"] == 8
-    reference = tmp_path / "reference"
-    finished = ridebio_cli(*command(reference))
-    assert finished.returncode == 0, finished.stderr
-    got, expected = scalars(out / "results.nc"), scalars(reference / "results.nc")
+    # the uninterrupted run: what `ridebio run --workers 1` runs, without a second interpreter
+    study_cases = load_study(study)
+    reference = run_study(study_cases.cases, tmp_path / "reference", run_case, workers=1, progress=False,
+                          name=study_cases.name, attributes=study_cases.attributes, grid_axes=study_cases.grid_axes)
+    assert reference.computed == 8 and not reference.failed
+    got, expected = scalars(out / "results.nc"), scalars(reference.results_file)
     assert got.keys() == expected.keys() and len(got) > 5
     for name in got:
         np.testing.assert_array_equal(got[name], expected[name], err_msg=name)
