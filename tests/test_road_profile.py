@@ -1,7 +1,6 @@
 """Measured road profiles: reading the file, the roughness class, and a run over a profile
 against the same road given analytically."""
 import copy
-import json
 
 import numpy as np
 import pytest

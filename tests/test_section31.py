@@ -1,6 +1,4 @@
 """Section 3.1 tools: the unilateral tangent contact, seat sweeps, the seat map (ridebio.designs.seat_map)."""
-import json
-
 import numpy as np
 import pytest
 
