@@ -85,7 +85,6 @@ def test_nonlinear_coupled_model_on_a_class_a_road_follows_linear_theory(coupled
     # the paper's Fig. 14 statement: for class A at 120 km/h the nonlinear model and eq. (11)
     # coincide (pelvis PSD median ratio measured at 1.0003 for this 200-s sample)
     from exudyn_models.analyses.transient import run_transient
-    from exudyn_models.model.compositions import coupled_model
     from exudyn_models.roads.inputs import TabulatedRoad
 
     model = coupled
@@ -194,7 +193,6 @@ def test_half_car_on_a_class_a_road_follows_eq11_with_the_axle_delay(half_car):
     # later); eq. (11) with e^{-i omega Delta} on the rear contact against the Welch PSDs. The
     # same eq. (11) without the delay misses the pitch PSD by a factor of 45 (measured: 1.007 with it).
     from exudyn_models.analyses.transient import run_transient
-    from exudyn_models.model.compositions import half_car_model
     from exudyn_models.roads.inputs import TabulatedRoad
 
     model = half_car

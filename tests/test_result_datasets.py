@@ -115,7 +115,6 @@ def test_seat_map_dataset_is_on_the_grid(tmp_path):
 
 def test_transient_histories_are_described(coupled):
     from exudyn_models.analyses.transient import run_transient
-    from exudyn_models.model.compositions import coupled_model
     from exudyn_models.roads.inputs import IsolatedIrregularity
 
     result = run_transient(coupled, IsolatedIrregularity.bump(0.10, 10.0), duration_s=0.5)

@@ -65,7 +65,6 @@ def test_half_car_orbit_with_axle_delay_agrees_with_long_integration(half_car):
     # 20 mm at 11 Hz and 40 km/h: both tyres lift off once per period, the rear one 0.252 s
     # (2.77 periods) after the front one; shooting on Exudyn's rigid-body half car with the
     # delayed rear road finds the orbit that sequential continuation settled to
-    from exudyn_models.model.compositions import half_car_model
 
     model, v0 = half_car, 40 / 3.6
     steady = steady_state(model, HarmonicRoad(0.02, 11.0, speed_m_s=v0))
