@@ -299,6 +299,9 @@ class Delayed:
     def velocity(self, t, ops: MathOps = NUMPY):
         return self.road.velocity(t - self.delay_s, ops)
 
+    def step_limit(self, steps_per_crossing: int) -> tuple[float, str]:
+        return self.road.step_limit(steps_per_crossing)
+
     def describe(self) -> dict:
         return {**self.road.describe(), "delay_s": self.delay_s}
 
@@ -379,6 +382,11 @@ class TwoTrackRoad:
 
     def velocity(self, t, ops: MathOps = NUMPY):
         return self.left.velocity(t, ops)
+
+    def step_limit(self, steps_per_crossing: int) -> tuple[float, str]:
+        """The tighter of the two tracks' limits."""
+        return min(self.left.step_limit(steps_per_crossing), self.right.step_limit(steps_per_crossing),
+                   key=lambda limit: limit[0])
 
     def describe(self) -> dict:
         return {"road": "two tracks", "left": self.left.describe(), "right": self.right.describe()}
