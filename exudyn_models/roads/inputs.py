@@ -23,6 +23,39 @@ def check_speed(speed_m_s) -> None:
         raise ParameterError(f"speed_m_s = {speed_m_s!r} is out of range: allowed > 0 (math.inf: contacts in phase)")
 
 
+def check_crossing_frequency(frequency_hz) -> None:
+    """An irregularity's omega / 2 pi [Hz]: > 0, with a finite crossing time tau = 1 / (2 frequency_hz)."""
+    check_positive("frequency_hz", frequency_hz)
+    if not math.isfinite(math.pi / (2 * math.pi * frequency_hz)):
+        raise ParameterError(f"frequency_hz = {frequency_hz!r} is out of range: allowed a frequency whose "
+                             "crossing time tau = 1 / (2 frequency_hz) is finite (> 1e-307 Hz)")
+
+
+def crossing_frequency_hz(speed_m_s: float, length_m: float) -> float:
+    """omega / 2 pi = v0 / (2 l) [Hz] of an irregularity of length l [m] crossed at v0 [m/s]."""
+    check_positive("speed_m_s", speed_m_s)
+    check_positive("length_m", length_m)
+    frequency = speed_m_s / (2.0 * length_m)
+    if not (math.isfinite(frequency) and frequency > 0):
+        raise ParameterError(f"length_m = {length_m!r} is out of range at speed_m_s = {speed_m_s!r}: allowed a "
+                             f"length whose crossing frequency v0 / (2 l) is finite and > 0")
+    return frequency
+
+
+def crossing_from_table(road: dict) -> tuple[float, float | None]:
+    """(omega / 2 pi [Hz], v0 [m/s] or None) of a ``[road]`` table's crossing: ``frequency_hz``,
+    or ``speed_kmh`` with ``length_m``."""
+    if "frequency_hz" in road and ("speed_kmh" in road or "length_m" in road):
+        raise ParameterError("road: give frequency_hz, or speed_kmh with length_m, not both")
+    if "frequency_hz" in road:
+        return road["frequency_hz"], None
+    if "speed_kmh" in road and "length_m" in road:
+        check_positive("road.speed_kmh", road["speed_kmh"])
+        speed = road["speed_kmh"] / 3.6
+        return crossing_frequency_hz(speed, road["length_m"]), speed
+    raise ParameterError("road: needs frequency_hz, or speed_kmh and length_m")
+
+
 @runtime_checkable
 class RoadInput(Protocol):
     """What a model, the Exudyn system and the integrators ask of a road."""
@@ -96,10 +129,7 @@ class IsolatedIrregularity:
 
     def __post_init__(self) -> None:
         check_non_negative("amplitude_m", self.amplitude_m)
-        check_positive("frequency_hz", self.frequency_hz)
-        if not math.isfinite(math.pi / (2 * math.pi * self.frequency_hz)):
-            raise ParameterError(f"frequency_hz = {self.frequency_hz!r} is out of range: allowed a frequency whose "
-                                 "crossing time tau = 1 / (2 frequency_hz) is finite (> 1e-307 Hz)")
+        check_crossing_frequency(self.frequency_hz)
         check_finite("phase_rad", self.phase_rad)
         check_speed(self.speed_m_s)
 
@@ -115,13 +145,7 @@ class IsolatedIrregularity:
     def from_speed(cls, amplitude_m: float, speed_m_s: float, length_m: float,
                    phase_rad: float = 0.0) -> "IsolatedIrregularity":
         """Irregularity of length l [m] crossed at speed v0 [m/s]: omega = pi v0 / l."""
-        check_positive("speed_m_s", speed_m_s)
-        check_positive("length_m", length_m)
-        frequency = speed_m_s / (2.0 * length_m)
-        if not (math.isfinite(frequency) and frequency > 0):
-            raise ParameterError(f"length_m = {length_m!r} is out of range at speed_m_s = {speed_m_s!r}: allowed a "
-                                 f"length whose crossing frequency v0 / (2 l) is finite and > 0")
-        return cls(amplitude_m, frequency, phase_rad, speed_m_s)
+        return cls(amplitude_m, crossing_frequency_hz(speed_m_s, length_m), phase_rad, speed_m_s)
 
     @property
     def omega_rad_s(self) -> float:
@@ -423,11 +447,5 @@ def irregularity_from_table(road: dict) -> IsolatedIrregularity:
         raise ParameterError(f"road.{unused[0]} is only used by road.type = 'profile', not {kind!r}")
     if "amplitude_m" not in road:
         raise ParameterError(f"road.amplitude_m: missing (the height x_g of the {kind} [m], eq. (8))")
-    if "frequency_hz" in road and ("speed_kmh" in road or "length_m" in road):
-        raise ParameterError("road: give frequency_hz, or speed_kmh with length_m, not both")
-    if "frequency_hz" in road:
-        return IsolatedIrregularity(road["amplitude_m"], road["frequency_hz"], phase)
-    if "speed_kmh" in road and "length_m" in road:
-        check_positive("road.speed_kmh", road["speed_kmh"])
-        return IsolatedIrregularity.from_speed(road["amplitude_m"], road["speed_kmh"] / 3.6, road["length_m"], phase)
-    raise ParameterError("road: needs frequency_hz, or speed_kmh and length_m")
+    frequency_hz, speed_m_s = crossing_from_table(road)
+    return IsolatedIrregularity(road["amplitude_m"], frequency_hz, phase, speed_m_s)

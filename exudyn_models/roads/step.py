@@ -11,9 +11,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from exudyn_models.core.checks import ParameterError, check_finite, check_positive
+from exudyn_models.core.checks import ParameterError, check_finite
 from exudyn_models.core.mathops import NUMPY, MathOps
-from exudyn_models.roads.inputs import check_speed
+from exudyn_models.roads.inputs import check_crossing_frequency, check_speed, crossing_frequency_hz, crossing_from_table
 
 
 @dataclass(frozen=True)
@@ -30,22 +30,13 @@ class StepRoad:
 
     def __post_init__(self) -> None:
         check_finite("height_m", self.height_m)
-        check_positive("frequency_hz", self.frequency_hz)
-        if not math.isfinite(1.0 / (2.0 * self.frequency_hz)):
-            raise ParameterError(f"frequency_hz = {self.frequency_hz!r} is out of range: allowed a frequency whose "
-                                 "crossing time tau = 1 / (2 frequency_hz) is finite (> 1e-307 Hz)")
+        check_crossing_frequency(self.frequency_hz)
         check_speed(self.speed_m_s)
 
     @classmethod
     def from_speed(cls, height_m: float, speed_m_s: float, length_m: float) -> "StepRoad":
         """A ramp of length l [m] crossed at v0 [m/s]: tau = l / v0."""
-        check_positive("speed_m_s", speed_m_s)
-        check_positive("length_m", length_m)
-        frequency = speed_m_s / (2.0 * length_m)
-        if not (math.isfinite(frequency) and frequency > 0):
-            raise ParameterError(f"length_m = {length_m!r} is out of range at speed_m_s = {speed_m_s!r}: allowed a "
-                                 f"length whose crossing frequency v0 / (2 l) is finite and > 0")
-        return cls(height_m, frequency, speed_m_s)
+        return cls(height_m, crossing_frequency_hz(speed_m_s, length_m), speed_m_s)
 
     @property
     def tau_s(self) -> float:
@@ -82,11 +73,5 @@ def step_from_table(road: dict) -> StepRoad:
         raise ParameterError(f"road.{unused[0]} is not used by a step road (type = 'step')")
     if "amplitude_m" not in road:
         raise ParameterError("road.amplitude_m: missing (the height h of the step [m])")
-    if "frequency_hz" in road and ("speed_kmh" in road or "length_m" in road):
-        raise ParameterError("road: give frequency_hz, or speed_kmh with length_m, not both")
-    if "frequency_hz" in road:
-        return StepRoad(road["amplitude_m"], road["frequency_hz"])
-    if "speed_kmh" in road and "length_m" in road:
-        check_positive("road.speed_kmh", road["speed_kmh"])
-        return StepRoad.from_speed(road["amplitude_m"], road["speed_kmh"] / 3.6, road["length_m"])
-    raise ParameterError("road: a step needs frequency_hz, or speed_kmh and length_m")
+    frequency_hz, speed_m_s = crossing_from_table(road)
+    return StepRoad(road["amplitude_m"], frequency_hz, speed_m_s)
