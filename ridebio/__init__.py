@@ -46,7 +46,8 @@ _EXPORTS = {
     "profile_road": "exudyn_models.roads.profile",
     # random roads: eqs. (10) and (12), the left-right coherence, one sample as a road
     "cross_spectral_ratio": "exudyn_models.roads.random",
-    "sample_road_input": "exudyn_models.analyses.random_ensemble", "DISCARD_S": "exudyn_models.analyses.random_ensemble",
+    "sample_road_input": "exudyn_models.analyses.random_ensemble",
+    "check_random_road": "exudyn_models.analyses.random_ensemble", "DISCARD_S": "exudyn_models.analyses.random_ensemble",
     # analyses
     "static_equilibrium": "exudyn_models.model.statics", "modes": "exudyn_models.analyses.modes",
     "receptance": "exudyn_models.analyses.frequency_response",

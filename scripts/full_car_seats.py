@@ -38,8 +38,10 @@ import numpy as np  # noqa: E402
 from ridebio import (  # noqa: E402
     DISCARD_S,
     FULL_CAR_DEFAULTS,
+    InputError,
     IsolatedIrregularity,
     TwoTrackRoad,
+    check_random_road,
     comfort_measures,
     full_car_model,
     run_transient,
@@ -123,6 +125,10 @@ if __name__ == "__main__":
     args = parser.parse_args()
     if args.samples < 1:
         parser.error(f"--samples = {args.samples} is out of range: allowed an integer >= 1")
+    try:
+        check_random_road({**ROAD, "length_m": args.length_m})      # before any work: a sample outlasts DISCARD_S
+    except InputError as err:
+        parser.error(f"--length-m: {err}")
     args.out.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
     pothole, road = [], []
