@@ -12,7 +12,7 @@ acceleration and says so: ``peak_abs_acceleration_body_roll_rad_s2``, in rad/s^2
 """
 from __future__ import annotations
 
-from postprocess.iso2631.part1 import COMFORT_KEYS
+from postprocess.iso2631.part1 import COMFORT_KEYS, seat_prefix
 
 MASSES = ("wheel", "body", "seat", "pelvis", "torso", "viscera", "head")
 SCALARS = tuple(f"peak_abs_acceleration_{m}_m_s2" for m in MASSES) + (
@@ -96,3 +96,32 @@ def transient_scalars(summary: dict) -> dict:
         for name, part in summary.get(group, {}).items():
             scalars.update({f"{name}_{k}": v for k, v in _measures(part).items()})
     return scalars
+
+
+def scalar_dimensions(model, road_type: str | None = None) -> dict[str, tuple[str, dict[str, str]]]:
+    """The per-passenger and per-axle scalars of a transient case of ``model`` as variables over a
+    dimension: {name: (dimension, {coordinate: scalar name})}. ``hic15`` over ``passenger`` gathers
+    ``driver_hic15``, ``rear_hic15``, ...; ``d2_max_m`` over ``axle`` gathers ``front_d2_max_m``,
+    ... (a full car's corners: ``front_left``, ...); the peak accelerations of each passenger's
+    seat, pelvis, torso, viscera and head and of each axle's wheel likewise; over a measured
+    profile (``road_type = "profile"``) also the ISO 2631-1 values at each seat. The names are
+    built from the model's passengers and axles, never read back from the scalars. Empty for the
+    quarter-car models, whose one passenger and one axle carry no name."""
+    out = {}
+    named = [p for p in model.passenger_names() if p]
+    if named:
+        for part in model.passenger_parts:
+            out[peak_acceleration_name(part)] = ("passenger", {p: peak_acceleration_name(
+                model.passenger_coordinate(p, part)) for p in named})
+        for key in PASSENGER_SCALARS:
+            out[key] = ("passenger", {p: f"{p}_{key}" for p in named})
+        if road_type == "profile":
+            for name in [*(f"{place}_{k}" for place in ("seat", "floor") for k in COMFORT_KEYS), "seat_percent"]:
+                out[f"iso2631_{name}"] = ("passenger", {p: f"iso2631_{seat_prefix(p)}{name}" for p in named})
+    axles = [a for a in model.axles() if a]
+    if axles:
+        out[peak_acceleration_name("wheel")] = ("axle", {a: peak_acceleration_name(model.element_of("tyre", a).upper)
+                                                          for a in axles})
+        for key in AXLE_SCALARS:
+            out[key] = ("axle", {a: f"{a}_{key}" for a in axles})
+    return out

@@ -642,7 +642,7 @@ def _check_case_timeout(case_timeout_s) -> None:
 def run_study(cases: list[Case], out: Path, runner: Callable[[dict], dict], workers: int | None = None,
               scheduler=None, progress: bool | ProgressFactory = True, name: str = "study",
               attributes: dict | None = None, grid_axes: list | None = None,
-              case_timeout_s: float | None = None) -> StudySummary:
+              case_timeout_s: float | None = None, dimensions: dict | None = None) -> StudySummary:
     """Run every case not yet finished in ``out``, then gather the results (module docstring).
 
     ``runner(spec)`` returns {"scalars": {name: number}, "dataset": xarray.Dataset or None}; it must
@@ -650,6 +650,9 @@ def run_study(cases: list[Case], out: Path, runner: Callable[[dict], dict], work
     A case running longer than ``case_timeout_s`` [s] is ended (its worker, or with ``workers=1``
     its child process, is replaced) and recorded as a failure with a TimeoutError. ``progress``:
     True a bar over the cases, False none, or a factory of :mod:`exudyn_models.core.progress`.
+    ``dimensions`` ({name: (dimension, {coordinate: scalar})}, e.g.
+    :func:`~exudyn_models.analyses.transient_scalars.scalar_dimensions`) adds to results.nc each
+    named group of scalars as one variable over its dimension (``hic15`` over ``passenger``).
     """
     out = Path(out)
     if len({c.case_id for c in cases}) != len(cases):
@@ -670,7 +673,7 @@ def run_study(cases: list[Case], out: Path, runner: Callable[[dict], dict], work
     wall = time.perf_counter() - start
     failed = [{"case_id": c.case_id, "coordinates": c.coordinates, "error": f["error"]}
               for c in cases if (f := store.failure(c)) is not None]
-    results = gather_results(cases, store, attributes or {}, grid_axes or [])
+    results = gather_results(cases, store, attributes or {}, grid_axes or [], dimensions or {})
     results_file = None
     if results is not None:
         results_file = out / "results.nc"
@@ -684,13 +687,15 @@ def run_study(cases: list[Case], out: Path, runner: Callable[[dict], dict], work
     return summary
 
 
-def gather_results(cases: list[Case], store: _Store, attributes: dict, grid_axes: list):
+def gather_results(cases: list[Case], store: _Store, attributes: dict, grid_axes: list, dimensions: dict | None = None):
     """xarray Dataset of the cases' scalars, on the sweep grid when the cases span one.
 
     Every case has a place: a case that failed or has not run yet has NaN scalars, and the
     ``status`` variable says which ("done", "failed", "missing"). Grid coordinates keep the
-    order of the study. Without a full grid the dimension is ``case``. Every variable and
-    coordinate has units and a long name (:func:`_described`).
+    order of the study. Without a full grid the dimension is ``case``. Each entry of
+    ``dimensions`` whose scalars are all there is also one variable over its dimension (the
+    scalars stay too, under their own names). Every variable and coordinate has units and a long
+    name (:func:`_described`).
     """
     import xarray as xr  # here: the command line imports this module at start, and starts without xarray
 
@@ -709,6 +714,10 @@ def gather_results(cases: list[Case], store: _Store, attributes: dict, grid_axes
     for axis in axes:
         coords[axis] = ("case", np.array([c.coordinates.get(axis) for c in cases]))
     ds = xr.Dataset(data, coords=coords)
+    for name, (dimension, members) in (dimensions or {}).items():
+        if name not in ds and all(scalar in ds for scalar in members.values()):
+            ds[name] = xr.concat([ds[scalar] for scalar in members.values()], dim=dimension).assign_coords(
+                {dimension: list(members)})
     ds.attrs.update({k: json.dumps(v) if not isinstance(v, str) else v for k, v in attributes.items()})
     ds.attrs["finished_cases"] = int(sum(s == "done" for s in status))
     ds.attrs["failed_cases"] = int(sum(s == "failed" for s in status))
@@ -734,5 +743,8 @@ def _described(ds, axes: list):
         units, long_name = fields[name] if name in axes and name in fields else scalar_attributes(name)
         attributes[name] = (None if variable.dtype.kind in "USO" else units, long_name)
     attributes["status"] = (None, "state of the case: done, failed (failures/<case_id>.json) or missing (not run)")
+    for dimension, long_name in (("passenger", "seated passenger"), ("axle", "axle (a full car: corner)")):
+        if dimension in ds.coords:
+            attributes[dimension] = (None, long_name)
     attributes["case_id"] = (None, "case id: cases/<case_id>.json holds its spec and results")
     return describe(ds, attributes)

@@ -50,6 +50,7 @@ from exudyn_models.analyses.random_ensemble import (
     check_sample_step,
 )
 from exudyn_models.analyses.transient import MAX_STEPS, check_run_grid, default_step_s
+from exudyn_models.analyses.transient_scalars import scalar_dimensions
 from exudyn_models.core.checks import ParameterError, check_finite, check_non_negative, check_positive, is_finite_number
 from exudyn_models.core.errors import FileError
 from exudyn_models.core.limits import MAX_CASES, check_count, check_max_setting
@@ -134,6 +135,10 @@ class Study:
     """Journey studies: one entry per grid point, {"label", "coordinates", "model", "parameters", "vehicle",
     "segments" (:class:`~exudyn_models.studies.journey.Segment`), "pattern" (:class:`~exudyn_models.studies.journey.ExposurePattern`),
     "cases" (per segment, the indices of its records into ``cases``)}, for the verdicts after the run."""
+    dimensions: dict = dataclasses.field(default_factory=dict)
+    """Transient studies of one model with named passengers or axles: its per-passenger and
+    per-axle scalars as variables over ``passenger`` and ``axle``
+    (:func:`~exudyn_models.analyses.transient_scalars.scalar_dimensions`), for results.nc."""
 
 
 def _type_error(path: str, value, expected) -> str | None:
@@ -308,6 +313,10 @@ class _Analysis:
     def journeys(self) -> tuple:
         return ()
 
+    def dimensions(self) -> dict:
+        """The scalars of the study's results that are also gathered over a dimension."""
+        return {}
+
 
 class _Transient(_Analysis):
     """``analysis = "transient"``: one :class:`~exudyn_models.studies.cases.TransientCase` per grid point."""
@@ -335,6 +344,12 @@ class _Transient(_Analysis):
             if not isinstance(name, str) or name not in allowed:
                 errors.append(f"output.quantities[{i}] = {name!r} is unknown for model {', '.join(names)}; "
                               f"allowed: {', '.join(allowed)}")
+
+    def dimensions(self) -> dict:
+        names = _model_names(self.doc)
+        if len(names) != 1:                       # several models: their passengers differ
+            return {}
+        return scalar_dimensions(self._named_model(names[0]), _table(self.doc, "road").get("type"))
 
     def _named_model(self, name: str):
         """The model ``name`` with the study's ``[vehicle]`` table (its passengers name the
@@ -693,7 +708,7 @@ def load_study(path: Path, max_cases: int | None = None) -> Study:
     attributes = {"study_name": study.get("name", path.stem), "description": study.get("description", ""),
                   "study_file": text, **form.attributes(base)}
     return Study(study.get("name", path.stem), cases, [k for _, k, _ in axes] + list(form.extra_axes), attributes,
-                 form.ensembles(), _case_timeout(doc), journeys=form.journeys())
+                 form.ensembles(), _case_timeout(doc), journeys=form.journeys(), dimensions=form.dimensions())
 
 
 def _check_parameter_set(doc: dict, errors: list) -> None:

@@ -21,7 +21,10 @@ from matplotlib.patches import Patch  # noqa: E402
 from matplotlib.ticker import FuncFormatter, NullLocator  # noqa: E402
 
 from postprocess.iso2631.part1 import wk_weighting  # noqa: E402
-from postprocess.plots.style import STYLE, legend_below as _legend_below, panels as _figure, save as _save  # noqa: E402
+from postprocess.plots.style import STYLE  # noqa: E402
+from postprocess.plots.style import legend_below as _legend_below
+from postprocess.plots.style import panels as _figure
+from postprocess.plots.style import save as _save
 
 LIFTOFF_COLOR, SEPARATION_COLOR, HIC_COLOR = "0.45", "C4", "C3"
 """Shading of tyre lift-off and pelvis-seat separation intervals, and of the HIC15 window."""
@@ -757,7 +760,9 @@ def plot_study_grid(ds, path: Path, quantities=None, title: str | None = None) -
     and long names): over one axis, lines of its scalars (:func:`grid_quantities` of
     ``quantities``) against it; over two, a map of each; over more, lines over the first axis,
     one per value of the second, at the first value of the others (the title says which).
-    None (nothing written) if no scalar has a value."""
+    None (nothing written) if no scalar has a value. The variables over ``passenger`` or
+    ``axle`` are left out: their members are drawn under their own names."""
+    ds = ds.drop_dims([d for d in ("passenger", "axle") if d in ds.dims])
     axes_names = list(ds.dims)
     names = grid_quantities(ds, quantities)
     if not names or not axes_names:

@@ -7,7 +7,10 @@ from pathlib import Path
 import numpy as np
 from matplotlib.ticker import NullLocator
 
-from postprocess.plots.style import STYLE, legend_below as _legend_below, panels as _figure, plt, save as _save
+from postprocess.plots.style import STYLE, plt
+from postprocess.plots.style import legend_below as _legend_below
+from postprocess.plots.style import panels as _figure
+from postprocess.plots.style import save as _save
 
 ROAD_TITLES = {"C_60": "class C, 60 km/h", "BC_120": "S_g = 32e-6, 120 km/h", "A_120": "class A, 120 km/h"}
 

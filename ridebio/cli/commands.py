@@ -170,7 +170,8 @@ def run_command(args) -> dict:
         summary = run_study(study.cases, args.out, run_case, workers=args.workers, scheduler=args.scheduler,
                             progress=not (args.quiet or per_frequency), name=study.name, attributes=study.attributes,
                             grid_axes=study.grid_axes,
-                            case_timeout_s=study.case_timeout_s if args.case_timeout is None else args.case_timeout)
+                            case_timeout_s=study.case_timeout_s if args.case_timeout is None else args.case_timeout,
+                            dimensions=study.dimensions)
     if summary.failed:
         args.exit_status = EXIT_CASES_FAILED
     if not args.json:
