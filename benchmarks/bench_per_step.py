@@ -8,7 +8,7 @@ functions unless stated:
 - the bump run (0.10 m at 10 Hz, then the road at rest) over the same 30 s: the floor a road
   input can reach, since its elements are compiled closed forms.
 Per model: the coupled quarter car, the half car (two contacts, the rear delayed) and the full
-car (four contacts on two tracks). Target (issue 16): random / bump <= 1.3.
+car (four contacts on two tracks). Target: random / bump <= 1.3.
 
 Then a harmonic sweep of the coupled model (Section 3.2's sequential continuation, x_g = 10 mm,
 2.5-12 Hz in 0.5 Hz steps, up, from the settled 2 Hz orbit), with each settling: its time per
@@ -73,7 +73,7 @@ def random_roads(repeats: int) -> None:
         floor = rows["bump run, compiled closed form"]
         for name, wall in rows.items():
             print(f"{model.name:<10} {name:<46} {wall / steps * 1e6:8.2f} {wall / floor:7.2f}x")
-    print("target (issue 16): random road, sampled input <= 1.3x the bump run")
+    print("target: random road, sampled input <= 1.3x the bump run")
 
 
 def harmonic(repeats: int) -> None:

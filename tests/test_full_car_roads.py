@@ -1,4 +1,4 @@
-"""Harmonic and random roads on two tracks under the full car (issue 14).
+"""Harmonic and random roads on two tracks under the full car.
 
 References, each independent of the code under test:
 - symmetry: a symmetric full car (two half cars side by side) on antiphase tracks rolls and

@@ -1,4 +1,4 @@
-"""The start of a random-road sample (issue 17): the fade-in ``ramp_s`` and seat separation.
+"""The start of a random-road sample: the fade-in ``ramp_s`` and seat separation.
 
 ``ramp_s = 0`` applies eq. (12) abruptly at t = 0 to the model at static equilibrium and at
 rest; the default (2 s) leaves the spec, and so every case id, as it was without the option.

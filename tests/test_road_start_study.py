@@ -1,4 +1,4 @@
-"""The road-start study (issue 17, part 2): start variables, the deciding threshold, the
+"""The road-start study: start variables, the deciding threshold, the
 statistics' start ``discard_s``, per-band ratios, and the study end to end on a few samples."""
 import json
 import math

@@ -18,7 +18,7 @@ ROAD = {"road_class": "C", "speed_kmh": 60.0, "length_m": 360.0, "f_max_hz": 25.
 def test_a_random_road_sample_is_the_python_paths_to_round_off(build):
     """Every RMS and PSD value of a sample (the rear axle delayed on the cars, two tracks on the
     full car), compiled elements on the sampled road against Python user functions throughout,
-    within issue 16's 1e-6 over the road's band (measured: RMS 1e-12, PSD bins 1e-8 where they
+    within the promised 1e-6 over the road's band (measured: RMS 1e-12, PSD bins 1e-8 where they
     are 1e-7 of the peak: the Newton iterates of the two paths differ by round-off)."""
     model = build()
     base, _ = sample_road_input(model, ROAD, 11, 1e-3)

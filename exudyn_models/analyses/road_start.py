@@ -1,4 +1,4 @@
-"""How a random-road sample starts, and what throws a passenger off the seat (issue 17).
+"""How a random-road sample starts, and what throws a passenger off the seat.
 
 Applied abruptly at t = 0 (``ramp_s = 0``), eq. (12) puts the tyre of a car at static
 equilibrium and at rest under the road displacement x_g(0) = sum s_n sin(phi_n) and velocity

@@ -1,4 +1,4 @@
-"""Figures of the road-start study (issue 17): the start variables of each sample with the
+"""Figures of the road-start study: the start variables of each sample with the
 samples whose pelvis left the seat, and the count of those against the road length."""
 from __future__ import annotations
 

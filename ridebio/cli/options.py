@@ -374,7 +374,7 @@ def build_parser() -> argparse.ArgumentParser:
     pr.set_defaults(run=commands.profile_command)
 
     rs = sub.add_parser("road-start", help="random roads: the abrupt start against the fade-in, and the samples "
-                                           "that throw the passenger off the seat (issue 17)",
+                                           "that throw the passenger off the seat",
                         description="Class C at 60 km/h, S_g = 32e-6 at 120 km/h and class A at 120 km/h, samples of "
                                     "1000 m, with the road faded in (ramp_s = 2 s) and applied abruptly (ramp_s = 0), "
                                     "both damper laws; the abrupt class C ensemble also at other lengths and with "

@@ -1,4 +1,4 @@
-"""The road-start study (issue 17): the paper's excessive-amplitude samples against how a sample starts.
+"""The road-start study: the paper's excessive-amplitude samples against how a sample starts.
 
 Section 3.3 reports 22 of the first 300 class C samples at 60 km/h and 1 of 300 at S_g = 32e-6,
 120 km/h "with excessive amplitude", caused by "some combinations of the phases". We fade the

@@ -70,7 +70,7 @@ def _rms_move(e) -> str:
 def road_start_report(n: dict, figures=()) -> str:
     """Markdown of the study (:func:`~ridebio.paper.road_start.run_road_start`'s numbers)."""
     e = n["ensembles"]
-    lines = ["# Road start and the paper's excessive-amplitude samples (Section 3.3, issue 17)", "",
+    lines = ["# Road start and the paper's excessive-amplitude samples (Section 3.3)", "",
              f"{n['samples']} samples per ensemble (1000 m unless named), {n['worker_time_s'] / 60:.0f} min of worker "
              f"time for the samples (this run: {n['wall_time_s'] / 60:.1f} min of wall time). Counts are "
              "samples whose pelvis leaves the seat at any time (in brackets: the robust RMS rule on the wheel, "
@@ -124,7 +124,7 @@ def road_start_report(n: dict, figures=()) -> str:
 def section33_road_start(n: dict | None) -> str:
     """The report's Section 3.3 part: counts under both starts and the deciding variable."""
     if not n:
-        return ("The road-start study (issue 17: both starts, both dampers, 300 samples each) was not run with this "
+        return ("The road-start study (both starts, both dampers, 300 samples each) was not run with this "
                 "reproduction; `ridebio road-start --out DIR` runs it, `ridebio reproduce --road-start` includes it.")
     e = n["ensembles"]
     text = counts_table(n) + "\n\nCounts: samples with the pelvis off the seat (in brackets: the RMS rule after 5 s)."
