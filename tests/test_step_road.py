@@ -76,5 +76,7 @@ def test_a_study_case_names_the_step_and_refuses_a_bad_table():
         build_road({"type": "step", "frequency_hz": 10.0})
     with pytest.raises(ParameterError, match="road.phase_rad is not used by a step road"):
         build_road({"type": "step", "amplitude_m": 0.05, "frequency_hz": 10.0, "phase_rad": math.pi})
+    with pytest.raises(ParameterError, match="height_m = -0.05 is out of range: allowed a finite number >= 0"):
+        StepRoad(-0.05, 10.0)
     with pytest.raises(ParameterError, match="road.type = 'kerb' is out of range: allowed bump, pothole"):
         build_road({"type": "kerb", "amplitude_m": 0.05, "frequency_hz": 10.0})

@@ -1,4 +1,4 @@
-"""A step in the road: a kerb, a ramp onto a bridge deck, a road that rises (or falls) and stays.
+"""A step up in the road: a kerb, a ramp onto a bridge deck, a road that rises and stays.
 
 x_g(t) = h (1 - cos(pi t / tau)) / 2 for 0 <= t <= tau, and h after it: a half-cosine ramp of
 height h [m] crossed in tau [s], so that the tyre's damper sees a finite road velocity (at most
@@ -11,14 +11,15 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from exudyn_models.core.checks import ParameterError, check_finite
+from exudyn_models.core.checks import ParameterError, check_non_negative
 from exudyn_models.core.mathops import NUMPY, MathOps
 from exudyn_models.roads.inputs import check_crossing_frequency, check_speed, crossing_frequency_hz, crossing_from_table
 
 
 @dataclass(frozen=True)
 class StepRoad:
-    """A step of ``height_m`` [m] (negative: down) crossed in tau = 1 / (2 ``frequency_hz``) [s]."""
+    """A step up by ``height_m`` [m] (>= 0, as every ``[road] amplitude_m``) crossed in
+    tau = 1 / (2 ``frequency_hz``) [s]."""
 
     height_m: float
     frequency_hz: float
@@ -29,7 +30,7 @@ class StepRoad:
     end_s = None
 
     def __post_init__(self) -> None:
-        check_finite("height_m", self.height_m)
+        check_non_negative("height_m", self.height_m)
         check_crossing_frequency(self.frequency_hz)
         check_speed(self.speed_m_s)
 
