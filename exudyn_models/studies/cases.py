@@ -183,15 +183,19 @@ class TransientCase(_TypedCase):
         model, result, _ = self.integrate(comfort)
         return model, result
 
+    def _built(self):
+        """(model, the road under it, the duration [s]) of the case."""
+        spec = self.to_dict()
+        model = build_case_model(spec)
+        road = build_road(self.road, model)
+        return model, road, case_duration_s(spec["run"], road)
+
     def plan(self, comfort: bool = False) -> TransientPlan:
         """Everything checked before any work (the model, the road under it, the step grid
         against the road, the highest mode and ``max_steps``): the run as it will go, nothing run.
         With ``check_accuracy`` the half-step run counts too: all runs together take at most
         ``max_steps`` steps (three times the steps of one)."""
-        spec = self.to_dict()
-        model = build_case_model(spec)
-        road = build_road(self.road, model)
-        duration = case_duration_s(spec["run"], road)
+        model, road, duration = self._built()
         step = default_step_s(road, model) if self.step_s is None else self.step_s
         runs = 3 if self.check_accuracy else 1
         max_steps = int(self.max_steps or MAX_STEPS)
@@ -199,14 +203,12 @@ class TransientCase(_TypedCase):
                        comfort=comfort, max_steps=max(1, max_steps // runs))
         return TransientPlan(model, road, duration, step, runs * round(duration / step))
 
-    def integrate(self, comfort: bool = False):
+    def integrate(self, comfort: bool = False, plan: TransientPlan | None = None):
         """Run it: (model, :class:`~exudyn_models.analyses.transient.TransientResult`, the
         step-halving error estimates or {}): the one path of ``ridebio bump`` and of a study's
-        transient case. ``comfort``: the step must also resolve the Wk band."""
-        spec = self.to_dict()
-        model = build_case_model(spec)
-        road = build_road(self.road, model)
-        duration = case_duration_s(spec["run"], road)
+        transient case. ``comfort``: the step must also resolve the Wk band; ``plan``: this
+        case's :meth:`plan`, whose model and road it then runs instead of building them again."""
+        model, road, duration = (plan.model, plan.road, plan.duration_s) if plan is not None else self._built()
         max_steps = int(self.max_steps or MAX_STEPS)
         if self.check_accuracy:
             result, estimate = step_halving_estimate(model, road, duration, self.step_s,

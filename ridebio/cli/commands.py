@@ -109,7 +109,7 @@ def bump_command(args) -> dict:
     if args.dry_run:
         return dry_run_plan("bump", model=model.name, road=road.describe(), duration_s=plan.duration_s,
                             step_s=plan.step_s, steps=plan.steps)
-    model, result, accuracy = case.integrate()
+    model, result, accuracy = case.integrate(plan=plan)
     summary = transient_summary(result)
     summary["scalars"] = transient_scalars(summary)
     render.print_warnings(summary.get("warnings", []))
