@@ -71,3 +71,40 @@ def test_a_full_cars_corners_and_passengers_come_from_the_model(full_car):
     assert "iso2631_seat_vdv_m_s1_75" not in dimensions
     assert scalar_dimensions(full_car, "profile")["iso2631_seat_vdv_m_s1_75"][1]["driver"] == \
         "iso2631_driver_seat_vdv_m_s1_75"
+
+
+FULL_CAR_RANDOM_STUDY = """
+[study]
+name = "random dims"
+analysis = "random-road"
+[model]
+name = "full-car"
+[road]
+road_class = "C"
+speed_kmh = 60.0
+length_m = 400.0
+f_max_hz = 10.0
+[ensemble]
+samples = 2
+"""
+
+
+def test_a_random_road_studys_passengers_and_corners_are_dimensions_of_its_results(tmp_path):
+    """The ensemble's RMS accelerations and ISO 2631-1 values over ``passenger`` (the full car's
+    driver and rear-left passenger) and the wheels over ``axle`` (its four corners), each member
+    the flattened scalar of that seat or corner."""
+    ds = _results(tmp_path, FULL_CAR_RANDOM_STUDY)
+    assert list(ds.passenger.values) == ["driver", "rear_left_passenger"]
+    assert list(ds.axle.values) == ["front_left", "front_right", "rear_left", "rear_right"]
+    assert ds.rms_acceleration_head_m_s2.dims[0] == "passenger" and ds.rms_acceleration_head_m_s2.shape[1:] == (2,)
+    for passenger in ("driver", "rear_left_passenger"):
+        np.testing.assert_array_equal(ds.rms_acceleration_pelvis_m_s2.sel(passenger=passenger).values,
+                                      ds[f"rms_acceleration_{passenger}_pelvis_m_s2"].values)
+        np.testing.assert_array_equal(ds.iso2631_seat_weighted_rms_m_s2.sel(passenger=passenger).values,
+                                      ds[f"iso2631_{passenger}_seat_weighted_rms_m_s2"].values)
+    for corner in ("front_left", "rear_right"):
+        np.testing.assert_array_equal(ds.rms_acceleration_wheel_m_s2.sel(axle=corner).values,
+                                      ds[f"rms_acceleration_{corner}_wheel_m_s2"].values)
+    # the wheels shake far more than the passengers' heads on a class C road (a physical check of the order)
+    assert np.all(ds.rms_acceleration_wheel_m_s2.values.min() > 5 * ds.rms_acceleration_head_m_s2.values.max())
+    assert undescribed(ds) == []

@@ -74,7 +74,7 @@ def test_ramp_s_in_study_file_and_cli(tmp_path, capsys):
     study = tmp_path / "study.toml"
     study.write_text('[study]\nanalysis = "random-road"\n[road]\nroad_class = "C"\nspeed_kmh = 20.0\nlength_m = 125.0\n'
                      'f_max_hz = 25.0\nramp_s = -1.0\n[ensemble]\nsamples = 2\n')
-    with pytest.raises(Exception, match=r"road\.ramp_s = -1\.0 is out of range"):
+    with pytest.raises(Exception, match=r"road\.ramp_s: ramp_s = -1\.0 is out of range: allowed a finite number >= 0"):
         load_study(study)
     with pytest.raises(SystemExit):
         main(["random", "--road-class", "C", "--speed-kmh", "20", "--length", "125", "--ramp-s", "-1"])

@@ -407,7 +407,7 @@ def test_half_car_harmonic_study_needs_the_speed_and_sweeps_over_it(tmp_path):
             'fmax_hz = 3.1\ndf_hz = 0.1\ndirection = "up"\n')
     with pytest.raises(StudyFileError, match="road: model half-car has road contacts at different places"):
         load_study(write(tmp_path, base + "[road]\namplitude_m = 0.001\n"))
-    with pytest.raises(StudyFileError, match="road.speed_kmh: speed_kmh = -40.0 is out of range: allowed > 0"):
+    with pytest.raises(StudyFileError, match="road.speed_kmh: speed_kmh = -40.0 is out of range: allowed a finite number > 0"):
         load_study(write(tmp_path, base + "[road]\namplitude_m = 0.001\nspeed_kmh = -40.0\n"))
     study = load_study(write(tmp_path, base + "[road]\namplitude_m = 0.001\n[sweep.road]\nspeed_kmh = [40.0, 80.0]\n"))
     assert [c.spec["sweep"]["speed_kmh"] for c in study.cases] == [40.0, 80.0]
@@ -455,7 +455,7 @@ def test_random_road_study_file_runs_each_ensemble_and_a_sample_reruns(tmp_path,
 @pytest.mark.parametrize("text, message", [
     ('[road]\nroad_class = "B"\nspeed_kmh = 60.0\nlength_m = 1000.0\nf_max_hz = 25.0\n', "ensemble.samples: missing"),
     ('[ensemble]\nsamples = 0\n[road]\nroad_class = "B"\nspeed_kmh = 60.0\nlength_m = 1000.0\nf_max_hz = 25.0\n',
-     "ensemble.samples = 0 is out of range"),
+     "ensemble.samples: samples = 0 is out of range: allowed an integer >= 1"),
     ('[ensemble]\nsamples = 2\n[road]\nroad_class = "B"\nspeed = 60.0\n', "road.speed: unknown key"),
     ('[ensemble]\nsamples = 2\n[road]\nroad_class = "B"\nlength_m = 1000.0\nf_max_hz = 25.0\n'
      '[sweep.road]\nspeed_kmh = [60.0, 200.0]\n', "sweep.road.speed_kmh[1]: length_m = 1000.0 is out of range"),

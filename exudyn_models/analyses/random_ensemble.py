@@ -18,6 +18,7 @@ from scipy.signal import welch
 
 from exudyn_models.analyses.frequency_response import model_track_width_m, response_psd
 from exudyn_models.analyses.transient import MAX_STEPS, max_step_s, run_transient
+from exudyn_models.analyses.transient_scalars import comfort_dimensions
 from exudyn_models.core.checks import ParameterError, check_positive, is_finite_number
 from exudyn_models.core.errors import InputError
 from exudyn_models.core.limits import check_count
@@ -77,15 +78,22 @@ TWO_TRACK_KEYS = ("coherence", "track_width_m")
 """Road keys that only a model on two tracks takes (:func:`check_road_tracks`)."""
 
 
-ROAD_DEFAULTS = {"ramp_s": RAMP_S, "discard_s": DISCARD_S}
+ROAD_DEFAULTS = {"ramp_s": RAMP_S, "discard_s": DISCARD_S, "sg_unit": "cycle"}
 """The optional road keys with a default, which a case spec leaves out at that default."""
 
 
 def canonical_road(road: dict) -> dict:
-    """``road`` as a case spec stores it: without ``ramp_s`` or ``discard_s`` at its default
+    """``road`` as a case spec stores it: without ``ramp_s``, ``discard_s`` or ``sg_unit`` at its default
     (:data:`ROAD_DEFAULTS`), so that the ids of the cases of a road at the defaults stay those of
     a road without the keys."""
-    return {k: v for k, v in road.items() if not (k in ROAD_DEFAULTS and is_finite_number(v) and v == ROAD_DEFAULTS[k])}
+    return {k: v for k, v in road.items() if not (k in ROAD_DEFAULTS and _same_value(v, ROAD_DEFAULTS[k]))}
+
+
+def _same_value(value, default) -> bool:
+    """``value`` is ``default``: the same number (2 and 2.0), or the same string."""
+    if isinstance(default, str):
+        return value == default
+    return is_finite_number(value) and value == default
 
 
 def sample_ramp_s(road: dict) -> float:
@@ -243,11 +251,36 @@ def sample_record(model, res, seed: int, discard_s: float = DISCARD_S) -> dict:
                              coords={"mass": model.mass_names, "frequency": f}),
                   {"psd": (ACCELERATION_PSD_UNITS, f"Welch PSD of the absolute acceleration after {discard_s:g} s"),
                    "mass": (None, "mass (coordinate) of the model"), "frequency": ("Hz", "frequency")})
-    scalars = {f"rms_acceleration_{m}_m_s2": v for m, v in rms_accelerations(model, res, discard_s).items()}
+    scalars = {rms_acceleration_name(m): v for m, v in rms_accelerations(model, res, discard_s).items()}
     scalars.update({f"contact_loss_{n}_s": float(sum(e - s for s, e in iv)) for n, iv in res.contact_loss.items()})
     scalars.update(comfort_scalars(model, res, discard_s))
     return {"scalars": scalars, "dataset": ds, "settings": {"phases_seed": seed, **res.settings},
             "warnings": physics_warnings(res)}
+
+
+def rms_acceleration_name(coordinate: str) -> str:
+    """The scalar of a coordinate's RMS absolute acceleration in a sample record (``_m_s2`` for
+    every coordinate, a body's pitch and roll too, whose values are in rad/s^2)."""
+    return f"rms_acceleration_{coordinate}_m_s2"
+
+
+def sample_dimensions(model) -> dict[str, tuple[str, dict[str, str]]]:
+    """The per-passenger and per-axle scalars of a sample record (:func:`sample_record`) as
+    variables over a dimension, {name: (dimension, {coordinate: scalar name})}: the RMS
+    accelerations of each passenger's seat, pelvis, torso, viscera and head over ``passenger``,
+    each axle's wheel over ``axle`` (a full car's corners), and the ISO 2631-1 values at each
+    seat over ``passenger``. Built from the model's passengers and axles; empty for the
+    quarter-car models, whose one passenger and one axle carry no name."""
+    named = [p for p in model.passenger_names() if p]
+    out = {rms_acceleration_name(part): ("passenger", {p: rms_acceleration_name(model.passenger_coordinate(p, part))
+                                                       for p in named})
+           for part in (model.passenger_parts if named else ())}
+    out.update(comfort_dimensions(model))
+    axles = [a for a in model.axles() if a]
+    if axles:
+        out[rms_acceleration_name("wheel")] = ("axle", {a: rms_acceleration_name(model.element_of("tyre", a).upper)
+                                                        for a in axles})
+    return out
 
 
 def rms_accelerations(model, res, discard_s: float) -> dict[str, float]:

@@ -98,6 +98,17 @@ def transient_scalars(summary: dict) -> dict:
     return scalars
 
 
+def comfort_dimensions(model) -> dict[str, tuple[str, dict[str, str]]]:
+    """The ISO 2631-1 scalars of each named passenger's seat and floor
+    (:func:`postprocess.iso2631.part1.comfort_scalars`) as variables over ``passenger``:
+    ``iso2631_seat_weighted_rms_m_s2`` gathers ``iso2631_driver_seat_weighted_rms_m_s2``, ...
+    Empty for a model whose one passenger carries no name."""
+    named = [p for p in model.passenger_names() if p]
+    names = [*(f"{place}_{k}" for place in ("seat", "floor") for k in COMFORT_KEYS), "seat_percent"]
+    return {f"iso2631_{name}": ("passenger", {p: f"iso2631_{seat_prefix(p)}{name}" for p in named})
+            for name in names} if named else {}
+
+
 def scalar_dimensions(model, road_type: str | None = None) -> dict[str, tuple[str, dict[str, str]]]:
     """The per-passenger and per-axle scalars of a transient case of ``model`` as variables over a
     dimension: {name: (dimension, {coordinate: scalar name})}. ``hic15`` over ``passenger`` gathers
@@ -116,8 +127,7 @@ def scalar_dimensions(model, road_type: str | None = None) -> dict[str, tuple[st
         for key in PASSENGER_SCALARS:
             out[key] = ("passenger", {p: f"{p}_{key}" for p in named})
         if road_type == "profile":
-            for name in [*(f"{place}_{k}" for place in ("seat", "floor") for k in COMFORT_KEYS), "seat_percent"]:
-                out[f"iso2631_{name}"] = ("passenger", {p: f"iso2631_{seat_prefix(p)}{name}" for p in named})
+            out.update(comfort_dimensions(model))
     axles = [a for a in model.axles() if a]
     if axles:
         out[peak_acceleration_name("wheel")] = ("axle", {a: peak_acceleration_name(model.element_of("tyre", a).upper)

@@ -28,6 +28,11 @@ from exudyn_models.model.statics import StaticState, element_tangent, static_equ
 
 CALIBRATIONS = ("tangent", "paper")
 
+VARIANTS = {"nonlinear": None, "linearized": "all", "biodynamic-linearized": {4, 5, 6, 7}}
+"""Model variants, by the elements :func:`linearized` replaces: none (as written), all (eq. (1),
+bilateral, at static equilibrium), or only the biodynamic part (elements 4-7), its seat contact
+still separating (Fig. 6)."""
+
 PAPER_SEAT_PELVIS_STIFFNESS_N_M = 58.3e3
 """Linear seat-pelvis stiffness of the ``paper`` calibration: the least-squares fit of the 12
 published natural frequencies (Section 3) over this one value; it reproduces all 12 within

@@ -20,7 +20,7 @@ from pathlib import Path
 
 from exudyn_models.analyses.transient import default_step_s
 from exudyn_models.core.checks import ParameterError, check_finite, check_positive
-from exudyn_models.model.linearization import CALIBRATIONS, linearized
+from exudyn_models.model.linearization import VARIANTS, linearized
 from exudyn_models.model.parameters import (
     PAPER_DEFAULTS,
     FullCarParameters,
@@ -31,11 +31,9 @@ from exudyn_models.model.registry import MODELS, build_model
 from exudyn_models.roads.inputs import SIDES, TwoTrackRoad
 from exudyn_models.roads.profile import RAMP_S, elevation_in_metres, read_profile, require_two_tracks
 from exudyn_models.roads.registry import ROADS, road_type
+from exudyn_models.studies.case_fields import TRANSIENT_FIELDS
+from exudyn_models.studies.fields import schema
 from exudyn_models.studies.registry import ANALYSES, CASE_FORMAT_VERSIONS
-
-VARIANTS = {"nonlinear": None, "linearized": "all", "biodynamic-linearized": {4, 5, 6, 7}}
-"""Model variants: as written, linearized at static equilibrium (eq. (1), bilateral), or only
-the biodynamic part (elements 4-7) linearized, its seat contact still separating (Fig. 6)."""
 
 ROAD_TYPES = tuple(ROADS)
 """The registered road types (:data:`~exudyn_models.roads.registry.ROADS`): eq. (8) roads, a step,
@@ -44,16 +42,7 @@ and a measured profile (``file``, read by the study file into the spec)."""
 VEHICLE_TABLES = {m.name: (m.vehicle_from_table, m.default_vehicle) for m in MODELS.values() if m.vehicle is not None}
 """The ``[vehicle]`` table's parser and the default vehicle of each model that has one."""
 
-SCHEMA = {
-    "analysis": tuple(ANALYSES),
-    "model": {"name": tuple(MODELS), "variant": tuple(VARIANTS), "calibration": CALIBRATIONS},
-    "road": {"type": ROAD_TYPES, "amplitude_m": float, "frequency_hz": float, "phase_rad": float,
-             "speed_kmh": float, "length_m": float, "file": str, "detrend": ("linear", "none"),
-             "elevation_scale": float, "side": SIDES, "right_delay_s": float},
-    "run": {"duration_s": float, "step_s": float, "user_functions": ("symbolic", "python"), "check_accuracy": bool,
-            "max_steps": float, "max_cases": float, "case_timeout_s": float},
-    "output": {"histories": bool, "quantities": list},
-}
+SCHEMA = {"analysis": tuple(ANALYSES), **{t: schema(TRANSIENT_FIELDS, t) for t in ("model", "road", "run", "output")}}
 """Allowed keys of a case spec: a tuple lists the allowed values, a type the allowed type.
 ``parameters`` takes any field of :class:`~exudyn_models.model.parameters.ModelParameters`, and
 ``kappa3`` (normalised seat stiffness, Section 3.1) instead of k3. ``road.side`` (left, right,

@@ -41,17 +41,17 @@ import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
-from exudyn_models.analyses.harmonic import SETTLING, sweep_frequencies
+from exudyn_models.analyses.harmonic import sweep_frequencies
 from exudyn_models.analyses.random_ensemble import (
-    ROAD_KEYS,
     canonical_road,
     check_random_road,
     check_road_tracks,
     check_sample_step,
+    sample_dimensions,
 )
 from exudyn_models.analyses.transient import MAX_STEPS, check_run_grid, default_step_s
 from exudyn_models.analyses.transient_scalars import scalar_dimensions
-from exudyn_models.core.checks import ParameterError, check_finite, check_non_negative, check_positive, is_finite_number
+from exudyn_models.core.checks import ParameterError, is_finite_number
 from exudyn_models.core.errors import FileError
 from exudyn_models.core.limits import MAX_CASES, check_count, check_max_setting
 from exudyn_models.model.parameters import (
@@ -65,6 +65,12 @@ from exudyn_models.model.parameters import (
 from exudyn_models.model.registry import MODELS, build_model
 from exudyn_models.roads.harmonic import check_left_right_phase
 from exudyn_models.roads.profile import profile_elevation, profile_warnings
+from exudyn_models.studies.case_fields import (
+    HARMONIC_SWEEP_FIELDS,
+    JOURNEY_FIELDS,
+    RANDOM_ROAD_FIELDS,
+    TRANSIENT_FIELDS,
+)
 from exudyn_models.studies.case_spec import VEHICLE_TABLES, named_model, with_profile_points
 from exudyn_models.studies.cases import (
     DEFAULT_SPEC,
@@ -81,8 +87,10 @@ from exudyn_models.studies.cases import (
     ensemble_cases,
     scalar_names,
 )
-from exudyn_models.studies.journey import JOURNEY_MODELS, ExposurePattern, check_daily_time, journey_segments
-from exudyn_models.studies.registry import ANALYSES
+from exudyn_models.studies.fields import field
+from exudyn_models.studies.fields import schema as field_schema
+from exudyn_models.studies.fields import tables as field_tables
+from exudyn_models.studies.journey import ExposurePattern, check_daily_time, journey_segments
 
 _PARAMETER_TYPES = {f.name: (str if f.name == "damper" else float) for f in dataclasses.fields(ModelParameters)}
 _PARAMETER_TYPES["kappa3"] = float
@@ -193,10 +201,6 @@ def _validate_case(spec: dict) -> None:
                    comfort=spec["road"].get("type") == "profile", max_steps=int(run.get("max_steps", MAX_STEPS)))
 
 
-_ROAD_RANGES = {"amplitude_m": check_non_negative, "frequency_hz": check_positive, "speed_kmh": check_positive,
-                "length_m": check_positive, "elevation_scale": check_positive, "right_delay_s": check_finite}
-_RUN_RANGES = {"duration_s": check_positive, "step_s": check_positive, "max_steps": check_max_setting,
-               "max_cases": check_max_setting, "case_timeout_s": check_positive}
 
 
 def _vehicle_value_error(doc: dict, key: str, value) -> None:
@@ -212,18 +216,18 @@ def _vehicle_value_error(doc: dict, key: str, value) -> None:
                 raise ParameterError(f"{err} (the {name} model's vehicle)") from None
 
 
-def _value_error(table: str, key: str, value, doc: dict | None = None) -> str | None:
-    """The range error of one value on its own, or None (combinations are checked per case);
-    ``doc`` (the study file) says which vehicle a ``[vehicle]`` value belongs to."""
+def _value_error(fields: tuple, table: str, key: str, value, doc: dict) -> str | None:
+    """The range error of one value on its own, or None (combinations are checked per case): a
+    case field's range (:mod:`exudyn_models.studies.case_fields`), a parameter's, or a vehicle
+    value's for the vehicle of each model the study file ``doc`` runs."""
+    if table not in ("parameters", "vehicle"):
+        declared = field(fields, table, key)
+        return None if declared is None else declared.range_error(value)
     try:
         if table == "parameters":
             check_parameter(key, value)
-        elif table == "vehicle":
-            _vehicle_value_error(doc or {}, key, value)
-        elif table == "road" and key in _ROAD_RANGES:
-            _ROAD_RANGES[key](key, value)
-        elif table == "run" and key in _RUN_RANGES:
-            _RUN_RANGES[key](key, value)
+        else:
+            _vehicle_value_error(doc, key, value)
     except (ParameterError, ValueError) as err:
         return str(err)
     return None
@@ -255,14 +259,17 @@ def _table(doc: dict, name: str) -> dict:
 
 
 class _Analysis:
-    """What one analysis contributes to a study file: its tables and their keys, the tables and
-    keys a sweep may change, how a swept value is checked on its own, how one grid point is
-    checked, and the cases of a grid point. :func:`load_study` does the rest once for all."""
+    """What one analysis contributes to a study file: its case fields (whose tables, keys, types
+    and ranges the file's tables take), the tables and keys a sweep may change, how one grid
+    point is checked, and the cases of a grid point. :func:`load_study` does the rest once for all."""
 
-    tables: dict = {}
-    """{table: schema} of the analysis, besides ``[study]`` and ``[sweep]``."""
-    sweepable: dict = {}
-    """{table: schema} of the keys that ``[sweep.<table>]`` may list."""
+    fields: tuple = ()
+    """The analysis's :class:`~exudyn_models.studies.fields.CaseField` declarations."""
+    own_tables: dict = {}
+    """{table: schema} of tables declared elsewhere than in :attr:`fields` (``[parameters]``,
+    ``[vehicle]``: the parameter dataclasses; a journey's ``[exposure]``)."""
+    sweep_tables: dict = {}
+    """{table: the keys ``[sweep.<table>]`` may list, or None for all of them}."""
     array_tables: tuple = ()
     """Arrays of tables (``[[segment]]``) of the analysis, which it checks itself."""
     extra_axes: tuple = ()
@@ -272,9 +279,14 @@ class _Analysis:
 
     def __init__(self, path: Path, doc: dict):
         self.path, self.doc = path, doc
+        self.tables = {**self.own_tables, **{t: field_schema(self.fields, t) for t in field_tables(self.fields)}}
+        """{table: schema} of the analysis, besides ``[study]`` and ``[sweep]``."""
+        self.sweepable = {t: self.tables[t] if keys is None else {k: self.tables[t][k] for k in keys}
+                          for t, keys in self.sweep_tables.items()}
+        """{table: schema} of the keys that ``[sweep.<table>]`` may list."""
 
     def value_error(self, table: str, key: str, value) -> str | None:
-        return _value_error(table, key, value, self.doc)
+        return _value_error(self.fields, table, key, value, self.doc)
 
     def unsweepable(self, table: str, key: str, items: list) -> str | None:
         """Why ``sweep.<table>.<key>`` cannot be swept, or None."""
@@ -317,14 +329,21 @@ class _Analysis:
         """The scalars of the study's results that are also gathered over a dimension."""
         return {}
 
+    def _named_model(self, name: str):
+        """The model ``name`` with the study's ``[vehicle]`` table (its passengers name the
+        scalars), or without it if the table is wrong (reported by its own checks)."""
+        try:
+            return named_model(name, None, _table(self.doc, "vehicle") if name in VEHICLE_TABLES else None)
+        except (ParameterError, ValueError):
+            return build_model(name)
+
 
 class _Transient(_Analysis):
     """``analysis = "transient"``: one :class:`~exudyn_models.studies.cases.TransientCase` per grid point."""
 
-    tables = {"model": SCHEMA["model"], "parameters": _PARAMETER_TYPES, "vehicle": _VEHICLE_TYPES,
-              "road": SCHEMA["road"], "run": SCHEMA["run"], "output": SCHEMA["output"]}
-    sweepable = {"parameters": _PARAMETER_TYPES, "vehicle": _VEHICLE_TYPES, "road": SCHEMA["road"],
-                 "run": SCHEMA["run"], "model": SCHEMA["model"]}
+    fields = TRANSIENT_FIELDS
+    own_tables = {"parameters": _PARAMETER_TYPES, "vehicle": _VEHICLE_TYPES}
+    sweep_tables = {"parameters": None, "vehicle": None, "road": None, "run": None, "model": None}
     base_label = "base case"
 
     def unsweepable(self, table, key, items):
@@ -350,14 +369,6 @@ class _Transient(_Analysis):
         if len(names) != 1:                       # several models: their passengers differ
             return {}
         return scalar_dimensions(self._named_model(names[0]), _table(self.doc, "road").get("type"))
-
-    def _named_model(self, name: str):
-        """The model ``name`` with the study's ``[vehicle]`` table (its passengers name the
-        scalars), or without it if the table is wrong (reported by its own checks)."""
-        try:
-            return named_model(name, None, _table(self.doc, "vehicle") if name in VEHICLE_TABLES else None)
-        except (ParameterError, ValueError):
-            return build_model(name)
 
     def base(self, errors):
         spec = copy.deepcopy(DEFAULT_SPEC)
@@ -399,20 +410,11 @@ class _HarmonicSweep(_Analysis):
     df_hz, direction``, ``[run] settling`` (:data:`~exudyn_models.core.limits.SETTLING`); one
     :class:`~exudyn_models.studies.cases.HarmonicSweepCase` per direction and grid point."""
 
-    _ROAD = {"amplitude_m": float, "speed_kmh": float, "left_right_phase_rad": float}
-    tables = {"model": {"name": ANALYSES["harmonic-sweep"].models}, "parameters": _PARAMETER_TYPES,
-              "vehicle": _VEHICLE_TYPES, "road": {"type": ("harmonic",), **_ROAD},
-              "frequencies": {"fmin_hz": float, "fmax_hz": float, "df_hz": float, "direction": ("up", "down", "both")},
-              "run": {"user_functions": ("symbolic", "python"), "settling": SETTLING, "max_cases": float,
-                      "case_timeout_s": float}}
-    sweepable = {"parameters": _PARAMETER_TYPES, "vehicle": _VEHICLE_TYPES, "road": _ROAD}
+    _ROAD = ("amplitude_m", "speed_kmh", "left_right_phase_rad")
+    fields = HARMONIC_SWEEP_FIELDS
+    own_tables = {"parameters": _PARAMETER_TYPES, "vehicle": _VEHICLE_TYPES}
+    sweep_tables = {"parameters": None, "vehicle": None, "road": _ROAD}
     extra_axes = ("direction",)
-
-    def value_error(self, table, key, value):
-        if table == "road":
-            return None if key not in ("amplitude_m", "speed_kmh") or value > 0 else \
-                f"{key} = {value} is out of range: allowed > 0"
-        return super().value_error(table, key, value)
 
     def _directions(self) -> tuple:
         direction = _table(self.doc, "frequencies").get("direction", "both")
@@ -461,25 +463,17 @@ class _RandomRoad(_Analysis):
     f_max_hz, optionally the fade-in ramp_s [s] and the statistics' start discard_s [s]), ``[ensemble] samples, seed``; one ensemble of ``samples``
     :class:`~exudyn_models.studies.cases.RandomRoadCase` per grid point."""
 
-    tables = {"model": {"name": ANALYSES["random-road"].models}, "parameters": _PARAMETER_TYPES,
-              "vehicle": _VEHICLE_TYPES, "road": ROAD_KEYS, "ensemble": {"samples": int, "seed": int},
-              "run": {"step_s": float, "max_steps": float, "max_cases": float, "case_timeout_s": float}}
-    sweepable = {"parameters": _PARAMETER_TYPES, "vehicle": _VEHICLE_TYPES, "road": ROAD_KEYS}
+    fields = RANDOM_ROAD_FIELDS
+    own_tables = {"parameters": _PARAMETER_TYPES, "vehicle": _VEHICLE_TYPES}
+    sweep_tables = {"parameters": None, "vehicle": None, "road": None}
     extra_axes = ("sample",)
 
     def __init__(self, path, doc):
         super().__init__(path, doc)
         self._ensembles = []
 
-    def value_error(self, table, key, value):
-        return None if table == "road" else super().value_error(table, key, value)   # a road: per grid point
-
     def check(self, errors):
         ensemble = _table(self.doc, "ensemble")
-        for key, low in (("samples", 1), ("seed", 0)):
-            value = ensemble.get(key)
-            if isinstance(value, int) and not isinstance(value, bool) and value < low:
-                errors.append(f"ensemble.{key} = {value} is out of range: allowed >= {low}")
         if "samples" not in ensemble:
             errors.append("ensemble.samples: missing")
 
@@ -526,17 +520,19 @@ class _RandomRoad(_Analysis):
     def ensembles(self):
         return tuple(self._ensembles)
 
+    def dimensions(self) -> dict:
+        return sample_dimensions(self._named_model(_table(self.doc, "model").get("name", "coupled")))
+
 
 class _Journey(_Analysis):
     """``analysis = "journey"``: ``[[segment]]`` tables (:mod:`exudyn_models.studies.journey`) and
     ``[exposure]`` (:class:`~exudyn_models.studies.journey.ExposurePattern`); per grid point, one
     :class:`~exudyn_models.studies.cases.JourneyRecordCase` per record of every segment."""
 
-    tables = {"model": {"name": JOURNEY_MODELS}, "parameters": _PARAMETER_TYPES, "vehicle": _VEHICLE_TYPES,
-              "exposure": ExposurePattern.KEYS,
-              "run": {"step_s": float, "max_steps": float, "max_cases": float, "case_timeout_s": float}}
+    fields = JOURNEY_FIELDS
+    own_tables = {"parameters": _PARAMETER_TYPES, "vehicle": _VEHICLE_TYPES, "exposure": ExposurePattern.KEYS}
     array_tables = ("segment",)
-    sweepable = {"parameters": _PARAMETER_TYPES, "vehicle": _VEHICLE_TYPES, "model": {"name": JOURNEY_MODELS}}
+    sweep_tables = {"parameters": None, "vehicle": None, "model": None}
     base_label = "journey"
 
     def __init__(self, path, doc):
@@ -600,8 +596,7 @@ def _check_values(doc: dict, form: _Analysis, errors: list) -> None:
         _check_table(doc.get(table, {}), schema, table, errors)
         for key, value in _table(doc, table).items():
             if key in schema and not _type_error("", value, schema[key]):
-                problem = form.value_error(table, key, value) if table in ("parameters", "vehicle", "road", "run") \
-                    else None
+                problem = form.value_error(table, key, value)
                 if problem:
                     errors.append(f"{table}.{key}: {problem}")
     _check_parameter_set(doc, errors)

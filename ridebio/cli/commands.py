@@ -12,7 +12,9 @@ from exudyn_models.core.errors import InputError
 from exudyn_models.core.files import save_table, write_json, write_text
 from exudyn_models.core.limits import MAX_CASES
 from exudyn_models.model.parameters import ParameterError
+from exudyn_models.studies.case_fields import RANDOM_ROAD_FIELDS, TRANSIENT_FIELDS
 from exudyn_models.studies.case_spec import named_model
+from exudyn_models.studies.fields import option_tables, option_values
 from ridebio.cli import render
 from ridebio.cli.status import EXIT_CASES_FAILED
 
@@ -67,34 +69,25 @@ def modes_command(args) -> dict:
     return out
 
 
-def _tracks(args) -> dict:
-    """The ``--side`` and ``--right-delay-s`` of ``ridebio bump`` as a ``[road]`` table's keys
-    (none at their defaults: both sides, no delay)."""
-    tracks = {"side": args.side} if args.side != "both" else {}
-    if args.right_delay_s is not None:
-        tracks["right_delay_s"] = args.right_delay_s
-    return tracks
-
-
 def _bump_case(args):
     """The :class:`~exudyn_models.studies.cases.TransientCase` of ``ridebio bump``'s options: the
-    same case a study file's ``[road] type = "bump"`` table describes."""
+    case spec the options' fields give (:data:`~exudyn_models.studies.case_fields.TRANSIENT_FIELDS`),
+    the same a study file's ``[road] type = "bump"`` table describes."""
     from exudyn_models.studies.cases import TransientCase
 
     if args.frequency is not None and (args.speed_kmh is not None or args.length is not None):
         raise InputError("give either --frequency or --speed-kmh with --length, not both")
-    if args.frequency is not None:
-        crossing = {"frequency_hz": args.frequency}
-    elif args.speed_kmh is not None and args.length is not None:
-        crossing = {"speed_kmh": args.speed_kmh, "length_m": args.length}
-    else:
+    if args.frequency is None and (args.speed_kmh is None or args.length is None):
         raise InputError("give --frequency, or --speed-kmh and --length (omega = pi v0 / l)")
-    kind = {0.0: "bump", math.pi: "pothole"}.get(args.phase, "irregularity")
-    road = {"type": kind, "amplitude_m": args.amplitude, **crossing,
-            **({"phase_rad": args.phase} if kind == "irregularity" else {}), **_tracks(args)}
-    return TransientCase(args.model, parameters={"damper": args.damper}, vehicle=_vehicle(args), road=road,
-                         duration_s=args.duration, step_s=args.step, user_functions=args.user_functions,
-                         check_accuracy=args.check_accuracy or None, max_steps=args.max_steps)
+    tables = option_tables(TRANSIENT_FIELDS, option_values(args, TRANSIENT_FIELDS))
+    road = tables["road"]
+    road["type"] = {0.0: "bump", math.pi: "pothole"}.get(road["phase_rad"], "irregularity")
+    if road["type"] != "irregularity":                 # a bump or a pothole has its phase
+        del road["phase_rad"]
+    if road["side"] == "both":                         # the default: one road under both sides
+        del road["side"]
+    return TransientCase.from_dict({"model": tables["model"], "parameters": {"damper": args.damper},
+                                    "vehicle": _vehicle(args), "road": road, "run": tables["run"]})
 
 
 def bump_command(args) -> dict:
@@ -387,21 +380,14 @@ def branch_command(args) -> dict:
 def random_command(args) -> dict:
     import tempfile
 
-    from exudyn_models.analyses.random_ensemble import canonical_road
+    from exudyn_models.analyses.random_ensemble import canonical_road, sample_dimensions
     from exudyn_models.studies.cases import ensemble_cases, run_case
     from exudyn_models.studies.engine import run_study
     from ridebio.designs.ensembles import write_ensemble
 
     if (args.road_class is None) == (args.sg_ref is None):
         raise InputError("give --road-class or --sg-ref (one of them)")
-    road = {"speed_kmh": args.speed_kmh, "length_m": args.length, "f_max_hz": args.fmax}
-    road.update({"road_class": args.road_class} if args.road_class else {"sg_ref": args.sg_ref})
-    if args.sg_unit != "cycle":
-        road["sg_unit"] = args.sg_unit
-    road.update({key: value for key, value in (("coherence", args.coherence), ("track_width_m", args.track_width),
-                                               ("ramp_s", args.ramp_s), ("discard_s", args.discard_s))
-                 if value is not None})
-    road = canonical_road(road)
+    road = canonical_road(option_tables(RANDOM_ROAD_FIELDS, option_values(args, RANDOM_ROAD_FIELDS))["road"])
     model = _model(args)
     if args.sample is not None:
         return _rerun_sample(args, road)
@@ -413,7 +399,7 @@ def random_command(args) -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         out = args.out or Path(tmp)
         run = run_study(cases, out, run_case, workers=args.workers, progress=not args.json, name="random road",
-                        case_timeout_s=args.case_timeout)
+                        case_timeout_s=args.case_timeout, dimensions=sample_dimensions(model))
         if run.failed:
             args.exit_status = EXIT_CASES_FAILED
         title = f"road {args.road_class or args.sg_ref}, {args.speed_kmh:g} km/h, {args.model} model, {args.damper} damper"

@@ -7,17 +7,16 @@ import math
 from pathlib import Path
 
 from exudyn_models.analyses.transient import (
-    DEFAULT_STEP_S,
     MAX_STEPS,
-    STEPS_PER_CROSSING,
 )
-from exudyn_models.core.limits import MAX_CASES, SETTLING
-from exudyn_models.core.mathops import USER_FUNCTIONS
+from exudyn_models.core.checks import ParameterError
+from exudyn_models.core.limits import MAX_CASES
 from exudyn_models.model.linearization import CALIBRATIONS
 from exudyn_models.model.parameters import DAMPER_LAWS
 from exudyn_models.model.registry import MODELS, model_names
-from exudyn_models.roads.inputs import SIDES
-from exudyn_models.roads.random import TRACK_COHERENCES
+from exudyn_models.roads.random import ROAD_CLASSES
+from exudyn_models.studies.case_fields import HARMONIC_SWEEP_FIELDS, LIMIT_FIELDS, RANDOM_ROAD_FIELDS, TRANSIENT_FIELDS
+from exudyn_models.studies.fields import CaseField, by_option
 from exudyn_models.studies.registry import ANALYSES
 from ridebio.cli import commands
 
@@ -95,32 +94,43 @@ def _count(name: str, low: int = 1):
     return parse
 
 
-def _finite(name: str):
-    """argparse type: any finite number."""
+def _field_type(declared: CaseField):
+    """argparse type of a case field's option: its own parse and range check
+    (:meth:`~exudyn_models.studies.fields.CaseField.parse`)."""
     def parse(text):
         try:
-            value = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} must be a number, got {text!r}") from None
-        if not math.isfinite(value):
-            raise argparse.ArgumentTypeError(f"{name} = {text} is out of range: allowed a finite number")
-        return value
+            return declared.parse(text)
+        except ParameterError as err:
+            raise argparse.ArgumentTypeError(str(err)) from None
     return parse
+
+
+def add_field(p, fields: tuple, option: str, **changes) -> None:
+    """Add the option of the case field ``option`` of ``fields`` to ``p``: its type and range,
+    choices, default and help from the declaration (:mod:`exudyn_models.studies.case_fields`);
+    ``changes``: argparse settings of this command (``required``, a narrower ``choices``, ...)."""
+    declared = by_option(fields, option)
+    if declared.kind is bool:
+        settings = {"action": "store_true", "help": declared.help}
+    elif isinstance(declared.kind, tuple):
+        settings = {"choices": declared.kind, "default": declared.default, "help": declared.help_text()}
+    else:
+        settings = {"type": _field_type(declared), "default": declared.default, "help": declared.help_text()}
+    p.add_argument(option, **{**settings, **changes})
 
 
 def _add_limits(p, steps: bool = False, cases: bool = False, timeout: bool = False) -> None:
     """The cost-limit options of a subcommand (:mod:`exudyn_models.core.limits`)."""
     if steps:
-        p.add_argument("--max-steps", type=_count("--max-steps"), default=MAX_STEPS,
-                       help=f"refuse a run of more time steps than this (default {MAX_STEPS:,})")
+        add_field(p, TRANSIENT_FIELDS, "--max-steps", help=f"refuse a run of more time steps than this (default "
+                                                           f"{MAX_STEPS:,})")
     if cases:
-        p.add_argument("--max-cases", type=_count("--max-cases"),
-                       help=f"refuse a study of more cases than this (default: a study file's [run] max_cases, "
-                            f"else {MAX_CASES:,})")
+        add_field(p, LIMIT_FIELDS, "--max-cases", help=f"refuse a study of more cases than this (default: a study "
+                                                       f"file's [run] max_cases, else {MAX_CASES:,})")
     if timeout:
-        p.add_argument("--case-timeout", type=_number("--case-timeout", strict=True), metavar="S",
-                       help="record a case still running after S seconds [s] as failed (TimeoutError) and go on "
-                            "(default: a study file's [run] case_timeout_s, else none)")
+        add_field(p, LIMIT_FIELDS, "--case-timeout", metavar="S",
+                  help="record a case still running after S seconds [s] as failed (TimeoutError) and go on "
+                       "(default: a study file's [run] case_timeout_s, else none)")
 
 
 HARMONIC_MODELS = ANALYSES["harmonic-sweep"].models
@@ -158,11 +168,6 @@ def _left_right_phase(text: str) -> float:
         raise argparse.ArgumentTypeError(f"--left-right-phase = {text} is out of range: allowed in, anti or a finite "
                                          "number of degrees")
     return math.radians(degrees)
-
-
-SETTLING_HELP = ("how each frequency's transient is settled: extrapolated (default; jumps to the limit the "
-                 "once-per-period samples extrapolate to) or integrated (integrates until they repeat, the paper's "
-                 "method; about 4x the forcing periods)")
 
 
 LEFT_RIGHT_PHASE_HELP = ("full car: the right track's sine ahead of the left one: in (in phase), anti (antiphase) or "
@@ -207,33 +212,17 @@ def build_parser() -> argparse.ArgumentParser:
                        description="Run a model (the coupled quarter car, the half car or the full car, with their passengers) "
                                    "over an isolated road irregularity, eq. (8): a bump, a pothole or a phase "
                                    "between.", parents=[OUTPUT, VEHICLE, DAMPER])
-    b.add_argument("--amplitude", type=_number("--amplitude", strict=False), required=True,
-                   help="height of the irregularity x_g [m]")
-    b.add_argument("--model", choices=PASSENGER_ON_ROAD_MODELS, default="coupled",
-                   help=model_help(PASSENGER_ON_ROAD_MODELS, "The half and full cars need --speed-kmh and --length: "
-                                   "the rear wheels meet the bump wheelbase / v0 later."))
-    b.add_argument("--side", choices=SIDES, default="both",
-                   help="full car: the irregularity under the left wheels only, the right ones only, or both "
-                        "(default)")
-    b.add_argument("--right-delay-s", type=_finite("--right-delay-s"), metavar="S",
-                   help="full car, both sides: the right wheels meet the irregularity S seconds after the left "
-                        "ones [s] (a crossing at an angle; negative: the right side first)")
-    b.add_argument("--frequency", type=_number("--frequency", strict=True),
-                   help="omega / 2 pi [Hz] of the irregularity (its duration tau = 1 / (2 f))")
-    b.add_argument("--speed-kmh", type=_number("--speed-kmh", strict=True),
-                   help="instead of --frequency: vehicle speed v0 [km/h], with --length")
-    b.add_argument("--length", type=_number("--length", strict=True),
-                   help="instead of --frequency: irregularity length l [m]; omega = pi v0 / l")
+    add_field(b, TRANSIENT_FIELDS, "--amplitude", required=True)
+    add_field(b, TRANSIENT_FIELDS, "--model", choices=PASSENGER_ON_ROAD_MODELS,
+              help=model_help(PASSENGER_ON_ROAD_MODELS, "The half and full cars need --speed-kmh and --length: "
+                              "the rear wheels meet the bump wheelbase / v0 later."))
+    for option in ("--side", "--right-delay-s", "--frequency", "--speed-kmh", "--length"):
+        add_field(b, TRANSIENT_FIELDS, option, **({"metavar": "S"} if option == "--right-delay-s" else {}))
     phase = b.add_mutually_exclusive_group()
-    phase.add_argument("--phase", type=_finite("--phase"), default=0.0, help="phi [rad]: 0 bump (default), pi pothole")
+    add_field(phase, TRANSIENT_FIELDS, "--phase")
     phase.add_argument("--pothole", action="store_const", dest="phase", const=math.pi, help="same as --phase pi")
-    b.add_argument("--duration", type=_number("--duration", strict=True), default=3.0, help="simulated time [s] (default 3)")
-    b.add_argument("--step", type=_number("--step", strict=True),
-                   help=f"time step [s] (default {DEFAULT_STEP_S:g}, or tau / {STEPS_PER_CROSSING} if shorter)")
-    b.add_argument("--check-accuracy", action="store_true",
-                   help="also run at half the step and report the estimated errors (key 'accuracy')")
-    b.add_argument("--user-functions", choices=USER_FUNCTIONS, default="symbolic",
-                   help="Exudyn user functions: compiled symbolic (default) or Python")
+    for option in ("--duration", "--step", "--check-accuracy", "--user-functions"):
+        add_field(b, TRANSIENT_FIELDS, option)
     b.add_argument("--out", type=_writable_folder, help="folder for histories (.nc, .csv), plot and summary")
     b.set_defaults(run=commands.bump_command)
 
@@ -269,7 +258,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--workers", type=_count("--workers"), help="workers of the sweeps (default: all cores)")
     r.add_argument("--no-harmonic", action="store_true",
                    help="skip Figs. 10-13 (the harmonic sweeps take about 3 minutes on 2 cores)")
-    r.add_argument("--settling", choices=SETTLING, default="extrapolated", help=SETTLING_HELP)
+    add_field(r, HARMONIC_SWEEP_FIELDS, "--settling")
     r.add_argument("--no-random", action="store_true",
                    help="skip Figs. 14-16 (the random-road ensembles take about 8 minutes on 2 cores)")
     r.add_argument("--road-start", action="store_true",
@@ -282,18 +271,13 @@ def build_parser() -> argparse.ArgumentParser:
     sw = sub.add_parser("sweep", help="harmonic road: steady state over a frequency range (sequential continuation)",
                         description="Steady-state response to a harmonic road, frequency by frequency, each starting "
                                     "from the previous one's final state (Section 3.2).", parents=[OUTPUT, VEHICLE, DAMPER, WORKERS])
-    sw.add_argument("--amplitude", type=_number("--amplitude", strict=True), required=True,
-                    help="amplitude of the sine road x_g [m]")
-    sw.add_argument("--fmin", type=_number("--fmin", strict=True), required=True, help="lowest frequency [Hz]")
-    sw.add_argument("--fmax", type=_number("--fmax", strict=True), required=True, help="highest frequency [Hz]")
-    sw.add_argument("--df", type=_number("--df", strict=True), required=True, help="frequency step [Hz]")
-    sw.add_argument("--direction", choices=["up", "down", "both"], default="both",
-                    help="sweep up, down, or both (default), each continued from its own end")
-    sw.add_argument("--model", choices=HARMONIC_MODELS, default="coupled", help=HARMONIC_MODEL_HELP)
-    sw.add_argument("--speed-kmh", type=_number("--speed-kmh", strict=True),
-                    help="v0 [km/h]: the road's wavelength is v0 / f; the half and full cars need it (rear axle delay)")
+    for option in ("--amplitude", "--fmin", "--fmax", "--df"):
+        add_field(sw, HARMONIC_SWEEP_FIELDS, option, required=True)
+    add_field(sw, HARMONIC_SWEEP_FIELDS, "--direction")
+    add_field(sw, HARMONIC_SWEEP_FIELDS, "--model", help=HARMONIC_MODEL_HELP)
+    add_field(sw, HARMONIC_SWEEP_FIELDS, "--speed-kmh")
     sw.add_argument("--left-right-phase", type=_left_right_phase, metavar="in|anti|DEG", help=LEFT_RIGHT_PHASE_HELP)
-    sw.add_argument("--settling", choices=SETTLING, default="extrapolated", help=SETTLING_HELP)
+    add_field(sw, HARMONIC_SWEEP_FIELDS, "--settling")
     sw.add_argument("--calibration", choices=CALIBRATIONS, default="tangent",
                     help="calibration of the linear comparison curves (the nonlinear model is not changed)")
     sw.add_argument("--out", type=_writable_folder, help="folder for sweep_*.nc, the figures and sweep_points.json")
@@ -302,8 +286,7 @@ def build_parser() -> argparse.ArgumentParser:
     br = sub.add_parser("branch", help="harmonic road: follow periodic orbits by shooting, with their stability",
                         description="Shooting (Newton on the stroboscopic map) and pseudo-arclength continuation of a "
                                     "period-n branch, with Floquet multipliers and bifurcations.", parents=[OUTPUT, VEHICLE, DAMPER])
-    br.add_argument("--amplitude", type=_number("--amplitude", strict=True), required=True,
-                    help="amplitude of the sine road x_g [m]")
+    add_field(br, HARMONIC_SWEEP_FIELDS, "--amplitude", required=True)
     br.add_argument("--fstart", type=_number("--fstart", strict=True), required=True,
                     help="frequency [Hz] of the first orbit (taken from a settled integration)")
     br.add_argument("--fstop", type=_number("--fstop", strict=True), required=True, help="frequency [Hz] to continue to")
@@ -311,9 +294,8 @@ def build_parser() -> argparse.ArgumentParser:
     br.add_argument("--ds", type=_number("--ds", strict=True), default=0.05,
                     help="pseudo-arclength step in scaled units [-]: the frequency in Hz, each coordinate by its "
                          "range, so about the frequency step [Hz] where the branch is flat (default 0.05)")
-    br.add_argument("--model", choices=HARMONIC_MODELS, default="coupled", help=HARMONIC_MODEL_HELP)
-    br.add_argument("--speed-kmh", type=_number("--speed-kmh", strict=True),
-                    help="v0 [km/h]: the road's wavelength is v0 / f; the half and full cars need it (rear axle delay)")
+    add_field(br, HARMONIC_SWEEP_FIELDS, "--model", help=HARMONIC_MODEL_HELP)
+    add_field(br, HARMONIC_SWEEP_FIELDS, "--speed-kmh")
     br.add_argument("--left-right-phase", type=_left_right_phase, metavar="in|anti|DEG", help=LEFT_RIGHT_PHASE_HELP)
     br.add_argument("--out", type=_writable_folder, help="folder for branch.nc and branch.png")
     br.set_defaults(run=commands.branch_command)
@@ -321,32 +303,16 @@ def build_parser() -> argparse.ArgumentParser:
     rd = sub.add_parser("random", help="random road: a Monte Carlo ensemble against linear theory (Section 3.3)",
                         description="Ensemble of random road samples (eqs. (10), (12)) through the study engine; "
                                     "acceleration PSDs against eq. (11), large-amplitude samples.", parents=[OUTPUT, VEHICLE, DAMPER, WORKERS])
-    rd.add_argument("--road-class", choices=list("ABCDEFGH"),
-                    help="road class: S_g(Omega_ref) = 4e-6 x 4^k [m^2/(cycle/m)] for class k = 0 (A) .. 7 (H)")
-    rd.add_argument("--sg-ref", type=_number("--sg-ref", strict=True), help="S_g(Omega_ref) [m^2/(cycle/m)] instead of a class")
-    rd.add_argument("--sg-unit", choices=["cycle", "rad"], default="cycle",
-                    help="read S_g(Omega_ref) (and the class values) per cycle/m, the paper's stated unit "
-                         "(default), or per rad/m (2 pi times rougher)")
-    rd.add_argument("--speed-kmh", type=_number("--speed-kmh", strict=True), required=True, help="v0 [km/h]")
-    rd.add_argument("--samples", type=_count("--samples"), default=10, help="number of samples (default 10)")
-    rd.add_argument("--seed", type=_count("--seed", low=0), default=0, help="ensemble seed (default 0)")
-    rd.add_argument("--length", type=_number("--length", strict=True), default=2000.0,
-                    help="road length L per sample [m] (default 2000)")
-    rd.add_argument("--fmax", type=_number("--fmax", strict=True), default=25.0,
-                    help="highest road frequency [Hz] (default 25)")
-    rd.add_argument("--model", choices=ANALYSES["random-road"].models, default="coupled",
-                    help=model_help(ANALYSES["random-road"].models, "The full car runs on two correlated tracks."))
-    rd.add_argument("--coherence", choices=TRACK_COHERENCES,
-                    help="full car: the left-right coherence of the two tracks: isotropic (from the single-track "
-                         "spectrum and the track width, the default) or power-law")
-    rd.add_argument("--track-width", type=_number("--track-width", strict=True), metavar="B",
-                    help="full car: distance B between the two tracks [m] (default: the car's front track)")
-    rd.add_argument("--ramp-s", type=_number("--ramp-s", strict=False), metavar="S",
-                    help="fade-in of each sample's road [s] (raised cosine; default 2, a car already driving); 0 "
-                         "applies eq. (12) abruptly at t = 0 to the car at static equilibrium and at rest")
-    rd.add_argument("--discard-s", type=_number("--discard-s", strict=False), metavar="S",
-                    help="start of each sample left out of its PSD, RMS and ISO 2631-1 values [s] (default 5: the "
-                         "fade-in and its transient); 0 keeps the whole record")
+    add_field(rd, RANDOM_ROAD_FIELDS, "--road-class", choices=list(ROAD_CLASSES))
+    for option in ("--sg-ref", "--sg-unit"):
+        add_field(rd, RANDOM_ROAD_FIELDS, option)
+    add_field(rd, RANDOM_ROAD_FIELDS, "--speed-kmh", required=True)
+    for option in ("--samples", "--seed", "--length", "--fmax"):
+        add_field(rd, RANDOM_ROAD_FIELDS, option)
+    add_field(rd, RANDOM_ROAD_FIELDS, "--model", help=model_help(ANALYSES["random-road"].models,
+                                                                 "The full car runs on two correlated tracks."))
+    for option, metavar in (("--coherence", None), ("--track-width", "B"), ("--ramp-s", "S"), ("--discard-s", "S")):
+        add_field(rd, RANDOM_ROAD_FIELDS, option, **({"metavar": metavar} if metavar else {}))
     rd.add_argument("--out", type=_writable_folder, help="folder for the samples, ensemble.nc, ensemble_psd.png")
     rd.add_argument("--sample", type=_count("--sample", low=0), help="rerun only sample K of the ensemble (same --seed, --samples) "
                     "and write its histories and road harmonics to --out")
@@ -360,16 +326,11 @@ def build_parser() -> argparse.ArgumentParser:
                                     "the first 2 s.", parents=[OUTPUT, VEHICLE, DAMPER])
     pr.add_argument("file", type=Path, help="profile file: distance [m], elevation [m] per line (full car: also "
                                             "distance, left elevation, right elevation [m])")
-    pr.add_argument("--speed-kmh", type=_number("--speed-kmh", strict=True), required=True, help="v0 [km/h]")
-    pr.add_argument("--model", choices=PASSENGER_ON_ROAD_MODELS, default="coupled",
-                    help=model_help(PASSENGER_ON_ROAD_MODELS))
-    pr.add_argument("--detrend", choices=["linear", "none"], default="linear",
-                    help="remove the profile's linear trend (grade), default, or keep it")
-    pr.add_argument("--step", type=_number("--step", strict=True), help="time step [s] (default 1 ms)")
-    pr.add_argument("--elevation-scale", type=_number("--elevation-scale", strict=True), metavar="FACTOR",
-                    help="factor from the file's elevation unit to metres [m per unit]: 0.001 for a file in mm, "
-                         "1 to read values that look like mm as metres (default: the file is in m, and one "
-                         "evidently in mm is refused)")
+    add_field(pr, TRANSIENT_FIELDS, "--speed-kmh", required=True, help="vehicle speed v0 [km/h]")
+    add_field(pr, TRANSIENT_FIELDS, "--model", choices=PASSENGER_ON_ROAD_MODELS, help=model_help(PASSENGER_ON_ROAD_MODELS))
+    for option in ("--detrend", "--step"):
+        add_field(pr, TRANSIENT_FIELDS, option)
+    add_field(pr, TRANSIENT_FIELDS, "--elevation-scale", metavar="FACTOR")
     pr.add_argument("--out", type=_writable_folder, help="folder for histories (.nc, .csv), profile_run.png, summary.json")
     pr.set_defaults(run=commands.profile_command)
 
