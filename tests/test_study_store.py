@@ -4,14 +4,16 @@ import copy
 import json
 import shutil
 import signal
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
 import xarray as xr
 
 from exudyn_models.studies.cases import DEFAULT_SPEC, run_case, transient_case
-from exudyn_models.studies.engine import make_case, run_study
+from exudyn_models.studies.engine import STORE_FORMAT, make_case, run_study
 from exudyn_models.studies.study_file import load_study
 
 
@@ -49,7 +51,18 @@ DAMAGE = {
     "spec edited": (lambda p: edit(p, lambda r: r["spec"]["parameters"].update(k3=3e5)), "its spec is not the case's"),
     "scalar edited": (lambda p: edit(p, lambda r: r["scalars"].update(hic15="0.1")), "scalars.hic15 = '0.1'"),
     "older format": (lambda p: edit(p, lambda r: r.pop("store_format")), "store_format = None"),
+    "format 1, no checksum": (lambda p: edit(p, lambda r: r.update(store_format=1) or r.pop("checksum")),
+                              "store_format = 1"),
     "not an object": (lambda p: p.write_text("[1, 2]"), "not a JSON object"),
+    "scalar x10": (lambda p: edit(p, lambda r: r["scalars"].update(hic15=10 * r["scalars"]["hic15"])),
+                   "does not match its checksum"),
+    "scalar null": (lambda p: edit(p, lambda r: r["scalars"].update(hic15=None)), "does not match its checksum"),
+    "scalar NaN": (lambda p: edit(p, lambda r: r["scalars"].update(hic15=float("nan"))), "does not match its checksum"),
+    "scalar missing": (lambda p: edit(p, lambda r: r["scalars"].pop("hic15")), "does not match its checksum"),
+    "stale reduction": (lambda p: edit(p, lambda r: r.update(format_version=r["format_version"] - 1)),
+                        "format_version = "),
+    "checksum edited too": (lambda p: edit(p, lambda r: r["scalars"].update(hic15=0.0) or r.update(checksum="0" * 64)),
+                            "does not match its checksum"),
 }
 
 
@@ -83,10 +96,10 @@ def test_missing_or_damaged_histories_make_the_record_incomplete(tmp_path, capsy
     again = run_study(cases, tmp_path, run_case, workers=1, progress=False)
     assert again.computed == 2 and not again.failed
     reasons = {e["file"]: e["reason"] for e in again.quarantined}
-    assert f"{gone.name}, its dataset (histories), is missing" in reasons[str(gone.with_suffix(".json"))]
-    assert "does not open as NetCDF" in reasons[str(cut.with_suffix(".json"))]
+    assert f"{gone.name}, its dataset, is missing" in reasons[str(gone.with_suffix(".json"))]
+    assert "does not match the record's dataset_sha256" in reasons[str(cut.with_suffix(".json"))]
     assert "belongs to" in reasons[str(cut)]                 # the damaged .nc goes with its record
-    assert "does not open as NetCDF" in capsys.readouterr().err
+    assert "does not match the record's dataset_sha256" in capsys.readouterr().err
     with xr.open_dataset(cut) as ds:
         assert ds.sizes["time"] > 0
 
@@ -101,7 +114,7 @@ def test_a_bad_failure_record_is_quarantined_and_the_case_retried(tmp_path):
     again = run_study(cases, tmp_path, run_case, workers=1, progress=False)
     assert [e["file"] for e in again.quarantined] == [str(failure)]
     assert again.computed == 0 and len(again.failed) == 1 and "k3 = -1.0 is out of range" in again.failed[0]["error"]
-    assert json.loads(failure.read_text())["store_format"] == 1
+    assert json.loads(failure.read_text())["store_format"] == STORE_FORMAT
 
 
 def test_stray_files_of_a_killed_write_do_not_stop_a_rerun(tmp_path):
@@ -177,3 +190,78 @@ def test_a_killed_and_damaged_study_reruns_to_the_uninterrupted_results(tmp_path
     assert got.keys() == expected.keys() and len(got) > 5
     for name in got:
         np.testing.assert_array_equal(got[name], expected[name], err_msg=name)
+
+
+def _scale_netcdf_peaks(path, factor):
+    """Rewrite a record's dataset with every float variable scaled: still a valid NetCDF file."""
+    with xr.open_dataset(path) as ds:
+        scaled = ds.load()
+    for name in scaled.data_vars:
+        if scaled[name].dtype.kind == "f":
+            scaled[name] = scaled[name] * factor
+    path.unlink()
+    scaled.to_netcdf(path, engine="scipy")
+
+
+@pytest.mark.parametrize("kind", ["another record's dataset", "peaks x3 in a valid file", "dataset_file null, deleted"])
+def test_a_replaced_or_edited_dataset_is_quarantined_with_its_record(tmp_path, kind):
+    """What the store reuses is what it wrote: a dataset swapped for another case's, a dataset
+    edited into another valid NetCDF file, or a record pointing nowhere are caught by the
+    dataset's SHA-256 in the (checksummed) record, and the case is computed again to the same values."""
+    cases = cheap_cases(2, histories=True)
+    run_study(cases, tmp_path, run_case, workers=1, progress=False)
+    first = {c.case_id: scalars(tmp_path / "cases" / f"{c.case_id}.nc") for c in cases}
+    own, other = (tmp_path / "cases" / f"{c.case_id}.nc" for c in cases)
+    if kind == "another record's dataset":
+        shutil.copy(other, own)
+        expected = "does not match the record's dataset_sha256"
+    elif kind == "peaks x3 in a valid file":
+        _scale_netcdf_peaks(own, 3.0)
+        expected = "does not match the record's dataset_sha256"
+    else:
+        edit(own.with_suffix(".json"), lambda r: r.update(dataset_file=None))
+        own.unlink()
+        expected = "does not match its checksum"
+    again = run_study(cases, tmp_path, run_case, workers=1, progress=False)
+    assert again.computed == 1 and again.skipped == 1 and not again.failed
+    assert expected in {e["file"]: e["reason"] for e in again.quarantined}[str(own.with_suffix(".json"))]
+    got = scalars(own)
+    assert all(np.array_equal(got[k], first[cases[0].case_id][k], equal_nan=True) for k in got)
+
+
+def test_a_record_of_a_journey_edited_by_hand_does_not_move_its_verdicts(tmp_path, ridebio_cli):
+    """The issue's case: one seat's stored Wk energy x10 moved A(8) from 0.164 to 0.380 m/s^2 on
+    the rerun ("2 already done, 0 computed"); now the record is quarantined, recomputed, and the
+    verdicts are those of the first run."""
+    study = tmp_path / "journey.toml"
+    study.write_text('[study]\nname = "edited"\nanalysis = "journey"\n[model]\nname = "half-car"\n'
+                     '[[segment]]\nname = "bumps"\ntype = "bump"\namplitude_m = 0.04\nlength_m = 0.5\n'
+                     'speed_kmh = 30.0\ncount = 20\n[exposure]\njourneys_per_day = 2\n')
+    out = tmp_path / "out"
+    first = ridebio_cli.json("journey", study, "--out", out, "--workers", "1", "--json")
+    record = next((out / "cases").glob("*.json"))
+    edit(record, lambda r: r["scalars"].update({k: 10 * v for k, v in r["scalars"].items()
+                                                if k.endswith("wk_energy_m2_s3")}))
+    again = ridebio_cli.json("journey", study, "--out", out, "--workers", "1", "--json")
+    assert again["computed"] == 1 and str(record) in [q["file"] for q in again["quarantined"]]
+    assert again["journeys"] == first["journeys"]
+
+
+def test_quarantine_moves_across_file_systems(tmp_path):
+    """With ``cases/`` on another file system (a symlink into /dev/shm), a damaged record is
+    moved to quarantine/ by copy and delete (a rename fails there with EXDEV) and the rerun ends."""
+    shm = Path("/dev/shm")
+    if not shm.is_dir() or shm.stat().st_dev == tmp_path.stat().st_dev:
+        pytest.skip("no second file system here")
+    elsewhere = Path(tempfile.mkdtemp(dir=shm))
+    try:
+        (tmp_path / "cases").symlink_to(elsewhere, target_is_directory=True)
+        cases = cheap_cases(2)
+        run_study(cases, tmp_path, run_case, workers=1, progress=False)
+        edit(elsewhere / f"{cases[0].case_id}.json", lambda r: r["scalars"].update(hic15=1.0))
+        again = run_study(cases, tmp_path, run_case, workers=1, progress=False)
+        assert again.computed == 1 and len(again.quarantined) == 1
+        assert not (elsewhere / f"{cases[0].case_id}.json.tmp").exists()
+        assert len(list((tmp_path / "quarantine").iterdir())) == 1
+    finally:
+        shutil.rmtree(elsewhere, ignore_errors=True)

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import errno
 import hashlib
 import itertools
 import json
@@ -33,6 +34,7 @@ import math
 import multiprocessing
 import os
 import re
+import shutil
 import signal
 import sys
 import time
@@ -43,12 +45,13 @@ from pathlib import Path
 from typing import Callable
 
 import numpy as np
-from scipy.io import netcdf_file
 
+from exudyn_models.core import json_output
 from exudyn_models.core.errors import InputError, RidebioError
 from exudyn_models.core.files import write_json, write_netcdf
 from exudyn_models.core.progress import ProgressFactory, progress_factory
 from exudyn_models.model.parameters import HalfCarParameters, ModelParameters
+from exudyn_models.studies.registry import CASE_FORMAT_VERSIONS
 from postprocess.datasets.described import describe, scalar_attributes
 
 CHUNKS_PER_WORKER = 4
@@ -152,8 +155,31 @@ def _guarded(runner: Callable, spec: dict) -> dict:
     return out
 
 
-STORE_FORMAT = 1
-"""Version of the case and failure records; a record without it (or of another) is not trusted."""
+STORE_FORMAT = 2
+"""Version of the case and failure records; a record without it (or of another) is not trusted.
+Format 2 added the content checksums (``checksum``, ``dataset_sha256``) and ``format_version``:
+records of format 1 cannot be verified and are computed again."""
+
+
+def record_checksum(record: dict) -> str:
+    """SHA-256 of a record's content as stored (its JSON, keys sorted, without ``checksum``):
+    what :meth:`_Store.problem` recomputes to find an edited or damaged record."""
+    stored = json.loads(json_output.dumps({k: v for k, v in record.items() if k != "checksum"}))   # NaN as null
+    return hashlib.sha256(json.dumps(stored, sort_keys=True, separators=(",", ":")).encode()).hexdigest()
+
+
+def file_sha256(path: Path) -> str:
+    """SHA-256 of a file's bytes (a record's dataset)."""
+    digest = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
+
+
+def _format_version(spec: dict) -> int | None:
+    """The case format version of a spec's analysis (:data:`~exudyn_models.studies.registry.CASE_FORMAT_VERSIONS`)."""
+    return CASE_FORMAT_VERSIONS.get(spec.get("analysis", "transient")) if isinstance(spec, dict) else None
 
 
 def _canonical(spec) -> str:
@@ -161,15 +187,15 @@ def _canonical(spec) -> str:
     return json.dumps(_normalised(spec), sort_keys=True)
 
 
-def _netcdf_problem(path: Path) -> str | None:
-    """Why a NetCDF file cannot be read (None if it can): its header and the extent of every
-    variable are checked, the data are not read (a memory map, so cheap for long histories)."""
+def _move(source: Path, target: Path) -> None:
+    """Move a file, also to another file system (a rename there fails with EXDEV: copy, then delete)."""
     try:
-        with netcdf_file(path, "r", mmap=True):
-            pass                         # the variables are mapped on opening: a truncated file has raised
-    except Exception as err:  # noqa: BLE001 - whatever is wrong with the file, the case is recomputed
-        return f"{path.name} does not open as NetCDF ({type(err).__name__}: {err})"
-    return None
+        os.replace(source, target)
+    except OSError as err:
+        if err.errno != errno.EXDEV:
+            raise
+        shutil.copy2(source, target)
+        source.unlink()
 
 
 def _stale_tmp(path: Path) -> bool:
@@ -232,9 +258,12 @@ class _Store:
 
     def problem(self, path: Path, case: Case, failure: bool) -> tuple[dict | None, str | None]:
         """(record, None) if the record at ``path`` can be trusted as ``case``'s, (None, None) if
-        there is none, (None, reason) if it is bad: not a JSON object, another case's or
-        another spec's, of another store format, scalars that are not numbers, or a dataset
-        (histories) that it needs and that is missing or does not open."""
+        there is none, (None, reason) if it is bad: not a JSON object, of another store format,
+        another case's or another spec's, of another case format version (a changed reduction),
+        scalars that are not numbers, content that does not match its checksum (an edited
+        value, a null, NaN or missing scalar, a changed ``dataset_file``), or a dataset that is
+        missing or whose bytes do not match the record's ``dataset_sha256`` (replaced, edited,
+        truncated)."""
         try:
             text = path.read_text()
         except FileNotFoundError:
@@ -253,20 +282,29 @@ class _Store:
             return None, f"case_id = {record.get('case_id')!r} is not the file's {case.case_id!r} (a copy?)"
         if _canonical(record.get("spec")) != _canonical(case.spec):
             return None, "its spec is not the case's spec (edited, or from another study?)"
-        if failure:
-            return (record, None) if isinstance(record.get("error"), str) else (None, "error: expected a string")
-        scalars = record.get("scalars")
+        if record.get("format_version") != _format_version(case.spec):
+            return None, (f"format_version = {record.get('format_version')!r}: allowed {_format_version(case.spec)} "
+                          "(reduced by another version of the code)")
+        if failure and not isinstance(record.get("error"), str):
+            return None, "error: expected a string"
+        scalars = record.get("scalars") if not failure else {}
         if not isinstance(scalars, dict):
             return None, "scalars: expected an object"
         for name, value in scalars.items():
             if value is not None and (isinstance(value, bool) or not isinstance(value, (int, float))):
                 return None, f"scalars.{name} = {value!r}: expected a number or null"
+        if record.get("checksum") != record_checksum(record):
+            return None, "its content does not match its checksum (edited or damaged)"
+        if failure:
+            return record, None
         nc = path.with_suffix(".nc")
-        needed = record.get("dataset_file") is not None or case.spec.get("output", {}).get("histories")
-        if nc.exists() or needed:
-            reason = _netcdf_problem(nc) if nc.exists() else f"{nc.name}, its dataset (histories), is missing"
-            if reason:
-                return None, reason
+        if record.get("dataset_file") is not None:
+            if not nc.exists():
+                return None, f"{nc.name}, its dataset, is missing"
+            if file_sha256(nc) != record.get("dataset_sha256"):
+                return None, f"{nc.name}, its dataset, does not match the record's dataset_sha256 (replaced or damaged)"
+        elif case.spec.get("output", {}).get("histories"):
+            return None, f"{nc.name}, its dataset (histories), is missing"
         return record, None
 
     def _move_aside(self, path: Path, companion: Path | None, reason: str) -> None:
@@ -280,7 +318,7 @@ class _Store:
                 break
         for p in files:
             target = self.quarantine / (p.name + suffix)
-            os.replace(p, target)
+            _move(p, target)
             why = reason if p == path else f"belongs to {path.name}: {reason}"
             self.quarantined.append({"file": str(p), "moved_to": str(target), "reason": why})
             print(f"warning: {p}: {why}; moved to {target}, the case will be run again", file=sys.stderr)
@@ -289,20 +327,23 @@ class _Store:
         return case.case_id in self._done
 
     def write(self, case: Case, out: dict) -> None:
-        record = {"store_format": STORE_FORMAT, "case_id": case.case_id, "coordinates": case.coordinates,
-                  "spec": case.spec, "settings": out.get("settings", {}), "wall_time_s": out["case_wall_time_s"],
-                  "pid": out["pid"], "finished_at": time.time(), "warnings": out.get("warnings", [])}
+        record = {"store_format": STORE_FORMAT, "case_id": case.case_id, "format_version": _format_version(case.spec),
+                  "coordinates": case.coordinates, "spec": case.spec, "settings": out.get("settings", {}),
+                  "wall_time_s": out["case_wall_time_s"], "pid": out["pid"], "finished_at": time.time(),
+                  "warnings": out.get("warnings", [])}
         failure = self.failures / f"{case.case_id}.json"
         if not out["ok"]:
             record.update(error=out["error"], traceback=out["traceback"])
+            record["checksum"] = record_checksum(record)
             write_json(failure, record)
             self._failed[case.case_id] = record
             return
         record["dataset_file"] = None
         if out.get("dataset") is not None:
-            write_netcdf(self.cases / f"{case.case_id}.nc", out["dataset"])
-            record["dataset_file"] = f"{case.case_id}.nc"
+            nc = write_netcdf(self.cases / f"{case.case_id}.nc", out["dataset"])
+            record.update(dataset_file=nc.name, dataset_sha256=file_sha256(nc))
         record["scalars"] = out["scalars"]
+        record["checksum"] = record_checksum(record)
         write_json(self.cases / f"{case.case_id}.json", record)  # marks it done
         self._done[case.case_id] = record
         failure.unlink(missing_ok=True)
