@@ -158,7 +158,7 @@ type = "bump"
 amplitude_m = 0.02
 frequency_hz = 5
 count = 4
-run_s = 2
+run_s = 2.5
 during = "{during}"
 """
 
@@ -222,3 +222,67 @@ def test_a_journey_runs_end_to_end_and_a_missing_record_marks_it_incomplete(tmp_
     partial = journey_verdicts(again.journeys[0], again.cases, out)
     assert partial["missing_records"][0]["segment"] == "bumps" and not partial["seats"][0]["complete"]
     assert [s["name"] for s in partial["seats"][0]["segments"]] == ["road"]
+
+
+EVENTS_DURING = """
+[study]
+analysis = "journey"
+[model]
+name = "{model}"
+{vehicle}
+[[segment]]
+name = "road"
+type = "random"
+road_class = "B"
+speed_kmh = 60
+duration_s = 900
+record_s = 25
+{random_extra}
+[[segment]]
+name = "potholes"
+type = "pothole"
+amplitude_m = 0.05
+speed_kmh = 10
+length_m = 0.5
+{event_extra}
+"""
+
+
+def _events(tmp_path, model="coupled", vehicle="", random_extra="", event_extra="count = 4\nduring = \"road\""):
+    path = tmp_path / "events.toml"
+    path.write_text(EVENTS_DURING.format(model=model, vehicle=vehicle, random_extra=random_extra,
+                                         event_extra=event_extra))
+    return path
+
+
+@pytest.mark.parametrize("event_extra, words", [
+    ("count = 1000000000\nduring = \"road\"", "segment[1].count = 1000000000 is out of range: the events during 'road' "
+                                              "take 1.8e+08 s to cross, and 'road' lasts 900 s"),
+    ("count = 9223372036854775807", "segment[1].count = 9223372036854775807 is out of range: allowed <= 28800"),
+    ("run_s = 0.01", "segment[1].run_s = 0.01 is out of range: allowed >= 2.18 s (the event takes 0.18 s to pass"),
+])
+def test_events_that_cannot_fit_their_journey_are_refused(tmp_path, event_extra, words):
+    """1e9 potholes of 0.18 s each during 900 s of driving, 2^63 - 1 potholes on their own, or a
+    pothole run cut to 0.01 s (which cut its Wk RMS from 0.418 to 0.0025 m/s^2) are refused."""
+    with pytest.raises(StudyFileError) as err:
+        load_study(_events(tmp_path, event_extra=event_extra))
+    assert words in str(err.value)
+
+
+def test_as_many_events_as_fit_are_taken(tmp_path):
+    study = load_study(_events(tmp_path, event_extra="count = 5000\nduring = \"road\""))     # 5000 x 0.18 s = 900 s
+    assert [s.count for s in study.journeys[0]["segments"]] == [None, 5000]
+
+
+def test_a_journey_needs_a_seated_passenger(tmp_path, ridebio_cli):
+    path = _events(tmp_path, model="full-car", vehicle="[vehicle]\npassengers = []")
+    p = ridebio_cli("journey", path, "--out", tmp_path / "out", "--dry-run")
+    assert p.returncode == 2 and "a journey needs a seated passenger" in p.stderr
+
+
+def test_a_random_segments_discard_s_is_the_start_its_records_leave_out(tmp_path):
+    study = load_study(_events(tmp_path, random_extra="discard_s = 8"))
+    skips = {c.spec["record"]["analysis"]: c.spec["skip_s"] for c in study.cases}
+    assert skips == {"random-road": 8.0, "transient": 0.0}
+    with pytest.raises(StudyFileError, match="record_s = 25.0 is out of range: allowed > discard_s = 30 s"):
+        load_study(_events(tmp_path, random_extra="discard_s = 30"))

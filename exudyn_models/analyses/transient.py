@@ -143,7 +143,7 @@ def _base_roads(road) -> list[tuple[object, float]]:
     return out
 
 
-def _irregularities(road) -> list[tuple[object, float]]:
+def irregularities(road) -> list[tuple[object, float]]:
     """(irregularity, its delay [s]) on each track that has one: a road crossed in a time
     ``tau_s`` [s] (eq. (8), a step), which every wheel must cross within the run."""
     return [(base, delay) for base, delay in _base_roads(road) if hasattr(base, "tau_s")]
@@ -235,7 +235,7 @@ def check_run_grid(road, duration_s: float, step_s: float, rear_delay_s: float =
     until the rear wheel has crossed it (duration_s >= rear_delay_s + tau)."""
     check_positive("duration_s", duration_s)
     check_positive("step_s", step_s)
-    for irregularity, track_delay in _irregularities(road):
+    for irregularity, track_delay in irregularities(road):
         tau, delay = irregularity.tau_s, rear_delay_s + track_delay
         if delay > 0 and duration_s < delay + tau:
             which = "rear axle" if not track_delay else "last wheel"
@@ -264,7 +264,7 @@ def default_step_s(road, model: ChainModel | None = None) -> float:
     torso mode is at 88.7 Hz; 1 ms for the quarter car alone), or tau / STEPS_PER_CROSSING for
     an irregularity crossed faster; no longer than :func:`max_step_s` of the road (a finely
     tabulated road: its point spacing). Without ``model``, the road alone decides."""
-    tau = min((irregularity.tau_s for irregularity, _ in _irregularities(road)), default=np.inf)
+    tau = min((irregularity.tau_s for irregularity, _ in irregularities(road)), default=np.inf)
     step = DEFAULT_STEP_S
     if model is not None and highest_frequency_hz(model) > 0:
         while step * DEFAULT_STEPS_PER_MODE_PERIOD * highest_frequency_hz(model) > 1.0 + 1e-12:

@@ -39,7 +39,7 @@ from exudyn_models.analyses.random_ensemble import (
     check_sample_step,
     sample_seeds,
 )
-from exudyn_models.analyses.transient import MAX_STEPS, check_run_grid, default_step_s
+from exudyn_models.analyses.transient import MAX_STEPS, check_run_grid, default_step_s, irregularities
 from exudyn_models.core.checks import ParameterError, is_finite_number
 from exudyn_models.roads.profile import RAMP_S as PROFILE_RAMP_S
 from exudyn_models.studies.case_spec import named_model, with_profile_points
@@ -58,6 +58,9 @@ DEFAULT_RECORD_S = 60.0
 DEFAULT_EVENT_RUN_S = 3.0
 """Simulated time [s] after an event's start: the seat's response to a bump at 10 Hz has decayed
 below 1 % of its peak within 2 s (the paper's Figs. 5-8 span 3 s)."""
+EVENT_SETTLING_S = 2.0
+"""Least simulated time [s] after an event has passed under the car: the seat's response to a
+bump at 10 Hz decays below 1 % of its peak within 2 s (the reason for DEFAULT_EVENT_RUN_S)."""
 DAY_S = 86400.0
 """A day [s]: no segment, and no day of journeys, lasts longer."""
 DEFAULT_F_MAX_HZ = 25.0
@@ -135,6 +138,9 @@ class Segment:
     count: int | None = None
     during: str | None = None
     table: dict = field(default_factory=dict)
+    crossing_s: float = 0.0
+    """Events: how long all ``count`` of them take to pass under the car [s] (the bound of the
+    events ``during`` another segment, :func:`event_crossing_s`)."""
 
     def describe(self) -> str:
         """One line for the progress and the report."""
@@ -165,10 +171,22 @@ def journey_segments(tables, model_name: str, parameters: dict, vehicle: dict, b
             text = str(err)
             raise ParameterError(text if text.startswith(f"segment[{i}]") else f"segment[{i}] ({names[i]}): {text}") \
                 from None
+    hosts = {o.name: o for o in segments if o.during is None}
     for i, s in enumerate(segments):
-        if s.during is not None and s.during not in [o.name for o in segments if o.during is None]:
+        if s.during is not None and s.during not in hosts:
             raise ParameterError(f"segment[{i}].during = {s.during!r} is out of range: allowed the name of a random "
-                                 f"or profile segment of this journey ({', '.join(o.name for o in segments if o.during is None)})")
+                                 f"or profile segment of this journey ({', '.join(hosts)})")
+    for host in hosts.values():
+        inside = [(i, s) for i, s in enumerate(segments) if s.during == host.name]
+        crossing = sum(s.crossing_s for _, s in inside)
+        if crossing > host.duration_s * (1 + 1e-9):         # the last bit of a float does not count
+            i, s = inside[-1]
+            raise ParameterError(f"segment[{i}].count = {s.count} is out of range: the events during {host.name!r} take "
+                                 f"{crossing:.4g} s to cross, and {host.name!r} lasts {host.duration_s:.4g} s "
+                                 "(events during a segment cannot take longer than it)")
+    if not segments[0].records[0].model().passenger_names():
+        raise ParameterError("vehicle.passengers: a journey needs a seated passenger (its verdicts are per seat); "
+                             "this vehicle has none")
     return segments
 
 
@@ -223,9 +241,12 @@ def _random_segment(i, table, name, model_name, parameters, vehicle, base_dir, s
     driven = _driven_s(i, table, speed)
     records = int(_positive(i, table, "records", integer=True)) if "records" in table else 1
     record_s = float(table.get("record_s", DEFAULT_RECORD_S))
-    if not record_s > DISCARD_S:
-        raise ParameterError(f"segment[{i}].record_s = {record_s!r} is out of range: allowed > {DISCARD_S:g} s "
-                             f"(the first {DISCARD_S:g} s of each record are left out)")
+    discard = float(table.get("discard_s", DISCARD_S))
+    if not discard >= 0:
+        raise ParameterError(f"segment[{i}].discard_s = {discard!r} is out of range: allowed a number >= 0")
+    if not record_s > discard:
+        raise ParameterError(f"segment[{i}].record_s = {record_s!r} is out of range: allowed > discard_s = "
+                             f"{discard:g} s (the first {discard:g} s of each record are left out)")
     road = {k: table[k] for k in ROAD_KEYS if k in table and k != "length_m"}
     road.setdefault("f_max_hz", DEFAULT_F_MAX_HZ)
     road["length_m"] = record_s * speed / 3.6
@@ -234,26 +255,48 @@ def _random_segment(i, table, name, model_name, parameters, vehicle, base_dir, s
     if seed < 0:
         raise ParameterError(f"segment[{i}].seed = {seed} is out of range: allowed an integer >= 0")
     cases = tuple(JourneyRecordCase(RandomRoadCase(road, k, s, model_name, parameters, vehicle, step_s, max_steps),
-                                    DISCARD_S) for k, s in enumerate(sample_seeds(seed, records)))
+                                    discard) for k, s in enumerate(sample_seeds(seed, records)))
     model = cases[0].model()
     check_sample_step(model, step_s)
     check_road_tracks(model, road)
     return Segment(name, "random", cases, driven, driven, None, None, table)
 
 
+def event_crossing_s(model, road) -> float:
+    """How long an event's road takes to pass under the whole car [s]: its duration (tau = l / v0
+    or 1 / (2 f), eq. (8)), after the last wheel's delay (the rear axle wheelbase / v0 later; the
+    right track ``right_delay_s`` later)."""
+    last = max(delay + irregularity.tau_s for irregularity, delay in irregularities(road))
+    return float(max(model.base_delays_s(road.speed_m_s)) + last)
+
+
 def _event_segment(i, table, name, model_name, parameters, vehicle, base_dir, step_s, max_steps) -> Segment:
     count = int(_positive(i, table, "count", integer=True)) if "count" in table else 1
-    run_s = float(_positive(i, table, "run_s")) if "run_s" in table else DEFAULT_EVENT_RUN_S
     if "amplitude_m" not in table:
         raise ParameterError(f"segment[{i}].amplitude_m: missing")
     road = {"type": table["type"], **{k: table[k] for k in ("amplitude_m", "speed_kmh", "length_m", "frequency_hz",
                                                           "side", "right_delay_s") if k in table}}
+    probe = TransientCase(model_name, parameters=parameters, vehicle=vehicle, road=road)
+    model = probe.model()
+    crossing = event_crossing_s(model, build_road(road, model))
+    shortest = crossing + EVENT_SETTLING_S
+    if "run_s" in table:
+        run_s = float(_positive(i, table, "run_s"))
+        if run_s < shortest:
+            raise ParameterError(f"segment[{i}].run_s = {table['run_s']!r} is out of range: allowed >= {shortest:.3g} s "
+                                 f"(the event takes {crossing:.3g} s to pass under the car, and its response "
+                                 f"{EVENT_SETTLING_S:g} s more to decay)")
+    else:
+        run_s = max(DEFAULT_EVENT_RUN_S, shortest)
+    during = table.get("during")
+    if during is None and count * run_s > DAY_S:
+        raise ParameterError(f"segment[{i}].count = {count} is out of range: allowed <= {int(DAY_S // run_s)} "
+                             f"({count} events of {run_s:.3g} s are more than a day, {DAY_S:g} s)")
     case = TransientCase(model_name, parameters=parameters, vehicle=vehicle, road=road, duration_s=run_s,
                          step_s=step_s, max_steps=max_steps)
     _check_transient(case)
-    during = table.get("during")
     return Segment(name, table["type"], (JourneyRecordCase(case, 0.0),), 0.0 if during else count * run_s,
-                   count * run_s, count, during, table)
+                   count * run_s, count, during, table, count * crossing)
 
 
 def _profile_segment(i, table, name, model_name, parameters, vehicle, base_dir, step_s, max_steps) -> Segment:

@@ -49,6 +49,11 @@ VEHICLE_HELP = ("half or full car: change a vehicle value, KEY=VALUE (repeatable
 
 
 def _writable_folder(path: str) -> Path:
+    """argparse type of an output folder: a non-empty path (``''`` would silently mean the current
+    folder: write ``.`` for it) of a folder that is created if needed and can be written."""
+    if not path.strip():
+        raise argparse.ArgumentTypeError(f"folder {path!r} is empty: allowed a folder path ('.' for the current "
+                                         "folder)")
     folder = Path(path)
     try:
         folder.mkdir(parents=True, exist_ok=True)

@@ -11,7 +11,14 @@ from exudyn_models.core.errors import RidebioError
 from exudyn_models.studies.engine import CasesFailed
 from ridebio.cli.options import build_parser
 from ridebio.cli.render import plan_text
-from ridebio.cli.status import EXIT_BAD_INPUT, EXIT_CASES_FAILED, EXIT_INTERNAL, EXIT_INTERRUPTED, EXIT_OK
+from ridebio.cli.status import (
+    EXIT_BAD_INPUT,
+    EXIT_CASES_FAILED,
+    EXIT_ENVIRONMENT,
+    EXIT_INTERNAL,
+    EXIT_INTERRUPTED,
+    EXIT_OK,
+)
 
 
 def _interrupt(signum, frame):
@@ -47,9 +54,13 @@ def main(argv=None) -> int:
     except CasesFailed as err:
         print(f"ridebio: error: {_one_line(err)}", file=sys.stderr)
         return EXIT_CASES_FAILED
-    except (RidebioError, ValueError, OSError, RuntimeError, MemoryError) as err:   # bad input, files, a model's limits
+    except (RidebioError, ValueError, RuntimeError, MemoryError) as err:   # bad input, input files, a model's limits
         print(f"ridebio: error: {_one_line(err)}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except OSError as err:                        # not the input: the disk, the folder, the file system
+        print(f"ridebio: error: {_one_line(err)} (the environment, not the input: free space, permissions)",
+              file=sys.stderr)
+        return EXIT_ENVIRONMENT
     except Exception as err:  # noqa: BLE001 - a bug: one line for the user, the traceback on request
         if os.environ.get("RIDEBIO_DEBUG"):
             raise
