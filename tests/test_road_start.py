@@ -63,7 +63,7 @@ def test_default_ramp_starts_level_and_keeps_the_case_ids():
 
 def test_ramp_s_a_parameter_between_zero_and_the_free_length():
     check_random_road({**ROAD, "ramp_s": 0})
-    check_random_road({**ROAD, "ramp_s": 5.5})
+    check_random_road({**ROAD, "ramp_s": 5.5, "discard_s": 5.5})      # the fade-in left out
     for bad in (-0.1, math.nan, math.inf, 10.0, "2"):
         with pytest.raises(ParameterError, match=r"road\.ramp_s = .* is out of range: allowed a finite number >= 0 "
                                                  r"and below 6\.116 s"):
@@ -126,3 +126,21 @@ def test_seat_separation_counted_in_the_ensemble_summary(tmp_path, capsys):
     saved = json.loads((out / "ensemble.json").read_text())
     assert saved["seat_separation_sample_indices"] == expected
     assert "large_amplitude_samples" in saved
+
+
+def test_a_fade_in_longer_than_the_discarded_start_is_refused(tmp_path, ridebio_cli):
+    """``--ramp-s 12`` with the default ``--discard-s 5`` counted 7 s of fade-in into the
+    statistics (seat RMS 0.769 against 0.815 m/s^2 with ``--discard-s 12``); now it is refused,
+    and a discard of at least the ramp, or 0 (the whole record, asked for), is taken."""
+    base = ("random", "--road-class", "C", "--speed-kmh", "60", "--dry-run", "--json")
+    p = ridebio_cli(*base, "--ramp-s", "12")
+    assert p.returncode == 2
+    assert "road.discard_s = 5 s (the default) is out of range: allowed >= ramp_s = 12 s, or 0" in p.stderr
+    assert "discard_s = 8 s is out of range" in ridebio_cli(*base, "--ramp-s", "12", "--discard-s", "8").stderr
+    for discard in ("12", "0"):
+        assert ridebio_cli(*base, "--ramp-s", "12", "--discard-s", discard).returncode == 0
+    study = tmp_path / "study.toml"
+    study.write_text('[study]\nanalysis = "random-road"\n[road]\nroad_class = "C"\nspeed_kmh = 60.0\n'
+                     'length_m = 1000.0\nf_max_hz = 25.0\nramp_s = 6.0\n[ensemble]\nsamples = 2\n')
+    with pytest.raises(Exception, match=r"road.discard_s = 5 s \(the default\) is out of range"):
+        load_study(study)

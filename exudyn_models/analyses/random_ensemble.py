@@ -158,6 +158,11 @@ def check_random_road(road: dict, step_s: float | None = None, max_steps: int | 
             raise ParameterError(f"road.ramp_s = {ramp!r} is out of range: allowed a finite number >= 0 and below "
                                  f"{longest:.4g} s (the sample lasts {duration:.4g} s, its statistics need "
                                  f"{2 * WELCH_SEGMENT_S:g} s after the fade-in)")
+        if 0 < discard < ramp:                        # 0: the whole record, asked for
+            given = "discard_s" in road
+            raise ParameterError(f"road.discard_s = {discard:g} s{'' if given else ' (the default)'} is out of range: "
+                                 f"allowed >= ramp_s = {ramp:g} s, or 0 for the whole record (the road's fade-in "
+                                 "would count into the statistics)")
 
 
 def check_road_tracks(model, road: dict) -> None:

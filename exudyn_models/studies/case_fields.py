@@ -129,7 +129,7 @@ RANDOM_ROAD_FIELDS = (
               strict=True, option="--track-width", note="default: the car's front track"),
     CaseField("road", "ramp_s", float, "fade-in of each sample's road (raised cosine)", "s", low=0,
               option="--ramp-s", note="default 2, a car already driving; 0 applies eq. (12) abruptly at t = 0 to "
-              "the car at static equilibrium and at rest"),
+              "the car at static equilibrium and at rest; longer than discard_s only with discard_s = 0"),
     CaseField("road", "discard_s", float, "start of each sample left out of its PSD, RMS and ISO 2631-1 values",
               "s", low=0, option="--discard-s", note="default 5: the fade-in and its transient; 0 keeps the whole "
               "record"),
