@@ -9,8 +9,9 @@ from ridebio.paper.reproduction import Reproduction, section_clock
 
 
 def _burn(seconds):
-    end = time.process_time() + seconds
-    while time.process_time() < end:
+    """Work ``seconds`` of this thread's CPU time (the process's other threads do not shorten it)."""
+    end = time.thread_time() + seconds
+    while time.thread_time() < end:
         pass
 
 
@@ -28,8 +29,9 @@ def test_cpu_work_waiting_and_workers_are_told_apart():
             w.join()
     cores = os.cpu_count()
     busy, waiting, two = sections["busy"], sections["waiting"], sections["two workers"]
-    # the process's other threads (a test's dask client before) may add a little CPU to either
-    assert 0.29 <= busy["cpu_s"] <= 1.5 * busy["wall_s"]
+    # the burn is 0.3 s of this thread's CPU and takes about that long; the process's other threads (a
+    # test's dask client before) may add CPU of their own, at most the other cores' over the same wall time
+    assert 0.29 <= busy["cpu_s"] <= cores * busy["wall_s"] * 1.05 and busy["cpu_s"] >= 0.9 * busy["wall_s"]
     assert busy["busy_fraction"] == busy["cpu_s"] / (busy["wall_s"] * cores)
     assert waiting["cpu_s"] < 0.1 and waiting["busy_fraction"] < 0.2
     assert two["cpu_s"] >= 1.2          # the ended workers' 2 x 0.6 s are counted
