@@ -230,7 +230,7 @@ def test_a_replaced_or_edited_dataset_is_quarantined_with_its_record(tmp_path, k
 
 
 def test_a_record_of_a_journey_edited_by_hand_does_not_move_its_verdicts(tmp_path, ridebio_cli):
-    """The issue's case: one seat's stored Wk energy x10 moved A(8) from 0.164 to 0.380 m/s^2 on
+    """A reported case: one seat's stored Wk energy x10 moved A(8) from 0.164 to 0.380 m/s^2 on
     the rerun ("2 already done, 0 computed"); now the record is quarantined, recomputed, and the
     verdicts are those of the first run."""
     study = tmp_path / "journey.toml"
