@@ -29,6 +29,7 @@ def test_a_full_disk_exits_with_the_environment_status_and_leaves_no_half_writte
     assert p.returncode == 4, p.stderr
     [line] = p.stderr.strip().splitlines()
     assert line.startswith("ridebio: error: ") and "the environment, not the input" in line
+    assert f"cannot write {out}" in line and ".tmp" not in line          # the file the user knows
     assert not [f for f in out.iterdir() if ".tmp" in f.name]
     for f in out.iterdir():                      # what was written is whole
         if f.suffix == ".json":

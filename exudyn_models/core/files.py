@@ -17,12 +17,15 @@ from exudyn_models.core import json_output
 @contextlib.contextmanager
 def atomic_path(path) -> Iterator[Path]:
     """A temporary path beside ``path`` to write to; renamed onto ``path`` when the block ends,
-    removed if it raises."""
+    removed if it raises. An OSError (a full disk, a folder that cannot be written) names ``path``,
+    not the temporary file."""
     path = Path(path)
     tmp = path.with_name(f"{path.name}.tmp{os.getpid()}")
     try:
         yield tmp
         os.replace(tmp, path)
+    except OSError as err:
+        raise OSError(err.errno, f"cannot write {path}: {err.strerror or err}") from err
     finally:
         tmp.unlink(missing_ok=True)
 

@@ -276,9 +276,9 @@ def _event_segment(i, table, name, model_name, parameters, vehicle, base_dir, st
         raise ParameterError(f"segment[{i}].amplitude_m: missing")
     road = {"type": table["type"], **{k: table[k] for k in ("amplitude_m", "speed_kmh", "length_m", "frequency_hz",
                                                           "side", "right_delay_s") if k in table}}
-    probe = TransientCase(model_name, parameters=parameters, vehicle=vehicle, road=road)
-    model = probe.model()
-    crossing = event_crossing_s(model, build_road(road, model))
+    model = TransientCase(model_name, parameters=parameters, vehicle=vehicle, road=road).model()
+    built = build_road(road, model)
+    crossing = event_crossing_s(model, built)
     shortest = crossing + EVENT_SETTLING_S
     if "run_s" in table:
         run_s = float(_positive(i, table, "run_s"))
@@ -294,7 +294,7 @@ def _event_segment(i, table, name, model_name, parameters, vehicle, base_dir, st
                              f"({count} events of {run_s:.3g} s are more than a day, {DAY_S:g} s)")
     case = TransientCase(model_name, parameters=parameters, vehicle=vehicle, road=road, duration_s=run_s,
                          step_s=step_s, max_steps=max_steps)
-    _check_transient(case)
+    _check_transient(case, model, built)
     return Segment(name, table["type"], (JourneyRecordCase(case, 0.0),), 0.0 if during else count * run_s,
                    count * run_s, count, during, table, count * crossing)
 
@@ -315,11 +315,12 @@ def _profile_segment(i, table, name, model_name, parameters, vehicle, base_dir, 
                    count, None, table)
 
 
-def _check_transient(case: TransientCase) -> float:
-    """Build the case's model and road and check its time grid (resolving the Wk band); its duration [s]."""
+def _check_transient(case: TransientCase, model=None, road=None) -> float:
+    """Check the case's time grid (resolving the Wk band) on its model and road (built here
+    unless given); its duration [s]."""
     spec = case.to_dict()
-    model = case.model()
-    road = build_road(spec["road"], model)
+    model = case.model() if model is None else model
+    road = build_road(spec["road"], model) if road is None else road
     delays = model.base_delays_s(road.speed_m_s)
     duration = case_duration_s(spec["run"], road)
     step = default_step_s(road, model) if case.step_s is None else case.step_s

@@ -124,6 +124,15 @@ def add_field(p, fields: tuple, option: str, **changes) -> None:
     p.add_argument(option, **{**settings, **changes})
 
 
+def _add_study_run(p, out_help: str) -> None:
+    """The options of a command that runs a study file through the study engine: where, on what."""
+    p.add_argument("--out", type=_writable_folder, required=True, help=out_help)
+    p.add_argument("--workers", type=_count("--workers"),
+                   help="worker processes of a local dask cluster (default: all cores); 1 runs serially in-process")
+    p.add_argument("--scheduler", help="address of an existing dask scheduler, e.g. tcp://host:8786")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
 def _add_limits(p, steps: bool = False, cases: bool = False, timeout: bool = False) -> None:
     """The cost-limit options of a subcommand (:mod:`exudyn_models.core.limits`)."""
     if steps:
@@ -234,11 +243,7 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("run", help="run a study file (TOML) through the study engine",
                        description="Run every case of a study file; resumes where a previous run stopped.", parents=[OUTPUT])
     s.add_argument("study", type=Path, help="study file (TOML), see studies/")
-    s.add_argument("--out", type=_writable_folder, required=True, help="output folder (cases/, results.nc, summary.json)")
-    s.add_argument("--workers", type=_count("--workers"),
-                   help="worker processes of a local dask cluster (default: all cores); 1 runs serially in-process")
-    s.add_argument("--scheduler", help="address of an existing dask scheduler, e.g. tcp://host:8786")
-    s.add_argument("--quiet", action="store_true", help="no progress bar")
+    _add_study_run(s, "output folder (cases/, results.nc, summary.json)")
     s.set_defaults(run=commands.run_command)
 
     j = sub.add_parser("journey", help="a day's journeys: ISO 2631-1 and ISO 2631-5 verdicts per seat",
@@ -247,12 +252,7 @@ def build_parser() -> argparse.ArgumentParser:
                                    "A(8), VDV, the ISO 2631-1 caution zone, comfort, EU 2002/44/EC, ISO 2631-5 S_ed "
                                    "and R, and the model's own spine beside them.", parents=[OUTPUT])
     j.add_argument("study", type=Path, help="journey study file (TOML), see studies/example_journey.toml")
-    j.add_argument("--out", type=_writable_folder, required=True,
-                   help="output folder (cases/, results.nc, journey.json, .md, .csv and figures)")
-    j.add_argument("--workers", type=_count("--workers"),
-                   help="worker processes of a local dask cluster (default: all cores); 1 runs serially in-process")
-    j.add_argument("--scheduler", help="address of an existing dask scheduler, e.g. tcp://host:8786")
-    j.add_argument("--quiet", action="store_true", help="no progress bar")
+    _add_study_run(j, "output folder (cases/, results.nc, journey.json, .md, .csv and figures)")
     j.set_defaults(run=commands.journey_command)
 
     r = sub.add_parser("reproduce", help="write every implemented figure of the paper and a report",
