@@ -54,3 +54,33 @@ def test_an_output_file_that_is_a_symlink_is_replaced_not_written_through(tmp_pa
     assert json.loads(outside.read_text()) == {"keep": 1}
     assert not (out / "summary.json").is_symlink() and "peak_abs_acceleration_m_s2" in json.loads(
         (out / "summary.json").read_text())
+
+
+def _journey(tmp_path, name):
+    path = tmp_path / f"{name}.toml"
+    path.write_text(f'[study]\nname = "{name}"\nanalysis = "journey"\n[model]\nname = "coupled"\n'
+                    '[[segment]]\nname = "bumps"\ntype = "bump"\namplitude_m = 0.04\nfrequency_hz = 10.0\n'
+                    'count = 20\n')
+    return path
+
+
+def test_another_studys_folder_is_refused_or_its_reports_moved_aside(tmp_path, ridebio_cli):
+    """A second study run into the folder of a first one left the first one's journey_* reports
+    beside the new ones; now it is refused naming both studies, and with --overwrite the first
+    one's reports move to replaced-<time>/ (the verified case records stay)."""
+    out = tmp_path / "out"
+    ridebio_cli.json("journey", _journey(tmp_path, "monday"), "--out", out, "--workers", "1", "--json")
+    before = sorted(f.name for f in out.iterdir())
+    p = ridebio_cli("journey", _journey(tmp_path, "tuesday"), "--out", out, "--workers", "1")
+    assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1
+    assert "holds the results of another study (journey-record study 'monday'" in p.stderr and "--overwrite" in p.stderr
+    assert sorted(f.name for f in out.iterdir()) == before                     # nothing touched
+    again = ridebio_cli.json("journey", _journey(tmp_path, "monday"), "--out", out, "--workers", "1", "--json")
+    assert again["skipped"] == 1 and again["computed"] == 0                     # the same study resumes
+    second = ridebio_cli("journey", _journey(tmp_path, "tuesday"), "--out", out, "--workers", "1", "--overwrite")
+    assert second.returncode == 0, second.stderr
+    [aside] = out.glob("replaced-*")
+    assert "summary.json" in {f.name for f in aside.iterdir()} and "cases" not in {f.name for f in aside.iterdir()}
+    assert json.loads((out / ".ridebio-study.json").read_text())["name"] == "tuesday"
+    assert "tuesday" in (out / "study.toml").read_text() and "monday" in (aside / "study.toml").read_text()
+    assert {f.name for f in out.glob("journey*")} == {f.name for f in aside.glob("journey*")} != set()

@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 
 from exudyn_models.analyses.transient import default_step_s, run_transient
+from exudyn_models.core.errors import FileError, InputError
 from exudyn_models.roads.inputs import Delayed, IsolatedIrregularity
-from exudyn_models.roads.profile import prepared_elevation, profile_road, read_profile, roughness
+from exudyn_models.roads.profile import elevation_in_metres, prepared_elevation, profile_road, read_profile, roughness
 from exudyn_models.roads.random import density_per_rad, synthesise_profile
 
 
@@ -282,3 +283,18 @@ def test_a_scale_that_makes_elevations_impossible_is_refused():
         with pytest.raises(ValueError, match=r"elevation_scale = .* makes elevations up to .*allowed a scale"):
             elevation_in_metres(z, e, scale)
     assert np.max(np.abs(elevation_in_metres(z, 1e3 * e, 0.001))) < MAX_ELEVATION_M
+
+
+def test_heights_no_road_can_have_are_refused_with_their_line(tmp_path):
+    """A damaged file's 1e41 m (which ran into a solver failure blamed on the step) is refused
+    when read, naming its line; a smooth file whose values are no metres (20 km) is refused too."""
+    damaged = tmp_path / "damaged.csv"
+    damaged.write_text("distance,elevation\n0,0\n1,0.01\n2,1e41\n3,0\n")
+    with pytest.raises(FileError, match=r"damaged.csv, line 4: '2,1e41': an elevation of 1e\+41 is out of range"):
+        read_profile(damaged)
+    high = tmp_path / "high.csv"
+    high.write_text("".join(f"{0.5 * i} {20000 + 1e-3 * (i % 7)}\n" for i in range(400)))
+    distance, elevation = read_profile(high)
+    with pytest.raises(InputError, match=r"elevations up to 2e\+04 m: allowed within \+-10000 m as metres"):
+        elevation_in_metres(distance, elevation, source=str(high))
+    assert np.ptp(elevation_in_metres(distance, elevation, elevation_scale=0.001)) < 1e-5

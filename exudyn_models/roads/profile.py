@@ -45,6 +45,9 @@ road's roughness (ISO 8608 class H spans a few decimetres), though a long hilly 
 MAX_ELEVATION_M = 1e4
 """Largest elevation of a scaled profile [m] (higher than any road on Earth): a larger one means
 the scale given is wrong."""
+MAX_FILE_ELEVATION = 1e7
+"""Largest elevation a profile file may hold, in its own unit: 10 km in millimetres, so higher
+than any road in any unit a file uses; a damaged file's 1e41 is refused with its line."""
 MAX_MEDIAN_GRADE = 0.5
 """Largest median grade abs(de/dz) between neighbouring points of a profile in metres (50 %): the
 steepest streets are about 35 %, and half of a road is never that steep. The same road in mm is
@@ -117,6 +120,10 @@ def read_profile(path) -> tuple[np.ndarray, np.ndarray]:
             like = f" like the first data line ({columns} columns)" if columns is not None else ""
             raise FileError(f"profile file {path}, line {number}: {text!r}: expected {words} finite numbers "
                              f"({names}){like}")
+        if max(abs(v) for v in values[1:]) > MAX_FILE_ELEVATION:
+            raise FileError(f"profile file {path}, line {number}: {text!r}: an elevation of "
+                             f"{max(values[1:], key=abs):g} is out of range: allowed within +-{MAX_FILE_ELEVATION:g} "
+                             "(10 km in mm; no road is higher, a damaged file can be)")
         columns = len(values)
         rows.append(values)
     if len(rows) < 2:
@@ -175,6 +182,11 @@ def elevation_in_metres(distance_m, elevation, elevation_scale: float | None = N
             f"median grade <= {MAX_MEDIAN_GRADE:g}); the values look like millimetres: divide them by 1000 with "
             "--elevation-scale 0.001 ([road] elevation_scale = 0.001 in a study file; 0.01 for cm), or give 1 to "
             "read them as metres anyway")
+    largest = float(np.max(np.abs(e)))
+    if largest > MAX_ELEVATION_M:
+        raise InputError(f"{source}: elevations up to {largest:.4g} m: allowed within +-{MAX_ELEVATION_M:g} m as metres "
+                         "(higher than any road on Earth); give elevation_scale (--elevation-scale) for the file's unit, "
+                         "0.001 for mm")
     return e
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import sys
 from pathlib import Path
 
 from exudyn_models.analyses.transient import (
@@ -135,22 +136,27 @@ def bump_command(args) -> dict:
     return summary
 
 
-def run_command(args) -> dict:
+def run_command(args, study=None) -> dict:
+    """``ridebio run``: the study file ``args.study`` (``study``: already loaded from it) through the study engine."""
     import contextlib
 
     from exudyn_models.analyses.harmonic import sweep_frequencies
     from exudyn_models.studies.cases import run_case
     from exudyn_models.studies.engine import run_study
+    from exudyn_models.studies.output_folder import claim
     from exudyn_models.studies.progress_files import ProgressFiles
     from exudyn_models.studies.study_file import load_study
 
-    study = load_study(args.study, max_cases=args.max_cases)
+    study = load_study(args.study, max_cases=args.max_cases) if study is None else study
     render.print_warnings(study.attributes.get("warnings", []))
+    analysis = study.cases[0].spec["analysis"]
     if args.dry_run:
         journeys = {"segments": [s.describe() for s in study.journeys[0]["segments"]],
                     "exposure": study.journeys[0]["pattern"].as_dict()} if study.journeys else {}
         return dry_run_plan("run", study=study.name, cases=len(study.cases), grid_axes=study.grid_axes,
-                     analysis=study.cases[0].spec["analysis"] if study.cases else None, **journeys)
+                     analysis=analysis, **journeys)
+    for moved in claim(args.out, study.name, analysis, args.overwrite):
+        print(f"--overwrite: moved {moved.name} of the folder's other study to {moved.parent}", file=sys.stderr)
     write_text(args.out / "study.toml", study.attributes["study_file"])
     sweeps = [c for c in study.cases if c.spec["analysis"] == "harmonic-sweep"]
     per_frequency = bool(sweeps) and not (args.quiet or args.json)
@@ -259,11 +265,12 @@ def _study_journeys(study, out: Path, quiet: bool) -> list:
 def journey_command(args) -> dict:
     from exudyn_models.studies.study_file import StudyFileError, load_study
 
-    kind = load_study(args.study, max_cases=args.max_cases).cases[0].spec["analysis"]
+    study = load_study(args.study, max_cases=args.max_cases)
+    kind = study.cases[0].spec["analysis"]
     if kind != "journey-record":
         raise StudyFileError(f"{args.study}: [study] analysis is not \"journey\" (this file runs "
                              f"{kind} cases: use ridebio run)")
-    return run_command(args)
+    return run_command(args, study)
 
 
 def road_start_command(args) -> dict:

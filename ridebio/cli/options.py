@@ -131,6 +131,9 @@ def _add_study_run(p, out_help: str) -> None:
                    help="worker processes of a local dask cluster (default: all cores); 1 runs serially in-process")
     p.add_argument("--scheduler", help="address of an existing dask scheduler, e.g. tcp://host:8786")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--overwrite", action="store_true",
+                   help="the --out folder holds another study's results: move its reports into "
+                        "replaced-<time>/ and run this study there (its verified case records stay)")
 
 
 def _add_limits(p, steps: bool = False, cases: bool = False, timeout: bool = False) -> None:
