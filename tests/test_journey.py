@@ -286,3 +286,23 @@ def test_a_random_segments_discard_s_is_the_start_its_records_leave_out(tmp_path
     assert skips == {"random-road": 8.0, "transient": 0.0}
     with pytest.raises(StudyFileError, match="record_s = 25.0 is out of range: allowed > discard_s = 30 s"):
         load_study(_events(tmp_path, random_extra="discard_s = 30"))
+
+
+def test_verdicts_built_on_records_with_physics_warnings_carry_them(tmp_path, ridebio_cli):
+    """A 1 m bump drives the stoppers 56 times past their deflection scale and throws the car off
+    the road: the warnings reached stdout only, and the report stated its S_ed without a caveat.
+    Now the journey's JSON, its report and the command's JSON carry them."""
+    study = tmp_path / "big.toml"
+    study.write_text('[study]\nname = "big"\nanalysis = "journey"\n[[segment]]\nname = "huge"\ntype = "bump"\n'
+                     'amplitude_m = 1.0\nfrequency_hz = 10.0\ncount = 3\n'
+                     '[[segment]]\nname = "small"\ntype = "bump"\namplitude_m = 0.02\nfrequency_hz = 10.0\n')
+    out = tmp_path / "out"
+    result = ridebio_cli.json("journey", study, "--out", out, "--workers", "1", "--json")
+    [report] = result["journeys"]
+    [warned] = report["warnings"]                          # the huge bump's record; the small one has none
+    assert warned["segment"] == "huge" and any("stopper" in w for w in warned["warnings"])
+    assert any("off the road" in w for w in warned["warnings"])
+    saved = json.loads((out / "journey.json").read_text())
+    assert saved["warnings"] == report["warnings"]
+    text = (out / "journey.md").read_text()
+    assert "**Caution**" in text and text.index("**Caution**") < text.index("## Verdicts per seat")

@@ -348,11 +348,14 @@ def journey_verdicts(journey: dict, cases: list, out: Path) -> dict:
     a study (``journey``: an entry of :attr:`~exudyn_models.studies.study_file.Study.journeys`, ``cases``
     the study's cases) from the records finished in the study folder ``out``. A record that failed
     or has not run is listed and its seat's verdicts are marked incomplete; a segment without
-    any finished record is left out of them."""
+    any finished record is left out of them. A record whose run left the range where the model
+    means anything (its physics warnings: a stopper driven far past its clearance, a passenger off
+    the seat most of the run, ...) is listed under ``warnings``, and every verdict built on it
+    carries them."""
     model = named_model(journey["model"], journey["parameters"], journey["vehicle"])
     pattern = journey["pattern"]
     per_seat = {name: [] for name in model.passenger_names()}
-    missing = []
+    missing, warned = [], []
     for segment, indices in zip(journey["segments"], journey["cases"]):
         finished = {name: [] for name in per_seat}
         for k, i in enumerate(indices):
@@ -361,8 +364,12 @@ def journey_verdicts(journey: dict, cases: list, out: Path) -> dict:
             if not record.exists():
                 missing.append({"segment": segment.name, "record": k, "case_id": case.case_id})
                 continue
+            stored = json.loads(record.read_text())
+            if stored.get("warnings"):
+                warned.append({"segment": segment.name, "record": k, "case_id": case.case_id,
+                               "warnings": list(stored["warnings"])})
             with xr.open_dataset(Path(out) / "cases" / f"{case.case_id}.nc") as ds:
-                seats = records_from_store(model, json.loads(record.read_text())["scalars"], ds.load())
+                seats = records_from_store(model, stored["scalars"], ds.load())
             for seat in seats:
                 finished[seat.passenger].append(seat)
         for name, records in finished.items():
@@ -376,5 +383,6 @@ def journey_verdicts(journey: dict, cases: list, out: Path) -> dict:
                           "count": s.count, "during": s.during, "records": len(s.records), "table": s.table}
                          for s in journey["segments"]],
             "missing_records": missing,
+            "warnings": warned,
             "seats": [seat_journey(name, segments, journey_s, pattern.as_dict(), missing) for name, segments in
                       per_seat.items() if segments]}

@@ -13,14 +13,25 @@ def _seat_name(seat: dict) -> str:
     return seat["passenger"] or "passenger"
 
 
+def _caution(ax, verdicts: dict) -> None:
+    """A red note in the panel when the verdicts rest on records with physics warnings."""
+    if verdicts.get("warnings"):
+        count = len(verdicts["warnings"])
+        ax.text(0.98, 0.7, f"CAUTION: {count} record{'s' if count > 1 else ''} outside the model's range\n"
+                f"(physics warnings: see the journey's .md / .json)", transform=ax.transAxes, fontsize=8,
+                color="firebrick", ha="right", va="top", bbox={"fc": "white", "ec": "firebrick", "alpha": 0.9})
+
+
 def plot_health_zone(verdicts: dict, path: Path, title: str) -> Path:
     """ISO 2631-1 Figure B.1: the health guidance caution zone of eq. (B.1) and of eq. (B.2) over
-    the daily exposure time, with each seat's day (its Wk-weighted equivalent RMS)."""
+    the daily exposure time, with each seat's day (its Wk-weighted equivalent RMS); a red caution
+    when the verdicts rest on records with physics warnings."""
     durations = np.geomspace(*HGCZ_FIGURE_RANGE_S, 200)
     zones = [health_guidance_zone(1.0, float(t)) for t in durations]
     with plt.rc_context(STYLE):
         fig, axes = panels(1, 1, (7.5, 5.6))
         _health_zone(axes[0, 0], verdicts, durations, zones)
+        _caution(axes[0, 0], verdicts)
         return save(fig, path, f"{title}: ISO 2631-1 Annex B health guidance caution zone, seat surface z")
 
 
@@ -59,6 +70,7 @@ def plot_spine_peaks(verdicts: dict, path: Path, title: str) -> Path:
     with plt.rc_context(STYLE):
         fig, axes = panels(1, len(seats), (4.2 * len(seats) + 1, 4.8), sharey=True)
         _spine_peaks(axes[0], seats)
+        _caution(axes[0][0], verdicts)
         return save(fig, path, f"{title}: per-shock peaks, ISO 2631-5 and the model's spine")
 
 

@@ -249,12 +249,14 @@ def _study_journeys(study, out: Path, quiet: bool) -> list:
             reports.append({"label": j["label"], "coordinates": j["coordinates"], "error": str(err)})
             continue
         reports.append({"label": j["label"], "coordinates": j["coordinates"], "files": [str(f) for f in files],
-                        "missing_records": verdicts["missing_records"],
+                        "missing_records": verdicts["missing_records"], "warnings": verdicts["warnings"],
                         "seats": [render.seat_headline(seat) for seat in verdicts["seats"]]})
         if not quiet:
             print(f"{j['label']}: {verdicts['journey_s'] / 60:.4g} min, x {verdicts['pattern']['journeys_per_day']:g} a day"
                   + (f"; INCOMPLETE, {render.plural(len(verdicts['missing_records']), 'record')} missing"
                      if verdicts["missing_records"] else ""))
+            for w in verdicts["warnings"]:
+                print(f"  CAUTION {w['segment']} record {w['record']}: " + "; ".join(w["warnings"]))
             for seat in reports[-1]["seats"]:
                 print("  " + render.headline_text(seat))
             for f in files:

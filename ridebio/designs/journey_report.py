@@ -60,6 +60,12 @@ def journey_markdown(verdicts: dict, title: str) -> str:
              f"{p['journeys_per_day']:g} a day ({p['journeys_per_day'] * verdicts['journey_s'] / 3600:.3g} h of "
              f"driving), {p['days_per_year']} days a year for {p['exposure_years']} years from age "
              f"{p['start_age_years']}.", ""]
+    if verdicts["warnings"]:
+        lines += ["**Caution**: these records left the range in which the model means anything; the verdicts "
+                  "below are built on them:", ""]
+        lines += [f"- {w['segment']} record {w['record']} ({w['case_id']}): " + "; ".join(w["warnings"])
+                  for w in verdicts["warnings"]]
+        lines.append("")
     if verdicts["missing_records"]:
         lines += ["**Incomplete**: these records failed or have not run; the verdicts leave them out:", ""]
         lines += [f"- {m['segment']} record {m['record']} ({m['case_id']})" for m in verdicts["missing_records"]]
