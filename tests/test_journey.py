@@ -1,6 +1,7 @@
 """Journeys: seat records of synthetic signals against closed forms, their composition over a day
 against hand calculations, the store round trip, the study file's checks, and one run end to end."""
 import json
+import math
 from types import SimpleNamespace
 
 import numpy as np
@@ -306,3 +307,25 @@ def test_verdicts_built_on_records_with_physics_warnings_carry_them(tmp_path, ri
     assert saved["warnings"] == report["warnings"]
     text = (out / "journey.md").read_text()
     assert "**Caution**" in text and text.index("**Caution**") < text.index("## Verdicts per seat")
+
+
+def _profile_journey(tmp_path, spacing_m, points):
+    profile = tmp_path / "road.csv"
+    profile.write_text("".join(f"{spacing_m * i} {0.003 * math.sin(1.3 * i)}\n" for i in range(points)))
+    study = tmp_path / "measured.toml"
+    study.write_text('[study]\nname = "measured"\nanalysis = "journey"\n[[segment]]\nname = "measured"\n'
+                     'type = "profile"\nfile = "road.csv"\nspeed_kmh = 60\n')
+    return study
+
+
+def test_a_profile_too_coarse_for_the_verdicts_is_refused_and_a_coarse_one_carries_its_warning(tmp_path, ridebio_cli):
+    """300 m between points (0.028 Hz at 60 km/h) gave A(8) 0.000 without a word; it is refused.
+    0.5 m (16.7 Hz) runs, with the warning `ridebio profile` gives, in the verdicts and the report."""
+    p = ridebio_cli("journey", _profile_journey(tmp_path, 300.0, 60), "--out", tmp_path / "coarse", "--dry-run")
+    assert p.returncode == 2 and "a point spacing of 300 m resolves the road only up to v0 / (2 dz) = 0.0278 Hz" in p.stderr
+    out = tmp_path / "out"
+    result = ridebio_cli.json("journey", _profile_journey(tmp_path, 0.5, 600), "--out", out, "--workers", "1", "--json")
+    [warned] = result["journeys"][0]["warnings"]
+    assert warned["segment"] == "measured" and warned["record"] is None
+    assert "resolves the road only up to v0 / (2 dz) = 16.7 Hz" in warned["warnings"][0]
+    assert "- measured: a spacing of 0.5 m" in (out / "journey.md").read_text()

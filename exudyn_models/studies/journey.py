@@ -29,6 +29,7 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
 import xarray as xr
 
 from exudyn_models.analyses.random_ensemble import (
@@ -42,6 +43,7 @@ from exudyn_models.analyses.random_ensemble import (
 from exudyn_models.analyses.transient import MAX_STEPS, check_run_grid, default_step_s, irregularities
 from exudyn_models.core.checks import ParameterError, is_finite_number
 from exudyn_models.roads.profile import RAMP_S as PROFILE_RAMP_S
+from exudyn_models.roads.profile import profile_elevation, profile_warnings
 from exudyn_models.studies.case_spec import named_model, with_profile_points
 from exudyn_models.studies.cases import JourneyRecordCase, RandomRoadCase, TransientCase, build_road, case_duration_s
 from exudyn_models.studies.registry import ANALYSES
@@ -61,6 +63,9 @@ below 1 % of its peak within 2 s (the paper's Figs. 5-8 span 3 s)."""
 EVENT_SETTLING_S = 2.0
 """Least simulated time [s] after an event has passed under the car: the seat's response to a
 bump at 10 Hz decays below 1 % of its peak within 2 s (the reason for DEFAULT_EVENT_RUN_S)."""
+LOWEST_WK_HZ = 0.5
+"""Lowest frequency [Hz] of the Wk-weighted band the verdicts are built on (ISO 2631-1's 0.5-80 Hz):
+a profile whose points resolve less gives a journey nothing to weigh."""
 DAY_S = 86400.0
 """A day [s]: no segment, and no day of journeys, lasts longer."""
 DEFAULT_F_MAX_HZ = 25.0
@@ -138,6 +143,8 @@ class Segment:
     count: int | None = None
     during: str | None = None
     table: dict = field(default_factory=dict)
+    warnings: tuple = ()
+    """What in the segment's input limits its results (a profile's :func:`~exudyn_models.roads.profile.profile_warnings`)."""
     crossing_s: float = 0.0
     """Events: how long all ``count`` of them take to pass under the car [s] (the bound of the
     events ``during`` another segment, :func:`event_crossing_s`)."""
@@ -296,7 +303,7 @@ def _event_segment(i, table, name, model_name, parameters, vehicle, base_dir, st
                          step_s=step_s, max_steps=max_steps)
     _check_transient(case, model, built)
     return Segment(name, table["type"], (JourneyRecordCase(case, 0.0),), 0.0 if during else count * run_s,
-                   count * run_s, count, during, table, count * crossing)
+                   count * run_s, count, during, table, crossing_s=count * crossing)
 
 
 def _profile_segment(i, table, name, model_name, parameters, vehicle, base_dir, step_s, max_steps) -> Segment:
@@ -307,12 +314,21 @@ def _profile_segment(i, table, name, model_name, parameters, vehicle, base_dir, 
     road = {"type": "profile", **{k: table[k] for k in ("file", "speed_kmh", "detrend", "elevation_scale", "side",
                                                        "right_delay_s") if k in table}}
     road = with_profile_points(road, Path(base_dir))
+    speed_m_s = float(road["speed_kmh"]) / 3.6
+    spacing = float(np.median(np.diff(road["distance_m"])))
+    if speed_m_s / (2 * spacing) < LOWEST_WK_HZ:
+        raise ParameterError(f"segment[{i}].file = {table['file']!r}: a point spacing of {spacing:.3g} m resolves the "
+                             f"road only up to v0 / (2 dz) = {speed_m_s / (2 * spacing):.3g} Hz at "
+                             f"{road['speed_kmh']:g} km/h: allowed a spacing <= {speed_m_s / (2 * LOWEST_WK_HZ):.3g} m "
+                             f"(the journey's Wk-weighted verdicts start at {LOWEST_WK_HZ:g} Hz)")
     case = TransientCase(model_name, parameters=parameters, vehicle=vehicle, road=road, duration_s=None,
                          step_s=step_s, max_steps=max_steps)
     crossing_s = _check_transient(case)
     counted = crossing_s - PROFILE_RAMP_S
+    warnings = tuple(profile_warnings(road["distance_m"], profile_elevation(road), speed_m_s,
+                                      road.get("detrend", "linear")))
     return Segment(name, "profile", (JourneyRecordCase(case, PROFILE_RAMP_S),), count * counted, count * counted,
-                   count, None, table)
+                   count, None, table, warnings=warnings)
 
 
 def _check_transient(case: TransientCase, model=None, road=None) -> float:
@@ -355,7 +371,9 @@ def journey_verdicts(journey: dict, cases: list, out: Path) -> dict:
     model = named_model(journey["model"], journey["parameters"], journey["vehicle"])
     pattern = journey["pattern"]
     per_seat = {name: [] for name in model.passenger_names()}
-    missing, warned = [], []
+    missing = []
+    warned = [{"segment": s.name, "record": None, "case_id": None, "warnings": list(s.warnings)}
+              for s in journey["segments"] if s.warnings]
     for segment, indices in zip(journey["segments"], journey["cases"]):
         finished = {name: [] for name in per_seat}
         for k, i in enumerate(indices):

@@ -582,6 +582,10 @@ class _Journey(_Analysis):
     def journeys(self):
         return tuple(self._journeys)
 
+    def attributes(self, base):
+        segments = self._journeys[0]["segments"] if self._journeys else []
+        return {"warnings": [f"segment {s.name}: {w}" for s in segments for w in s.warnings]}
+
 
 ANALYSES = {"transient": _Transient, "harmonic-sweep": _HarmonicSweep, "random-road": _RandomRoad,
             "journey": _Journey}

@@ -256,7 +256,8 @@ def _study_journeys(study, out: Path, quiet: bool) -> list:
                   + (f"; INCOMPLETE, {render.plural(len(verdicts['missing_records']), 'record')} missing"
                      if verdicts["missing_records"] else ""))
             for w in verdicts["warnings"]:
-                print(f"  CAUTION {w['segment']} record {w['record']}: " + "; ".join(w["warnings"]))
+                where = w["segment"] + ("" if w["record"] is None else f" record {w['record']}")
+                print(f"  CAUTION {where}: " + "; ".join(w["warnings"]))
             for seat in reports[-1]["seats"]:
                 print("  " + render.headline_text(seat))
             for f in files:

@@ -61,10 +61,10 @@ def journey_markdown(verdicts: dict, title: str) -> str:
              f"driving), {p['days_per_year']} days a year for {p['exposure_years']} years from age "
              f"{p['start_age_years']}.", ""]
     if verdicts["warnings"]:
-        lines += ["**Caution**: these records left the range in which the model means anything; the verdicts "
-                  "below are built on them:", ""]
-        lines += [f"- {w['segment']} record {w['record']} ({w['case_id']}): " + "; ".join(w["warnings"])
-                  for w in verdicts["warnings"]]
+        lines += ["**Caution**: these records left the range in which the model means anything, or these "
+                  "segments' inputs limit what they give; the verdicts below are built on them:", ""]
+        lines += [f"- {w['segment']}" + ("" if w["record"] is None else f" record {w['record']} ({w['case_id']})")
+                  + ": " + "; ".join(w["warnings"]) for w in verdicts["warnings"]]
         lines.append("")
     if verdicts["missing_records"]:
         lines += ["**Incomplete**: these records failed or have not run; the verdicts leave them out:", ""]
