@@ -132,13 +132,14 @@ def test_a_fade_in_longer_than_the_discarded_start_is_refused(tmp_path, ridebio_
     """``--ramp-s 12`` with the default ``--discard-s 5`` counted 7 s of fade-in into the
     statistics (seat RMS 0.769 against 0.815 m/s^2 with ``--discard-s 12``); now it is refused,
     and a discard of at least the ramp, or 0 (the whole record, asked for), is taken."""
-    base = ("random", "--road-class", "C", "--speed-kmh", "60", "--dry-run", "--json")
-    p = ridebio_cli(*base, "--ramp-s", "12")
+    p = ridebio_cli("random", "--road-class", "C", "--speed-kmh", "60", "--dry-run", "--ramp-s", "12")
     assert p.returncode == 2
     assert "road.discard_s = 5 s (the default) is out of range: allowed >= ramp_s = 12 s, or 0" in p.stderr
-    assert "discard_s = 8 s is out of range" in ridebio_cli(*base, "--ramp-s", "12", "--discard-s", "8").stderr
-    for discard in ("12", "0"):
-        assert ridebio_cli(*base, "--ramp-s", "12", "--discard-s", discard).returncode == 0
+    road = {"road_class": "C", "speed_kmh": 60.0, "length_m": 2000.0, "f_max_hz": 25.0, "ramp_s": 12.0}
+    with pytest.raises(ParameterError, match="discard_s = 8 s is out of range"):
+        check_random_road({**road, "discard_s": 8.0})
+    for discard in (12.0, 0.0):
+        check_random_road({**road, "discard_s": discard})
     study = tmp_path / "study.toml"
     study.write_text('[study]\nanalysis = "random-road"\n[road]\nroad_class = "C"\nspeed_kmh = 60.0\n'
                      'length_m = 1000.0\nf_max_hz = 25.0\nramp_s = 6.0\n[ensemble]\nsamples = 2\n')

@@ -14,6 +14,7 @@ import xarray as xr
 
 from exudyn_models.studies.cases import DEFAULT_SPEC, run_case, transient_case
 from exudyn_models.studies.engine import STORE_FORMAT, make_case, run_study
+from exudyn_models.studies.journey import journey_verdicts
 from exudyn_models.studies.study_file import load_study
 
 
@@ -229,22 +230,25 @@ def test_a_replaced_or_edited_dataset_is_quarantined_with_its_record(tmp_path, k
     assert all(np.array_equal(got[k], first[cases[0].case_id][k], equal_nan=True) for k in got)
 
 
-def test_a_record_of_a_journey_edited_by_hand_does_not_move_its_verdicts(tmp_path, ridebio_cli):
+def test_a_record_of_a_journey_edited_by_hand_does_not_move_its_verdicts(tmp_path):
     """A reported case: one seat's stored Wk energy x10 moved A(8) from 0.164 to 0.380 m/s^2 on
     the rerun ("2 already done, 0 computed"); now the record is quarantined, recomputed, and the
     verdicts are those of the first run."""
-    study = tmp_path / "journey.toml"
-    study.write_text('[study]\nname = "edited"\nanalysis = "journey"\n[model]\nname = "half-car"\n'
-                     '[[segment]]\nname = "bumps"\ntype = "bump"\namplitude_m = 0.04\nlength_m = 0.5\n'
-                     'speed_kmh = 30.0\ncount = 20\n[exposure]\njourneys_per_day = 2\n')
-    out = tmp_path / "out"
-    first = ridebio_cli.json("journey", study, "--out", out, "--workers", "1", "--json")
+    path = tmp_path / "journey.toml"
+    path.write_text('[study]\nname = "edited"\nanalysis = "journey"\n[model]\nname = "half-car"\n'
+                    '[[segment]]\nname = "bumps"\ntype = "bump"\namplitude_m = 0.04\nlength_m = 0.5\n'
+                    'speed_kmh = 30.0\ncount = 20\n[exposure]\njourneys_per_day = 2\n')
+    study, out = load_study(path), tmp_path / "out"
+    run_study(study.cases, out, run_case, workers=1, progress=False)
+    first = journey_verdicts(study.journeys[0], study.cases, out)
     record = next((out / "cases").glob("*.json"))
     edit(record, lambda r: r["scalars"].update({k: 10 * v for k, v in r["scalars"].items()
                                                 if k.endswith("wk_energy_m2_s3")}))
-    again = ridebio_cli.json("journey", study, "--out", out, "--workers", "1", "--json")
-    assert again["computed"] == 1 and str(record) in [q["file"] for q in again["quarantined"]]
-    assert again["journeys"] == first["journeys"]
+    again = run_study(study.cases, out, run_case, workers=1, progress=False)
+    assert again.computed == 1 and str(record) in [q["file"] for q in again.quarantined]
+    verdicts = journey_verdicts(study.journeys[0], study.cases, out)
+    a8 = [seat["iso2631_1"]["a8_m_s2"] for seat in verdicts["seats"]]
+    assert a8 == [seat["iso2631_1"]["a8_m_s2"] for seat in first["seats"]] and min(a8) > 0
 
 
 def test_quarantine_moves_across_file_systems(tmp_path):

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from exudyn_models.core.errors import InputError
 from exudyn_models.model.components import BASE
 from exudyn_models.model.compositions import ChainModel
 from exudyn_models.model.linearization import tangent_matrices
@@ -62,12 +63,21 @@ def _right_track(model: ChainModel) -> np.ndarray:
     return np.array([e.lower == BASE and e.track == "right" for e in model.elements])
 
 
+def _check_frequencies(frequencies_hz) -> None:
+    """InputError unless every frequency is a finite number >= 0 [Hz]."""
+    f = np.atleast_1d(np.asarray(frequencies_hz, dtype=float))
+    if not (np.isfinite(f).all() and (f >= 0).all()):
+        bad = f[~(np.isfinite(f) & (f >= 0))][0]
+        raise InputError(f"frequencies_hz: {bad:g} is out of range: allowed finite frequencies >= 0 Hz")
+
+
 def receptance(model: ChainModel, frequencies_hz, calibration: str = "tangent",
                speed_m_s: float | None = None, left_right_phase_rad: float | None = None) -> np.ndarray:
     """Complex displacement per unit road displacement, (frequencies x coordinates); the speed
     v0 [m/s] is needed by models with road contacts at different places, ``left_right_phase_rad``
     (a full car) is the right track's phase lead (None or 0: the same sine on both tracks)."""
     check_left_right_phase(model, left_right_phase_rad)
+    _check_frequencies(frequencies_hz)
     delays = model.base_delays_s(speed_m_s)
     if not left_right_phase_rad:
         return _receptances(model, frequencies_hz, calibration, lambda k, w: np.exp(-1j * w * delays))

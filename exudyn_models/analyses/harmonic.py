@@ -29,7 +29,7 @@ import xarray as xr
 from exudyn_models.analyses.harmonic_results import PoincareSection, SteadyState, coordinate_units
 from exudyn_models.analyses.shooting import shoot
 from exudyn_models.analyses.transient import TransientResult
-from exudyn_models.core.checks import ParameterError, check_positive
+from exudyn_models.core.checks import ParameterError, check_kind, check_positive
 from exudyn_models.core.errors import InputError
 from exudyn_models.core.limits import MAX_SWEEP_FREQUENCIES, SETTLING, check_count, check_forcing_frequency
 from exudyn_models.model.statics import static_equilibrium
@@ -236,6 +236,12 @@ def steady_state(model, road: HarmonicRoad | TwoTrackRoad, state=None, user_func
     the step (``step_retries``; Exudyn's failure banners are kept from the terminal).
     """
     check_settling(settling)
+    check_kind("road", road, (HarmonicRoad, TwoTrackRoad), "a HarmonicRoad (or, on a full car, harmonic_road(...)'s "
+               "two tracks)")
+    forcing = road.left if isinstance(road, TwoTrackRoad) else road
+    check_kind("road.left", forcing, HarmonicRoad, "a HarmonicRoad")
+    check_forcing_frequency("road.frequency_hz", forcing.frequency_hz)
+    check_positive("max_step_s", max_step_s)
     for attempt in range(STEP_RETRIES + 1):
         try:
             settled = _steady_state(model, road, state, user_functions, max_step_s / 2**attempt, settling)

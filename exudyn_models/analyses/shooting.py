@@ -16,7 +16,8 @@ from scipy.optimize import linear_sum_assignment
 
 from exudyn_models.analyses.harmonic_results import Orbit
 from exudyn_models.analyses.transient import run_transient
-from exudyn_models.core.checks import ParameterError
+from exudyn_models.core.checks import ParameterError, check_samples
+from exudyn_models.core.errors import InputError
 from exudyn_models.core.limits import BRANCH_DS_RANGE, check_forcing_frequency
 from exudyn_models.roads.harmonic import harmonic_forcing, harmonic_road
 from exudyn_models.solver.exudyn_system import build_exudyn_system
@@ -72,7 +73,10 @@ def shoot(model, amplitude_m, frequency_hz, guess, periods=1, tolerance=1e-9, ma
     """
     n = model.dofs
     road = {"speed_m_s": speed_m_s, "left_right_phase_rad": left_right_phase_rad}
-    s = np.asarray(guess, dtype=float).copy()
+    s = check_samples("guess", guess, 2 * n).copy()
+    if len(s) != 2 * n:
+        raise InputError(f"guess: {len(s)} values is out of range: allowed the {2 * n} of a state (x, v) of the "
+                         f"{model.name} model ({n} coordinates)")
     for it in range(1, max_iterations + 1):
         p, J = monodromy(model, amplitude_m, frequency_hz, s, periods, **road)
         ds = np.linalg.solve(J - np.eye(2 * n), -(p - s))

@@ -14,8 +14,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.linalg as sla
 
-from exudyn_models.core.checks import ParameterError, check_positive
-from exudyn_models.core.errors import InputError
+from exudyn_models.core.checks import ParameterError, check_kind, check_positive
+from exudyn_models.core.errors import ArgumentTypeError, InputError
 from exudyn_models.model.compositions import ChainModel
 from exudyn_models.model.linearization import tangent_matrices
 from exudyn_models.model.statics import static_equilibrium
@@ -330,6 +330,10 @@ def run_transient(model: ChainModel, road, duration_s: float = 3.0, step_s: floa
     accelerations will be Wk-weighted), at most ``max_steps`` steps); after the run, that the
     solver kept the uniform grid and did not diverge.
     """
+    check_kind("model", model, ChainModel, "a ChainModel (e.g. coupled_model())")
+    if not (hasattr(road, "position") and hasattr(road, "step_limit")):
+        raise ArgumentTypeError(f"road: expected a road input (e.g. IsolatedIrregularity.bump(0.1, 10.0), a profile "
+                                f"road), got {type(road).__name__}")
     import exudyn as exu  # Exudyn on first use: the command line starts without it
 
     given = step_s

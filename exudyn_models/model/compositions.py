@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from exudyn_models.core.checks import ParameterError
+from exudyn_models.core.checks import ParameterError, check_kind
 from exudyn_models.core.errors import InputError
 from exudyn_models.core.mathops import NUMPY, MathOps
 from exudyn_models.model.components import (
@@ -287,19 +287,30 @@ def _car_elements(p: ModelParameters) -> list[CompliantElement]:
     ]
 
 
+def _check_parameters(p, car=None, car_kind=None) -> None:
+    """ArgumentTypeError unless ``p`` is a ModelParameters (and ``car`` a ``car_kind``)."""
+    check_kind("p", p, ModelParameters, "ModelParameters (e.g. PAPER_DEFAULTS.replace(k3=2e5))")
+    if car_kind is not None:
+        example = "HALF_CAR_DEFAULTS" if car_kind is HalfCarParameters else "FULL_CAR_DEFAULTS"
+        check_kind("car", car, car_kind, f"{car_kind.__name__} (e.g. {example})")
+
+
 def coupled_model(p: ModelParameters = PAPER_DEFAULTS) -> ChainModel:
     """The 7-DOF passenger-seat-quarter-car model of Fig. 1, x1..x7."""
+    _check_parameters(p)
     masses = [Mass("wheel", p.m1), Mass("body", p.m2)] + _passenger_masses(p)
     return ChainModel("coupled", tuple(masses), tuple(_car_elements(p) + _passenger_elements(p, "body")), p)
 
 
 def biodynamic_model(p: ModelParameters = PAPER_DEFAULTS) -> ChainModel:
     """The 5-DOF seat + biodynamic model, its seat suspension on a prescribed base (x3..x7)."""
+    _check_parameters(p)
     return ChainModel("biodynamic", tuple(_passenger_masses(p)), tuple(_passenger_elements(p, BASE)), p)
 
 
 def quarter_car_model(p: ModelParameters = PAPER_DEFAULTS) -> ChainModel:
     """The 2-DOF quarter car of Fig. 1a (x1, x2), without passenger."""
+    _check_parameters(p)
     return ChainModel("quarter-car", (Mass("wheel", p.m1), Mass("body", p.m2)), tuple(_car_elements(p)), p)
 
 
@@ -342,6 +353,7 @@ def half_car_model(p: ModelParameters = PAPER_DEFAULTS, car: HalfCarParameters =
 
     Raises ParameterError if ``p`` changes a quarter-car value the vehicle replaces
     (:data:`REPLACED_BY_VEHICLE`), which would otherwise have no effect."""
+    _check_parameters(p, car, HalfCarParameters)
     _check_vehicle_replaces(p, "half car", "HalfCarParameters")
     a, b = car.front_axle_m, -car.rear_axle_m
     passenger_kg = sum(m.mass_kg for m in _passenger_masses(p))
@@ -421,6 +433,7 @@ def full_car_model(p: ModelParameters = PAPER_DEFAULTS, car: FullCarParameters =
     wheelbase / v0 after the front one.
 
     Raises ParameterError if ``p`` changes a quarter-car value the vehicle replaces."""
+    _check_parameters(p, car, FullCarParameters)
     _check_vehicle_replaces(p, "full car", "FullCarParameters")
     passenger_kg = sum(m.mass_kg for m in _passenger_masses(p))
     sprung = [(car.body_mass_kg, 0.0, 0.0)] + [(passenger_kg, x, y) for _, x, y in car.passengers]

@@ -55,6 +55,10 @@ def linearized(model: ChainModel, calibration: str = "tangent", elements=None,
         raise InputError(f"calibration = {calibration!r} is unknown: allowed {', '.join(CALIBRATIONS)}")
     state = static_equilibrium(model) if state is None else state
     chosen = {e.number for e in model.elements} if elements is None else set(elements)
+    known = {e.number for e in model.elements} | {e.paper_number for e in model.elements}
+    if not chosen <= known:
+        raise InputError(f"elements = {sorted(chosen - known, key=str)[0]!r} is out of range: allowed element numbers "
+                         f"of the {model.name} model ({', '.join(map(str, sorted(known)))})")
     p = model.parameters
     new = []
     for i, e in enumerate(model.elements):

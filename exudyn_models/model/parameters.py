@@ -35,6 +35,15 @@ def _unit(f) -> str:
     return f.metadata.get("unit", "")
 
 
+def _plain_numbers(values) -> None:
+    """Store a frozen parameter set's numbers as Python floats (numpy's np.float32 and np.int64
+    are accepted as numbers, and JSON and the case ids take only plain ones)."""
+    for f in dataclasses.fields(values):
+        value = getattr(values, f.name)
+        if is_finite_number(value) and not isinstance(value, float):
+            object.__setattr__(values, f.name, float(value))
+
+
 @dataclass(frozen=True)
 class ModelParameters:
     """All parameters of the coupled passenger-seat-quarter-car model (paper, Section 3).
@@ -81,6 +90,7 @@ class ModelParameters:
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
             check_parameter(f.name, getattr(self, f.name))
+        _plain_numbers(self)
         require("d2e", self.d2e, f"d2e < d2c = {self.d2c} m", self.d2e < self.d2c)
 
     def replace(self, **changes) -> "ModelParameters":
@@ -183,6 +193,7 @@ class HalfCarParameters:
         for f in dataclasses.fields(self):
             if f.name != "passengers":
                 _CHECKS[f.metadata["range"]](f.name, getattr(self, f.name))
+        _plain_numbers(self)
         require("passengers", self.passengers, "a tuple of (name, x) pairs, each name a non-empty string",
                  isinstance(self.passengers, (tuple, list)) and all(
                      isinstance(q, (tuple, list)) and len(q) == 2 and isinstance(q[0], str) and q[0]
@@ -271,6 +282,7 @@ class FullCarParameters:
         for f in dataclasses.fields(self):
             if f.name != "passengers":
                 _CHECKS[f.metadata["range"]](f.name, getattr(self, f.name))
+        _plain_numbers(self)
         require("passengers", self.passengers, "a tuple of (name, x, y), each name a non-empty string",
                  isinstance(self.passengers, (tuple, list)) and all(
                      isinstance(q, (tuple, list)) and len(q) == 3 and isinstance(q[0], str) and q[0]

@@ -26,7 +26,7 @@ from scipy.linalg import null_space
 from scipy.optimize import brentq
 
 from exudyn_models.core.checks import ParameterError
-from exudyn_models.core.errors import InputError
+from exudyn_models.core.errors import InputError, ModelError
 from exudyn_models.core.mathops import NUMPY
 from exudyn_models.model.compositions import ChainModel
 
@@ -93,7 +93,13 @@ def _indeterminate_forces(model: ChainModel, B: np.ndarray) -> np.ndarray:
     N_in = N[involved]
 
     def flexibilities(d):
-        return np.array([1.0 / element_tangent(e, float(di))[0] for e, di in zip(elements, d)])
+        tangents = [(e, element_tangent(e, float(di))[0], di) for e, di in zip(elements, d)]
+        for e, k, di in tangents:
+            if not k > 0:                  # off its contact, or loaded past what its law carries
+                raise ModelError(f"model {model.name}: static equilibrium has no stiffness in element {e.number} "
+                                 f"({e.deformation_label} = {di:.4g} m, tangent {k:g} N/m): the load the vehicle's "
+                                 "values put on it is beyond what the model carries (a mass far too large?)")
+        return np.array([1.0 / k for _, k, _ in tangents])
 
     def deformations(F):
         return np.array([_deformation_for_force(e, float(f)) for e, f in zip(elements, F[involved])])

@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from exudyn_models.core.checks import ParameterError, check_positive
+from exudyn_models.core.checks import ParameterError, check_positive, check_samples
 from exudyn_models.core.errors import FileError, InputError
 from exudyn_models.roads.inputs import TRACKS, TabulatedRoad, TwoTrackRoad
 from exudyn_models.roads.random import OMEGA_REF_RAD_M, ROAD_CLASSES, ramp_in, spectral_density
@@ -211,8 +211,11 @@ def profile_road(distance_m, elevation_m, speed_m_s: float, detrend: str = "line
     :class:`~exudyn_models.roads.inputs.TwoTrackRoad` of two of them for a two-track ``elevation_m``
     (n, 2: left, right)."""
     check_positive("speed_m_s", speed_m_s)
-    z = np.asarray(distance_m, dtype=float)
+    z = check_samples("distance_m", distance_m)
     e = np.asarray(elevation_m, dtype=float)
+    if not np.isfinite(e).all():
+        bad = int(np.argmax(~np.isfinite(e.reshape(len(e), -1)).all(axis=1))) if e.ndim and len(e) else 0
+        raise InputError(f"elevation_m[{bad}] is out of range: allowed finite numbers")
     if e.ndim == 2:
         if e.shape != (len(z), 2):
             raise ParameterError(f"elevation_m: shape {e.shape} is out of range: allowed ({len(z)},) or ({len(z)}, 2) "

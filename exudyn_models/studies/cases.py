@@ -42,7 +42,7 @@ from exudyn_models.analyses.transient_scalars import (
     scalar_names,
     transient_scalars,
 )
-from exudyn_models.core.checks import ParameterError
+from exudyn_models.core.checks import ParameterError, check_kind
 from exudyn_models.core.errors import InputError
 from exudyn_models.core.limits import MAX_CASES, check_count
 from exudyn_models.studies.case_spec import (
@@ -396,10 +396,16 @@ CASE_TYPES = {c.analysis: c for c in (TransientCase, HarmonicSweepCase, RandomRo
 
 def case_from_dict(spec: dict):
     """The typed case of a case spec."""
+    check_kind("spec", spec, dict, "a case spec (a dict, e.g. TransientCase(...).to_dict())")
     kind = spec.get("analysis", "transient")
     if kind not in CASE_TYPES:
         raise ParameterError(f"analysis = {kind!r} is unknown: allowed {', '.join(CASE_TYPES)}")
-    return CASE_TYPES[kind].from_dict(spec)
+    try:
+        return CASE_TYPES[kind].from_dict(spec)
+    except KeyError as err:                       # a key the case type needs
+        raise ParameterError(f"case spec of analysis {kind!r}: {err.args[0]!r} is missing") from None
+    except (AttributeError, TypeError) as err:    # a table that is not one
+        raise ParameterError(f"case spec of analysis {kind!r}: {err}") from None
 
 
 def run_case(spec: dict) -> dict:

@@ -21,6 +21,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.signal import bilinear_zpk, sosfilt, tf2zpk, zpk2sos
 
+from exudyn_models.core.checks import check_positive, check_samples, is_finite_number
 from exudyn_models.core.errors import InputError
 
 WK = {"f1": 0.4, "f2": 100.0, "q12": 1 / np.sqrt(2), "f3": 12.5, "f4": 12.5, "q4": 0.63,
@@ -37,6 +38,9 @@ WEIGHTINGS = {"Wk": WK, "Wb": WB}
 _WEIGHTING_NAMES = {"Wk": "ISO 2631-1 Wk", "Wb": "BS 6841 / ISO 2631-4 Wb"}
 COMFORT_KEYS = ("weighted_rms_m_s2", "mtvv_m_s2", "vdv_m_s1_75", "crest_factor")
 """Keys of :func:`comfort_measures`."""
+MAX_ACCELERATION_M_S2 = 1e6
+"""Largest acceleration [m/s^2] whose comfort measures are computed: 1e5 g, beyond any ride, shock
+or crash pulse (the fourth powers of VDV overflow near 1e77 m/s^2)."""
 RUNNING_RMS_TAU_S = 1.0
 """Integration time of the running RMS (ISO 2631-1, 6.3.1)."""
 WK_BAND_EDGE_HZ = 20.0
@@ -135,11 +139,20 @@ def _bilinear_prewarped_sos(num, den, fs, f_warp):
 def comfort_measures(acceleration_m_s2: np.ndarray, fs_hz: float, skip_s: float = 0.0) -> dict:
     """Weighted RMS [m/s^2], MTVV [m/s^2] (largest 1-s running RMS), VDV [m/s^1.75] and crest factor,
     of the weighted signal after its first ``skip_s`` (the filter's start transient)."""
-    aw = weighted(acceleration_m_s2, fs_hz)[int(round(skip_s * fs_hz)):]
+    a = check_samples("acceleration_m_s2", acceleration_m_s2)
+    if np.abs(a).max() > MAX_ACCELERATION_M_S2:
+        raise InputError(f"acceleration_m_s2: {np.abs(a).max():.3g} m/s^2 is out of range: allowed within "
+                         f"+-{MAX_ACCELERATION_M_S2:g} m/s^2 (1e5 g, beyond any ride, shock or crash pulse)")
+    check_positive("fs_hz", fs_hz)
+    duration = len(a) / fs_hz
+    if not (is_finite_number(skip_s) and 0 <= skip_s < duration - 1.0 / fs_hz):
+        raise InputError(f"skip_s = {skip_s!r} is out of range: allowed 0 <= skip_s < the record's {duration:.4g} s "
+                         "less one sample")
+    aw = weighted(a, fs_hz)[int(round(skip_s * fs_hz)):]
     dt = 1.0 / fs_hz
     rms = float(np.sqrt(np.mean(aw**2)))
     n = max(1, int(round(RUNNING_RMS_TAU_S * fs_hz)))
-    running = np.sqrt(np.convolve(aw**2, np.ones(n) / n, mode="valid"))
+    running = np.sqrt(np.convolve(aw**2, np.ones(n) / n, mode="valid")) if n <= len(aw) else np.array([])
     values = (rms, float(running.max()) if len(running) else rms, float((np.sum(aw**4) * dt) ** 0.25),
               float(np.max(np.abs(aw)) / rms))
     return dict(zip(COMFORT_KEYS, values))

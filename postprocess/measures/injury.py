@@ -26,6 +26,8 @@ def head_injury_criterion(t: np.ndarray, acceleration_m_s2: np.ndarray, max_wind
     a = np.abs(np.asarray(acceleration_m_s2, dtype=float)) / g
     if t.ndim != 1 or t.shape != a.shape or len(t) < 2:
         raise InputError("t and acceleration must be 1-D arrays of the same length >= 2")
+    if not (np.isfinite(t).all() and np.isfinite(a).all()):
+        raise InputError("t and acceleration_m_s2 must be finite: a NaN or infinite sample has no HIC")
     dt = (t[-1] - t[0]) / (len(t) - 1)
     if not np.allclose(np.diff(t), dt, rtol=1e-6, atol=1e-12 * max(1.0, abs(t[-1]))):
         raise InputError("head_injury_criterion needs a uniform time grid")
