@@ -24,7 +24,18 @@ from exudyn_models.core.checks import (
 DAMPER_LAWS = ("constant", "bilinear")
 
 
-_CHECKS = {"positive": check_positive, "non-negative": check_non_negative, "finite": check_finite}
+MAX_VEHICLE_DIMENSION_M = 50.0
+"""Largest axle distance or track width [m] a vehicle takes: beyond any road vehicle (a 1e6 m
+track left the statics without a solution to round-off)."""
+
+
+def _check_dimension(name: str, value) -> None:
+    require(name, value, f"a finite number > 0 and <= {MAX_VEHICLE_DIMENSION_M:g} m (a road vehicle's dimension)",
+            is_finite_number(value) and 0 < value <= MAX_VEHICLE_DIMENSION_M)
+
+
+_CHECKS = {"positive": check_positive, "non-negative": check_non_negative, "finite": check_finite,
+           "dimension": _check_dimension}
 
 
 def _p(default: float, unit: str, doc: str, allowed: str):
@@ -172,8 +183,8 @@ class HalfCarParameters:
 
     body_mass_kg: float = _p(690.0, "kg", "car body (sprung) mass", "positive")
     pitch_inertia_kg_m2: float = _p(1222.0, "kg m^2", "body pitch inertia about its centre of mass", "positive")
-    front_axle_m: float = _p(1.3, "m", "centre of mass to front axle, a", "positive")
-    rear_axle_m: float = _p(1.5, "m", "centre of mass to rear axle, b", "positive")
+    front_axle_m: float = _p(1.3, "m", "centre of mass to front axle, a", "dimension")
+    rear_axle_m: float = _p(1.5, "m", "centre of mass to rear axle, b", "dimension")
     front_wheel_kg: float = _p(40.0, "kg", "front wheel (unsprung) mass", "positive")
     rear_wheel_kg: float = _p(45.0, "kg", "rear wheel (unsprung) mass", "positive")
     front_spring_N_m: float = _p(17e3, "N/m", "front suspension spring", "positive")
@@ -253,10 +264,10 @@ class FullCarParameters:
     pitch_inertia_kg_m2: float = _p(1100.0, "kg m^2", "body pitch inertia about its centre of mass", "positive")
     roll_inertia_kg_m2: float = _p(820.0, "kg m^2", "body roll inertia about its centre of mass", "positive")
     yaw_inertia_kg_m2: float = _p(1920.0, "kg m^2", "body yaw inertia (carries no force)", "positive")
-    front_axle_m: float = _p(1.4, "m", "centre of mass to front axle, a", "positive")
-    rear_axle_m: float = _p(1.47, "m", "centre of mass to rear axle, b", "positive")
-    front_track_m: float = _p(1.45, "m", "front track width (left to right tyre contact)", "positive")
-    rear_track_m: float = _p(1.45, "m", "rear track width", "positive")
+    front_axle_m: float = _p(1.4, "m", "centre of mass to front axle, a", "dimension")
+    rear_axle_m: float = _p(1.47, "m", "centre of mass to rear axle, b", "dimension")
+    front_track_m: float = _p(1.45, "m", "front track width (left to right tyre contact)", "dimension")
+    rear_track_m: float = _p(1.45, "m", "rear track width", "dimension")
     centre_of_mass_left_m: float = _p(0.025, "m", "centre of mass left of the track centre line (right: negative)",
                                       "finite")
     front_wheel_kg: float = _p(53.0, "kg", "front wheel (unsprung) mass, each", "positive")

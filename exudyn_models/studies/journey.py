@@ -42,6 +42,7 @@ from exudyn_models.analyses.random_ensemble import (
 )
 from exudyn_models.analyses.transient import MAX_STEPS, check_run_grid, default_step_s, irregularities
 from exudyn_models.core.checks import ParameterError, is_finite_number
+from exudyn_models.core.errors import InputError
 from exudyn_models.roads.profile import RAMP_S as PROFILE_RAMP_S
 from exudyn_models.roads.profile import profile_elevation, profile_warnings
 from exudyn_models.studies.case_spec import named_model, with_profile_points
@@ -257,7 +258,13 @@ def _random_segment(i, table, name, model_name, parameters, vehicle, base_dir, s
     road = {k: table[k] for k in ROAD_KEYS if k in table and k != "length_m"}
     road.setdefault("f_max_hz", DEFAULT_F_MAX_HZ)
     road["length_m"] = record_s * speed / 3.6
-    check_random_road(road, step_s, max_steps)
+    try:
+        check_random_road(road, step_s, max_steps)
+    except InputError as err:                     # a record's road is record_s long
+        if not str(err).startswith(("length_m", "road.length_m")):
+            raise
+        raise ParameterError(f"segment[{i}].record_s = {record_s:g} s ({road['length_m']:.4g} m at {speed:g} km/h): "
+                             f"{err}") from None
     seed = int(table.get("seed", i))
     if seed < 0:
         raise ParameterError(f"segment[{i}].seed = {seed} is out of range: allowed an integer >= 0")
@@ -296,12 +303,19 @@ def _event_segment(i, table, name, model_name, parameters, vehicle, base_dir, st
     else:
         run_s = max(DEFAULT_EVENT_RUN_S, shortest)
     during = table.get("during")
+    if run_s > DAY_S:
+        raise ParameterError(f"segment[{i}].run_s = {table['run_s']!r} is out of range: allowed <= {DAY_S:g} s (a day)")
     if during is None and count * run_s > DAY_S:
         raise ParameterError(f"segment[{i}].count = {count} is out of range: allowed <= {int(DAY_S // run_s)} "
                              f"({count} events of {run_s:.3g} s are more than a day, {DAY_S:g} s)")
     case = TransientCase(model_name, parameters=parameters, vehicle=vehicle, road=road, duration_s=run_s,
                          step_s=step_s, max_steps=max_steps)
-    _check_transient(case, model, built)
+    try:
+        _check_transient(case, model, built)
+    except InputError as err:                     # the run's duration is this segment's run_s
+        if "duration_s" not in str(err):
+            raise
+        raise ParameterError(f"segment[{i}].run_s = {run_s:g} s: {err}") from None
     return Segment(name, table["type"], (JourneyRecordCase(case, 0.0),), 0.0 if during else count * run_s,
                    count * run_s, count, during, table, crossing_s=count * crossing)
 

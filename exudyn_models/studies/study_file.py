@@ -542,6 +542,8 @@ class _Journey(_Analysis):
     def check(self, errors):
         if "segment" not in self.doc:
             errors.append("segment: missing (a journey is one or more [[segment]] tables)")
+        if any(e.startswith("exposure") for e in errors):       # its keys and types: reported once, above
+            return
         try:
             ExposurePattern.from_table(_table(self.doc, "exposure"))
         except ParameterError as err:

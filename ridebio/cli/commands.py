@@ -281,6 +281,12 @@ def road_start_command(args) -> dict:
 
     dampers = tuple(args.dampers)
     lengths = tuple(args.lengths)
+    for option, values in (("--dampers", dampers), ("--lengths", lengths)):
+        repeated = [v for i, v in enumerate(values) if v in values[:i]]
+        if repeated:
+            raise InputError(f"{option} {' '.join(f'{v:g}' if isinstance(v, float) else v for v in values)}: "
+                             f"{repeated[0]:{'g' if isinstance(repeated[0], float) else ''}} repeats: allowed each "
+                             "value once")
     samples = SAMPLES if args.samples is None else args.samples
     if args.dry_run:
         from exudyn_models.studies.cases import ensemble_cases

@@ -4,6 +4,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import re
 from pathlib import Path
 
 from exudyn_models.analyses.transient import (
@@ -22,9 +23,15 @@ from ridebio.cli import commands
 
 
 class _Parser(argparse.ArgumentParser):
-    """argparse with one-line errors (no usage dump) and exit status 2."""
+    """argparse with one-line errors (no usage dump) and exit status 2; a negative number in
+    exponent form (``--right-delay-s -1e6``) is a value, not an option."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
 
     def error(self, message):
+        remove_unused_folders()
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
@@ -48,6 +55,21 @@ VEHICLE_HELP = ("half or full car: change a vehicle value, KEY=VALUE (repeatable
                 "'[[\"driver\", 0.35]]' (half car: name, x), '[[\"driver\", 0.35, 0.37]]' (full car: name, x, y)")
 
 
+CREATED_FOLDERS: list[Path] = []
+"""Output folders (and their parents) this command line created, deepest first: removed again if
+they are still empty when the input is refused (:func:`remove_unused_folders`)."""
+
+
+def remove_unused_folders() -> None:
+    """Remove the folders :data:`CREATED_FOLDERS` lists that are still empty."""
+    while CREATED_FOLDERS:
+        folder = CREATED_FOLDERS.pop(0)
+        try:
+            folder.rmdir()                        # only an empty folder
+        except OSError:
+            pass
+
+
 def _writable_folder(path: str) -> Path:
     """argparse type of an output folder: a non-empty path (``''`` would silently mean the current
     folder: write ``.`` for it) of a folder that is created if needed and can be written."""
@@ -55,8 +77,10 @@ def _writable_folder(path: str) -> Path:
         raise argparse.ArgumentTypeError(f"folder {path!r} is empty: allowed a folder path ('.' for the current "
                                          "folder)")
     folder = Path(path)
+    new = [p for p in (folder, *folder.parents) if not p.exists()]
     try:
         folder.mkdir(parents=True, exist_ok=True)
+        CREATED_FOLDERS.extend(new)
         probe = folder / ".ridebio-write-test"
         probe.write_text("")
         probe.unlink()
@@ -181,9 +205,9 @@ def _left_right_phase(text: str) -> float:
     except ValueError:
         raise argparse.ArgumentTypeError(f"--left-right-phase must be in, anti or a number of degrees, got {text!r}") \
             from None
-    if not math.isfinite(degrees):
-        raise argparse.ArgumentTypeError(f"--left-right-phase = {text} is out of range: allowed in, anti or a finite "
-                                         "number of degrees")
+    if not (math.isfinite(degrees) and abs(degrees) <= 360.0):
+        raise argparse.ArgumentTypeError(f"--left-right-phase = {text} is out of range: allowed in, anti or a number "
+                                         "of degrees from -360 to 360")
     return math.radians(degrees)
 
 
@@ -241,7 +265,7 @@ def build_parser() -> argparse.ArgumentParser:
     for option in ("--duration", "--step", "--check-accuracy", "--user-functions"):
         add_field(b, TRANSIENT_FIELDS, option)
     b.add_argument("--out", type=_writable_folder, help="folder for histories (.nc, .csv), plot and summary")
-    b.set_defaults(run=commands.bump_command)
+    b.set_defaults(run=commands.bump_command, fields=TRANSIENT_FIELDS)
 
     s = sub.add_parser("run", help="run a study file (TOML) through the study engine",
                        description="Run every case of a study file; resumes where a previous run stopped.", parents=[OUTPUT])
@@ -289,7 +313,7 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--calibration", choices=CALIBRATIONS, default="tangent",
                     help="calibration of the linear comparison curves (the nonlinear model is not changed)")
     sw.add_argument("--out", type=_writable_folder, help="folder for sweep_*.nc, the figures and sweep_points.json")
-    sw.set_defaults(run=commands.sweep_command)
+    sw.set_defaults(run=commands.sweep_command, fields=HARMONIC_SWEEP_FIELDS)
 
     br = sub.add_parser("branch", help="harmonic road: follow periodic orbits by shooting, with their stability",
                         description="Shooting (Newton on the stroboscopic map) and pseudo-arclength continuation of a "
@@ -306,7 +330,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_field(br, HARMONIC_SWEEP_FIELDS, "--speed-kmh")
     br.add_argument("--left-right-phase", type=_left_right_phase, metavar="in|anti|DEG", help=LEFT_RIGHT_PHASE_HELP)
     br.add_argument("--out", type=_writable_folder, help="folder for branch.nc and branch.png")
-    br.set_defaults(run=commands.branch_command)
+    br.set_defaults(run=commands.branch_command, fields=HARMONIC_SWEEP_FIELDS)
 
     rd = sub.add_parser("random", help="random road: a Monte Carlo ensemble against linear theory (Section 3.3)",
                         description="Ensemble of random road samples (eqs. (10), (12)) through the study engine; "
@@ -324,7 +348,7 @@ def build_parser() -> argparse.ArgumentParser:
     rd.add_argument("--out", type=_writable_folder, help="folder for the samples, ensemble.nc, ensemble_psd.png")
     rd.add_argument("--sample", type=_count("--sample", low=0), help="rerun only sample K of the ensemble (same --seed, --samples) "
                     "and write its histories and road harmonics to --out")
-    rd.set_defaults(run=commands.random_command)
+    rd.set_defaults(run=commands.random_command, fields=RANDOM_ROAD_FIELDS)
 
     pr = sub.add_parser("profile", help="a measured road profile (distance, elevation file) crossed at constant speed",
                         description="Run a model over a measured road profile: a two-column file of distance [m] and "
@@ -340,7 +364,7 @@ def build_parser() -> argparse.ArgumentParser:
         add_field(pr, TRANSIENT_FIELDS, option)
     add_field(pr, TRANSIENT_FIELDS, "--elevation-scale", metavar="FACTOR")
     pr.add_argument("--out", type=_writable_folder, help="folder for histories (.nc, .csv), profile_run.png, summary.json")
-    pr.set_defaults(run=commands.profile_command)
+    pr.set_defaults(run=commands.profile_command, fields=TRANSIENT_FIELDS)
 
     rs = sub.add_parser("road-start", help="random roads: the abrupt start against the fade-in, and the samples "
                                            "that throw the passenger off the seat",

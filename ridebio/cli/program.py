@@ -1,7 +1,9 @@
 """``ridebio``: parse, run the command, print its result or one line of error, and exit with its status."""
 from __future__ import annotations
 
+import errno
 import os
+import re
 import signal
 import sys
 import warnings
@@ -9,7 +11,7 @@ import warnings
 from exudyn_models.core import json_output
 from exudyn_models.core.errors import RidebioError
 from exudyn_models.studies.engine import CasesFailed
-from ridebio.cli.options import build_parser
+from ridebio.cli.options import CREATED_FOLDERS, build_parser, remove_unused_folders
 from ridebio.cli.render import plan_text
 from ridebio.cli.status import (
     EXIT_BAD_INPUT,
@@ -32,7 +34,27 @@ def _one_line(err: BaseException) -> str:
     return text or type(err).__name__
 
 
+_ENVIRONMENT_HINTS = {errno.ENOSPC: ": the disk is full", errno.EDQUOT: ": the disk quota is used up",
+                      errno.EFBIG: ": a file size limit", errno.EACCES: ": permissions", errno.EPERM: ": permissions",
+                      errno.EROFS: ": a read-only file system", errno.EIO: ": the disk or file system failed"}
+"""What an environment failure's errno points at."""
+
+_NAMED_VALUE = re.compile(r"^(?:(\w+)\.)?(\w+) = ")
+
+
+def _with_option(text: str, fields: tuple) -> str:
+    """An error that names a case field by its key (``duration_s = 3.0 ...``, ``road.length_m =
+    ...``) also names the command's option for it (``--duration``), which is what the user wrote."""
+    match = _NAMED_VALUE.match(text)
+    if match is None:
+        return text
+    table, key = match.groups()
+    declared = next((f for f in fields if f.key == key and f.option and table in (None, f.table)), None)
+    return text if declared is None else f"{declared.option}: {text}"
+
+
 def main(argv=None) -> int:
+    CREATED_FOLDERS.clear()
     parser = build_parser()
     args = parser.parse_args(argv)
     signal.signal(signal.SIGTERM, _interrupt)     # a scheduler's kill ends like Ctrl-C
@@ -55,11 +77,12 @@ def main(argv=None) -> int:
         print(f"ridebio: error: {_one_line(err)}", file=sys.stderr)
         return EXIT_CASES_FAILED
     except (RidebioError, ValueError, RuntimeError, MemoryError) as err:   # bad input, input files, a model's limits
-        print(f"ridebio: error: {_one_line(err)}", file=sys.stderr)
+        print(f"ridebio: error: {_with_option(_one_line(err), getattr(args, 'fields', ()))}", file=sys.stderr)
+        remove_unused_folders()                   # refused input leaves no new folder behind
         return EXIT_BAD_INPUT
-    except OSError as err:                        # not the input: the disk, the folder, the file system
-        print(f"ridebio: error: {_one_line(err)} (the environment, not the input: free space, permissions)",
-              file=sys.stderr)
+    except OSError as err:                        # not the input: the disk, the folder, the file system, the network
+        hint = _ENVIRONMENT_HINTS.get(err.errno, "")
+        print(f"ridebio: error: {_one_line(err)} (the environment, not the input{hint})", file=sys.stderr)
         return EXIT_ENVIRONMENT
     except Exception as err:  # noqa: BLE001 - a bug: one line for the user, the traceback on request
         if os.environ.get("RIDEBIO_DEBUG"):
