@@ -14,6 +14,7 @@ import time
 from dataclasses import dataclass
 
 from exudyn_models.core.errors import ModelError
+from exudyn_models.core.interrupts import raise_if_requested
 
 DEFAULT_STEP_S = 1e-3
 """Default fixed time step [s], from scripts/step_convergence.py: over the 20 bump cases of
@@ -105,6 +106,7 @@ def solve(mbs, end_time_s: float, steps: int, *, context: str, spectral_radius: 
         ok, cause = False, err
     wall = time.perf_counter() - start
     if not ok:
+        raise_if_requested()                     # a stop signal inside a step: Exudyn reports it as a failure
         raise SolverFailed(_failure_message(mbs, end_time_s, steps, context, adaptive_step, printed.getvalue())) from cause
     print(printed.getvalue(), end="")           # a successful run's messages (warnings) still reach the user
     return wall

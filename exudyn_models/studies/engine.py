@@ -46,9 +46,10 @@ from typing import Callable
 
 import numpy as np
 
-from exudyn_models.core import json_output
+from exudyn_models.core import interrupts, json_output
 from exudyn_models.core.errors import InputError, RidebioError
 from exudyn_models.core.files import write_json, write_netcdf
+from exudyn_models.core.interrupts import stop_requested
 from exudyn_models.core.progress import ProgressFactory, progress_factory
 from exudyn_models.model.parameters import HalfCarParameters, ModelParameters
 from exudyn_models.studies.registry import CASE_FORMAT_VERSIONS
@@ -148,8 +149,13 @@ def _guarded(runner: Callable, spec: dict) -> dict:
     try:
         out = runner(spec)
         out["ok"] = True
+    except KeyboardInterrupt:                     # a stop signal: the run stops, the case is not a failure
+        out = {"ok": False, "interrupted": True}
     except Exception as err:  # noqa: BLE001 - every failure of a case is recorded, none stops the study
-        out = {"ok": False, "error": f"{type(err).__name__}: {err}", "traceback": traceback.format_exc()}
+        if stop_requested():                      # the signal, caught below as another error (an import's)
+            out = {"ok": False, "interrupted": True}
+        else:
+            out = {"ok": False, "error": f"{type(err).__name__}: {err}", "traceback": traceback.format_exc()}
     out["case_wall_time_s"] = time.perf_counter() - start
     out["pid"] = os.getpid()
     return out
@@ -327,6 +333,8 @@ class _Store:
         return case.case_id in self._done
 
     def write(self, case: Case, out: dict) -> None:
+        if out.get("interrupted"):                 # stopped by a signal where it ran: nothing recorded, the run stops
+            raise KeyboardInterrupt
         record = {"store_format": STORE_FORMAT, "case_id": case.case_id, "format_version": _format_version(case.spec),
                   "coordinates": case.coordinates, "spec": case.spec, "settings": out.get("settings", {}),
                   "wall_time_s": out["case_wall_time_s"], "pid": out["pid"], "finished_at": time.time(),
@@ -364,6 +372,7 @@ def _timeout_record(case_timeout_s: float, wall_time_s: float, pid: int) -> dict
 
 def _child_main(conn, runner: Callable) -> None:
     """The loop of a :class:`_CaseProcess`: a spec in, its guarded result out, until None."""
+    interrupts.ignore()                            # Ctrl-C is the parent's to act on; it ends this process
     conn.send("ready")
     while (spec := conn.recv()) is not None:
         conn.send(_guarded(runner, spec))
@@ -471,7 +480,7 @@ def start_local_cluster(workers: int):
     with dask.config.set(LEAN_WORKER_CONFIG), warnings.catch_warnings():
         warnings.filterwarnings("ignore", message=".*already in use.*")   # another cluster holds the default port
         return Cluster(n_workers=workers, threads_per_worker=1, processes=True,
-                       dashboard_address=None, silence_logs=logging.ERROR)
+                       dashboard_address=None, silence_logs=logging.CRITICAL)   # a worker at a closed cluster: no tracebacks
 
 
 _shared_clusters: dict[int, object] = {}

@@ -6,6 +6,15 @@ Each command imports what it runs inside its own function, so that ``ridebio --h
 ``--dry-run`` and every refused input answer without loading Exudyn, xarray, matplotlib or
 dask (about 2 s of imports); ``tests/test_public_api.py`` checks that the start loads none.
 """
-from ridebio.cli.program import main
+import sys
 
-__all__ = ["main"]
+from exudyn_models.core import interrupts
+
+interrupts.install()            # before the imports below: a signal during them stops the run too
+try:
+    from ridebio.cli.program import main, run  # noqa: E402 - after the signal handler
+except KeyboardInterrupt:       # Ctrl-C or SIGTERM while the command line loads: nothing has run
+    sys.stderr.write("ridebio: interrupted while starting; nothing was run\n")
+    interrupts.exit_if_stopped(interrupts.INTERRUPTED)
+
+__all__ = ["main", "run"]

@@ -1,6 +1,4 @@
 """``python -m ridebio.cli``."""
-import sys
+from ridebio.cli.program import run
 
-from ridebio.cli.program import main
-
-sys.exit(main())
+run()

@@ -4,11 +4,10 @@ from __future__ import annotations
 import errno
 import os
 import re
-import signal
 import sys
 import warnings
 
-from exudyn_models.core import json_output
+from exudyn_models.core import interrupts, json_output
 from exudyn_models.core.errors import RidebioError
 from exudyn_models.studies.engine import CasesFailed
 from ridebio.cli.options import CREATED_FOLDERS, build_parser, remove_unused_folders
@@ -21,10 +20,6 @@ from ridebio.cli.status import (
     EXIT_INTERRUPTED,
     EXIT_OK,
 )
-
-
-def _interrupt(signum, frame):
-    raise KeyboardInterrupt
 
 
 def _one_line(err: BaseException) -> str:
@@ -53,11 +48,17 @@ def _with_option(text: str, fields: tuple) -> str:
     return text if declared is None else f"{declared.option}: {text}"
 
 
+def _interrupted() -> int:
+    """The run stopped by Ctrl-C or SIGTERM: one line, exit 130."""
+    print("ridebio: interrupted; finished cases are kept: rerun the same command to resume", file=sys.stderr)
+    return EXIT_INTERRUPTED
+
+
 def main(argv=None) -> int:
     CREATED_FOLDERS.clear()
     parser = build_parser()
     args = parser.parse_args(argv)
-    signal.signal(signal.SIGTERM, _interrupt)     # a scheduler's kill ends like Ctrl-C
+    interrupts.install()                          # Ctrl-C and a scheduler's kill stop the run (again, if main is called)
     args.exit_status = EXIT_OK
     try:
         with warnings.catch_warnings(record=True) as caught:   # numpy's overflow notes on absurd input
@@ -71,27 +72,40 @@ def main(argv=None) -> int:
         for message in dict.fromkeys(f"{w.category.__name__}: {w.message}" for w in caught):
             print(f"warning: {message}", file=sys.stderr)     # one line each, after a successful run
     except KeyboardInterrupt:
-        print("ridebio: interrupted; finished cases are kept: rerun the same command to resume", file=sys.stderr)
-        return EXIT_INTERRUPTED
+        return _interrupted()
     except CasesFailed as err:
+        if interrupts.stop_requested():
+            return _interrupted()
         print(f"ridebio: error: {_one_line(err)}", file=sys.stderr)
         return EXIT_CASES_FAILED
     except (RidebioError, ValueError, RuntimeError, MemoryError) as err:   # bad input, input files, a model's limits
+        if interrupts.stop_requested():           # the signal, caught on its way up as another error
+            return _interrupted()
         print(f"ridebio: error: {_with_option(_one_line(err), getattr(args, 'fields', ()))}", file=sys.stderr)
         remove_unused_folders()                   # refused input leaves no new folder behind
         return EXIT_BAD_INPUT
     except OSError as err:                        # not the input: the disk, the folder, the file system, the network
+        if interrupts.stop_requested():
+            return _interrupted()
         hint = _ENVIRONMENT_HINTS.get(err.errno, "")
         print(f"ridebio: error: {_one_line(err)} (the environment, not the input{hint})", file=sys.stderr)
         return EXIT_ENVIRONMENT
     except Exception as err:  # noqa: BLE001 - a bug: one line for the user, the traceback on request
+        if interrupts.stop_requested():
+            return _interrupted()
         if os.environ.get("RIDEBIO_DEBUG"):
             raise
         print(f"ridebio: internal error: {type(err).__name__}: {_one_line(err)} (a bug: please report it; "
               "RIDEBIO_DEBUG=1 shows the traceback)", file=sys.stderr)
         return EXIT_INTERNAL
+    if interrupts.stop_requested():               # a signal some library swallowed: the run did not end as it says
+        return _interrupted()
     if text is not None:
         print(text)
     return args.exit_status
 
 
+def run() -> None:
+    """The ``ridebio`` command: :func:`main` on the process's arguments, ending the process with its
+    exit status (130 at once after a stop signal, :func:`~exudyn_models.core.interrupts.exit_if_stopped`)."""
+    sys.exit(interrupts.exit_if_stopped(main()))

@@ -1,0 +1,129 @@
+"""Signals stop the run, never a case: Ctrl-C (SIGINT to the process group) or SIGTERM, wherever it
+lands (while the command line loads, while the cluster starts, inside an Exudyn step, while a
+record is written), ends ``ridebio run`` with exit status 130 and one line, records no case as
+failed, keeps nothing half-written, and a rerun finishes to the results of an uninterrupted run."""
+from __future__ import annotations
+
+import os
+import random
+import signal
+import subprocess
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from conftest import RidebioCli
+from exudyn_models.core import interrupts
+from exudyn_models.studies.engine import _guarded, make_case, run_study
+
+STUDY = """[study]
+name = "signals"
+[road]
+type = "bump"
+amplitude_m = 0.08
+frequency_hz = 10.0
+[run]
+duration_s = 0.4
+[sweep.parameters]
+kappa3 = [0.4, 0.6, 0.8, 1.0, 1.2, 1.4, 1.6, 1.8]
+"""
+
+
+def _study(tmp_path) -> Path:
+    path = tmp_path / "study.toml"
+    path.write_text(STUDY)
+    return path
+
+
+def _interrupted_run(study: Path, out: Path, delay_s: float, kind: str, workers: int) -> tuple[int, str]:
+    """Start ``ridebio run``, send the signal after ``delay_s``: SIGINT to its process group (as
+    Ctrl-C does, reaching its workers too), or SIGTERM to it alone (as a scheduler does)."""
+    p = subprocess.Popen(RidebioCli.argv("run", study, "--out", out, "--workers", workers, "--quiet"),
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    time.sleep(delay_s)
+    try:
+        if kind == "INT":
+            os.killpg(p.pid, signal.SIGINT)
+        else:
+            os.kill(p.pid, signal.SIGTERM)
+    except ProcessLookupError:                     # it finished first
+        pass
+    _, err = p.communicate(timeout=180)
+    return p.returncode, err
+
+
+def _check_stopped(out: Path, status: int, err: str, label: str) -> None:
+    assert status in (130, 0), f"{label}: exit {status}: {err}"
+    if status == 130:
+        assert len(err.strip().splitlines()) == 1 and "interrupted" in err, f"{label}: {err}"
+    failures = list((out / "failures").glob("*.json")) if (out / "failures").exists() else []
+    assert failures == [], f"{label}: a case recorded as failed: {[f.read_text()[:200] for f in failures]}"
+    assert not [f for f in out.rglob("*") if ".tmp" in f.name], f"{label}: a half-written file is left"
+
+
+def _values(results: Path) -> dict:
+    with xr.open_dataset(results) as ds:
+        return {k: ds[k].values.copy() for k in ds.data_vars if ds[k].dtype.kind == "f"}
+
+
+def test_a_stop_signal_inside_a_case_stops_the_run_and_records_no_failure(tmp_path):
+    """In the run's own process: a case whose solver failed because the signal landed inside an
+    Exudyn step (Exudyn reports it as a solver error) is not a failure; the run stops."""
+    def runner(spec):
+        try:
+            interrupts.request_stop()              # the signal arrives inside the step ...
+        except KeyboardInterrupt:                  # ... and Exudyn, which catches it, reports a solver failure
+            raise RuntimeError("DYNAMIC SOLVER FAILED") from None
+
+    try:
+        assert _guarded(runner, {})["interrupted"]
+        case = make_case({"analysis": "transient", "x": 1})
+        with pytest.raises(KeyboardInterrupt):
+            run_study([case], tmp_path, runner, workers=1, progress=False)
+        assert list((tmp_path / "failures").glob("*.json")) == []
+    finally:
+        interrupts.reset()
+
+
+def test_sigterm_during_a_run_exits_130_with_one_line_and_the_rerun_finishes(tmp_path):
+    study, out = _study(tmp_path), tmp_path / "out"
+    status, err = _interrupted_run(study, out, 2.0, "TERM", 1)
+    _check_stopped(out, status, err, "SIGTERM at 2 s")
+    again = subprocess.run(RidebioCli.argv("run", study, "--out", out, "--workers", 1, "--quiet"),
+                           capture_output=True, text=True, timeout=180)
+    assert again.returncode == 0, again.stderr
+    assert (out / "results.nc").exists()
+
+
+@pytest.mark.slow
+def test_fifty_signals_at_random_points_never_fail_a_case_and_the_rerun_equals_an_uninterrupted_run(tmp_path):
+    """At least 50 signals, SIGINT and SIGTERM, 1 and 2 workers, at random times from the start of
+    the interpreter to the end of the run: never a case failure, never an exit but 130 (or 0 when
+    the run finished first), one line; each folder, rerun, equals an uninterrupted run."""
+    study = _study(tmp_path)
+    reference = tmp_path / "reference"
+    done = subprocess.run(RidebioCli.argv("run", study, "--out", reference, "--workers", 1, "--quiet"),
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    expected = _values(reference / "results.nc")
+    rng = random.Random(20261223)
+    stopped = 0
+    for trial in range(52):
+        kind, workers = ("INT", "TERM")[trial % 2], (1, 2)[(trial // 2) % 2]
+        delay = rng.uniform(0.02, 7.0 if workers == 2 else 5.0)
+        out = tmp_path / f"trial{trial}"
+        label = f"trial {trial}: {kind} after {delay:.2f} s, {workers} worker(s)"
+        status, err = _interrupted_run(study, out, delay, kind, workers)
+        _check_stopped(out, status, err, label)
+        stopped += status == 130
+        if trial % 4 == 0:                          # resume some of them, to the uninterrupted values
+            again = subprocess.run(RidebioCli.argv("run", study, "--out", out, "--workers", 1, "--quiet"),
+                                   capture_output=True, text=True, timeout=300)
+            assert again.returncode == 0, f"{label}: rerun: {again.stderr}"
+            got = _values(out / "results.nc")
+            assert got.keys() == expected.keys() and all(np.array_equal(got[k], expected[k], equal_nan=True)
+                                                         for k in got), label
+    assert stopped >= 40                            # most signals landed before the end
