@@ -304,7 +304,9 @@ def _event_segment(i, table, name, model_name, parameters, vehicle, base_dir, st
         run_s = max(DEFAULT_EVENT_RUN_S, shortest)
     during = table.get("during")
     if run_s > DAY_S:
-        raise ParameterError(f"segment[{i}].run_s = {table['run_s']!r} is out of range: allowed <= {DAY_S:g} s (a day)")
+        given = f"run_s = {table['run_s']!r}" if "run_s" in table else \
+            f"run_s (the crossing of {crossing:.4g} s and {EVENT_SETTLING_S:g} s of settling)"
+        raise ParameterError(f"segment[{i}].{given} is out of range: allowed <= {DAY_S:g} s (a day)")
     if during is None and count * run_s > DAY_S:
         raise ParameterError(f"segment[{i}].count = {count} is out of range: allowed <= {int(DAY_S // run_s)} "
                              f"({count} events of {run_s:.3g} s are more than a day, {DAY_S:g} s)")
