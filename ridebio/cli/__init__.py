@@ -6,11 +6,16 @@ Each command imports what it runs inside its own function, so that ``ridebio --h
 ``--dry-run`` and every refused input answer without loading Exudyn, xarray, matplotlib or
 dask (about 2 s of imports); ``tests/test_public_api.py`` checks that the start loads none.
 """
+import os
 import sys
 
 from exudyn_models.core import interrupts
 
 interrupts.install()            # before the imports below: a signal during them stops the run too
+# A run stopped while its cluster starts leaves semaphores to multiprocessing's resource tracker,
+# a process of its own that frees them and warns; the stop is already said in one line.
+os.environ["PYTHONWARNINGS"] = ",".join(filter(None, [os.environ.get("PYTHONWARNINGS"),
+                                                      "ignore::UserWarning:multiprocessing.resource_tracker"]))
 try:
     from ridebio.cli.program import main, run  # noqa: E402 - after the signal handler
 except KeyboardInterrupt:       # Ctrl-C or SIGTERM while the command line loads: nothing has run
