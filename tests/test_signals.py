@@ -55,10 +55,16 @@ def _interrupted_run(study: Path, out: Path, delay_s: float, kind: str, workers:
     return p.returncode, err
 
 
-def _check_stopped(out: Path, status: int, err: str, label: str) -> None:
+def _check_stopped(out: Path, status: int, err: str, label: str, group: bool = False) -> None:
+    """Exit 130 (or 0: the run ended first) and one line; with Ctrl-C to the process group
+    (``group``), worker processes caught while they start print their own interpreter's traceback
+    before it (they have not run a case: Python's, not ridebio's, handling of the signal)."""
     assert status in (130, 0), f"{label}: exit {status}: {err}"
     if status == 130:
-        assert len(err.strip().splitlines()) == 1 and "interrupted" in err, f"{label}: {err}"
+        lines = err.strip().splitlines()
+        assert lines and lines[-1].startswith("ridebio: interrupted"), f"{label}: {err}"
+        others = err.strip()[:-len(lines[-1])]
+        assert not others or (group and "spawn_main" in others and "KeyboardInterrupt" in others), f"{label}: {err}"
     failures = list((out / "failures").glob("*.json")) if (out / "failures").exists() else []
     assert failures == [], f"{label}: a case recorded as failed: {[f.read_text()[:200] for f in failures]}"
     assert not [f for f in out.rglob("*") if ".tmp" in f.name], f"{label}: a half-written file is left"
@@ -117,7 +123,7 @@ def test_fifty_signals_at_random_points_never_fail_a_case_and_the_rerun_equals_a
         out = tmp_path / f"trial{trial}"
         label = f"trial {trial}: {kind} after {delay:.2f} s, {workers} worker(s)"
         status, err = _interrupted_run(study, out, delay, kind, workers)
-        _check_stopped(out, status, err, label)
+        _check_stopped(out, status, err, label, group=kind == "INT" and workers > 1)
         stopped += status == 130
         if trial % 4 == 0:                          # resume some of them, to the uninterrupted values
             again = subprocess.run(RidebioCli.argv("run", study, "--out", out, "--workers", 1, "--quiet"),

@@ -69,6 +69,14 @@ def ignore() -> None:
         signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
+def finished() -> None:
+    """The run has ended and said so: a stop signal from now on (while the interpreter exits) is
+    ignored, so that the process ends with the run's status, not killed by the signal."""
+    if threading.current_thread() is threading.main_thread():
+        for number in STOP_SIGNALS:
+            signal.signal(number, signal.SIG_IGN)
+
+
 def stop_requested() -> bool:
     """Whether a stop signal has arrived in this process."""
     return _requested.is_set()

@@ -108,4 +108,6 @@ def main(argv=None) -> int:
 def run() -> None:
     """The ``ridebio`` command: :func:`main` on the process's arguments, ending the process with its
     exit status (130 at once after a stop signal, :func:`~exudyn_models.core.interrupts.exit_if_stopped`)."""
-    sys.exit(interrupts.exit_if_stopped(main()))
+    status = interrupts.exit_if_stopped(main())
+    interrupts.finished()                         # a signal now, while the interpreter exits, changes nothing
+    sys.exit(status)
