@@ -9,6 +9,8 @@ The command line::
         out = ridebio_cli.json("modes", "--json")      # exit 0 asserted, stdout parsed as JSON
         proc = ridebio_cli.popen("run", study, ...)    # a running process (to kill part-way)
 
+``ridebio_main`` runs the same command in the test's own process (no new interpreter).
+
 The models are frozen dataclasses, so one instance per session serves every test.
 """
 from __future__ import annotations
@@ -59,6 +61,34 @@ class RidebioCli:
 def ridebio_cli() -> RidebioCli:
     """The ``ridebio`` command line in a subprocess (see the module's docstring)."""
     return RidebioCli()
+
+
+class RidebioMain(RidebioCli):
+    """Runs ``ridebio`` in the test's own process (``ridebio.cli.program.main``): the same
+    command, its output captured, without a new interpreter's 2 s of imports; for runs whose
+    process boundary is not what the test is about (signals, imports and exit codes of a real
+    process need :class:`RidebioCli`)."""
+
+    def __init__(self, capsys):
+        self.capsys = capsys
+
+    def __call__(self, *args, cwd=None, timeout: float = CLI_TIMEOUT_S) -> subprocess.CompletedProcess:
+        from ridebio.cli.program import main
+
+        assert cwd is None, "an in-process run has the test's working folder"
+        self.capsys.readouterr()
+        try:
+            status = main([str(a) for a in args])
+        except SystemExit as stop:               # argparse's refusals
+            status = stop.code
+        out = self.capsys.readouterr()
+        return subprocess.CompletedProcess(list(args), status, out.out, out.err)
+
+
+@pytest.fixture
+def ridebio_main(capsys) -> RidebioMain:
+    """The ``ridebio`` command line run in-process (:class:`RidebioMain`), with ``.json`` as :class:`RidebioCli`'s."""
+    return RidebioMain(capsys)
 
 
 @pytest.fixture(scope="session")

@@ -76,7 +76,7 @@ def test_numpy_numbers_are_numbers():
     json.dumps(p.as_dict())
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=40, deadline=None, derandomize=True, database=None)
 @given(values=st.lists(st.floats(allow_nan=True, allow_infinity=True), min_size=0, max_size=40),
        fs=st.floats(allow_nan=True, allow_infinity=True))
 def test_comfort_measures_of_any_input_give_numbers_or_a_named_refusal(values, fs):

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import math
 
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 import ridebio as rb
@@ -21,7 +21,8 @@ def _toml(value) -> str:
     return repr(value)
 
 
-@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=30, deadline=None, derandomize=True, database=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(key=st.sampled_from(["count", "amplitude_m", "speed_kmh", "length_m", "run_s", "frequency_hz"]),
        value=NUMBERS, during=st.booleans())
 def test_a_journey_event_of_any_value_loads_or_is_refused_naming_its_key(tmp_path, key, value, during):
@@ -41,7 +42,9 @@ def test_a_journey_event_of_any_value_loads_or_is_refused_naming_its_key(tmp_pat
         assert study.journeys and len(study.cases) == 2
 
 
-@settings(max_examples=25, deadline=None)
+@settings(max_examples=25, deadline=None, derandomize=True, database=None)
+@example(key="front_anti_roll_N_m_rad", value=9.284550294640231e+26)   # found in a fresh clone: LinAlgError
+@example(key="front_track_m", value=0.03125)                            # the centre of mass left outside the track
 @given(key=st.sampled_from(["body_mass_kg", "front_track_m", "rear_axle_m", "roll_inertia_kg_m2",
                             "front_anti_roll_N_m_rad", "centre_of_mass_left_m", "front_wheel_kg"]),
        value=NUMBERS)
@@ -50,12 +53,14 @@ def test_a_full_car_of_any_vehicle_value_stands_in_equilibrium_or_is_refused(key
         car = rb.FULL_CAR_DEFAULTS.replace(**{key: value})
         state = rb.static_equilibrium(rb.full_car_model(rb.PAPER_DEFAULTS, car))
     except RidebioError as err:
-        assert any(words in str(err) for words in (key, "static equilibrium", "model full-car", "passengers")), str(err)
+        # the value itself, or one it constrains (a narrower track: the seats and the centre of mass inside it)
+        assert any(words in str(err) for words in (key, "static equilibrium", "model full-car", "is out of range")), \
+            str(err)
     else:
         assert all(math.isfinite(x) for x in state.x)
 
 
-@settings(max_examples=25, deadline=None)
+@settings(max_examples=25, deadline=None, derandomize=True, database=None)
 @given(amplitude=NUMBERS, frequency=NUMBERS)
 def test_a_bump_of_any_height_and_frequency_is_built_or_refused(amplitude, frequency):
     try:

@@ -91,7 +91,7 @@ def _bump_study(tmp_path, amplitude) -> str | None:
     return None
 
 
-@settings(max_examples=25, deadline=None)
+@settings(max_examples=25, deadline=None, derandomize=True, database=None)
 @given(amplitude=st.one_of(st.floats(allow_nan=True, allow_infinity=True, width=64),
                            st.sampled_from([0.0, -0.0, 1e-300, -1e-300, 0.05])))
 def test_the_study_file_and_the_command_line_refuse_the_same_heights(tmp_path_factory, amplitude):

@@ -275,9 +275,9 @@ def test_as_many_events_as_fit_are_taken(tmp_path):
     assert [s.count for s in study.journeys[0]["segments"]] == [None, 5000]
 
 
-def test_a_journey_needs_a_seated_passenger(tmp_path, ridebio_cli):
+def test_a_journey_needs_a_seated_passenger(tmp_path, ridebio_main):
     path = _events(tmp_path, model="full-car", vehicle="[vehicle]\npassengers = []")
-    p = ridebio_cli("journey", path, "--out", tmp_path / "out", "--dry-run")
+    p = ridebio_main("journey", path, "--out", tmp_path / "out", "--dry-run")
     assert p.returncode == 2 and "a journey needs a seated passenger" in p.stderr
 
 
@@ -289,7 +289,7 @@ def test_a_random_segments_discard_s_is_the_start_its_records_leave_out(tmp_path
         load_study(_events(tmp_path, random_extra="discard_s = 30"))
 
 
-def test_verdicts_built_on_records_with_physics_warnings_carry_them(tmp_path, ridebio_cli):
+def test_verdicts_built_on_records_with_physics_warnings_carry_them(tmp_path, ridebio_main):
     """A 1 m bump drives the stoppers 56 times past their deflection scale and throws the car off
     the road: the warnings reached stdout only, and the report stated its S_ed without a caveat.
     Now the journey's JSON, its report and the command's JSON carry them."""
@@ -298,7 +298,7 @@ def test_verdicts_built_on_records_with_physics_warnings_carry_them(tmp_path, ri
                      'amplitude_m = 1.0\nfrequency_hz = 10.0\ncount = 3\n'
                      '[[segment]]\nname = "small"\ntype = "bump"\namplitude_m = 0.02\nfrequency_hz = 10.0\n')
     out = tmp_path / "out"
-    result = ridebio_cli.json("journey", study, "--out", out, "--workers", "1", "--json")
+    result = ridebio_main.json("journey", study, "--out", out, "--workers", "1", "--json")
     [report] = result["journeys"]
     [warned] = report["warnings"]                          # the huge bump's record; the small one has none
     assert warned["segment"] == "huge" and any("stopper" in w for w in warned["warnings"])
@@ -318,13 +318,13 @@ def _profile_journey(tmp_path, spacing_m, points):
     return study
 
 
-def test_a_profile_too_coarse_for_the_verdicts_is_refused_and_a_coarse_one_carries_its_warning(tmp_path, ridebio_cli):
+def test_a_profile_too_coarse_for_the_verdicts_is_refused_and_a_coarse_one_carries_its_warning(tmp_path, ridebio_main):
     """300 m between points (0.028 Hz at 60 km/h) gave A(8) 0.000 without a word; it is refused.
     0.5 m (16.7 Hz) runs, with the warning `ridebio profile` gives, in the verdicts and the report."""
-    p = ridebio_cli("journey", _profile_journey(tmp_path, 300.0, 60), "--out", tmp_path / "coarse", "--dry-run")
+    p = ridebio_main("journey", _profile_journey(tmp_path, 300.0, 60), "--out", tmp_path / "coarse", "--dry-run")
     assert p.returncode == 2 and "a point spacing of 300 m resolves the road only up to v0 / (2 dz) = 0.0278 Hz" in p.stderr
     out = tmp_path / "out"
-    result = ridebio_cli.json("journey", _profile_journey(tmp_path, 0.5, 600), "--out", out, "--workers", "1", "--json")
+    result = ridebio_main.json("journey", _profile_journey(tmp_path, 0.5, 600), "--out", out, "--workers", "1", "--json")
     [warned] = result["journeys"][0]["warnings"]
     assert warned["segment"] == "measured" and warned["record"] is None
     assert "resolves the road only up to v0 / (2 dz) = 16.7 Hz" in warned["warnings"][0]

@@ -44,13 +44,13 @@ def test_an_empty_out_is_refused_before_anything_is_written(tmp_path, ridebio_cl
     assert sorted(f.name for f in tmp_path.iterdir()) == ["summary.json"]
 
 
-def test_an_output_file_that_is_a_symlink_is_replaced_not_written_through(tmp_path, ridebio_cli):
+def test_an_output_file_that_is_a_symlink_is_replaced_not_written_through(tmp_path, ridebio_main):
     outside = tmp_path / "elsewhere.json"
     outside.write_text('{"keep": 1}')
     out = tmp_path / "out"
     out.mkdir()
     (out / "summary.json").symlink_to(outside)
-    assert ridebio_cli(*BUMP, "--out", out).returncode == 0
+    assert ridebio_main(*BUMP, "--out", out).returncode == 0
     assert json.loads(outside.read_text()) == {"keep": 1}
     assert not (out / "summary.json").is_symlink() and "peak_abs_acceleration_m_s2" in json.loads(
         (out / "summary.json").read_text())
@@ -64,20 +64,20 @@ def _journey(tmp_path, name):
     return path
 
 
-def test_another_studys_folder_is_refused_or_its_reports_moved_aside(tmp_path, ridebio_cli):
+def test_another_studys_folder_is_refused_or_its_reports_moved_aside(tmp_path, ridebio_main):
     """A second study run into the folder of a first one left the first one's journey_* reports
     beside the new ones; now it is refused naming both studies, and with --overwrite the first
     one's reports move to replaced-<time>/ (the verified case records stay)."""
     out = tmp_path / "out"
-    ridebio_cli.json("journey", _journey(tmp_path, "monday"), "--out", out, "--workers", "1", "--json")
+    ridebio_main.json("journey", _journey(tmp_path, "monday"), "--out", out, "--workers", "1", "--json")
     before = sorted(f.name for f in out.iterdir())
-    p = ridebio_cli("journey", _journey(tmp_path, "tuesday"), "--out", out, "--workers", "1")
+    p = ridebio_main("journey", _journey(tmp_path, "tuesday"), "--out", out, "--workers", "1")
     assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1
     assert "holds the results of another study (journey-record study 'monday'" in p.stderr and "--overwrite" in p.stderr
     assert sorted(f.name for f in out.iterdir()) == before                     # nothing touched
-    again = ridebio_cli.json("journey", _journey(tmp_path, "monday"), "--out", out, "--workers", "1", "--json")
+    again = ridebio_main.json("journey", _journey(tmp_path, "monday"), "--out", out, "--workers", "1", "--json")
     assert again["skipped"] == 1 and again["computed"] == 0                     # the same study resumes
-    second = ridebio_cli("journey", _journey(tmp_path, "tuesday"), "--out", out, "--workers", "1", "--overwrite")
+    second = ridebio_main("journey", _journey(tmp_path, "tuesday"), "--out", out, "--workers", "1", "--overwrite")
     assert second.returncode == 0, second.stderr
     [aside] = out.glob("replaced-*")
     assert "summary.json" in {f.name for f in aside.iterdir()} and "cases" not in {f.name for f in aside.iterdir()}

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from exudyn_models.core.checks import ParameterError, check_kind
-from exudyn_models.core.errors import InputError
+from exudyn_models.core.errors import InputError, ModelError
 from exudyn_models.core.mathops import NUMPY, MathOps
 from exudyn_models.model.components import (
     BASE,
@@ -404,7 +404,12 @@ def _car_statics(car: FullCarParameters, sprung: list[tuple[float, float, float]
     W[:4] = [-g * m.mass_kg for m in masses[:4]]
     for kg, x, y in sprung:
         W[4:] -= g * kg * np.array(body.point_coefficients(x, y))
-    x_static = np.linalg.solve(B.T @ (k[:, None] * B), W)
+    try:
+        x_static = np.linalg.solve(B.T @ (k[:, None] * B), W)
+    except np.linalg.LinAlgError as err:          # stiffnesses so far apart that the solve loses them
+        raise ModelError(f"full car: the static equilibrium cannot be solved ({err}): its stiffnesses are too far "
+                         f"apart (a value far outside a car's? anti-roll {car.front_anti_roll_N_m_rad:g} and "
+                         f"{car.rear_anti_roll_N_m_rad:g} N m/rad)") from None
     d = B @ x_static
     return {c: float(d[2 * i + 1]) for i, c in enumerate(CORNERS)}, float(x_static[5]), float(x_static[6])
 
