@@ -57,14 +57,16 @@ def _interrupted_run(study: Path, out: Path, delay_s: float, kind: str, workers:
 
 def _check_stopped(out: Path, status: int, err: str, label: str, group: bool = False) -> None:
     """Exit 130 (or 0: the run ended first) and one line; with Ctrl-C to the process group
-    (``group``), worker processes caught while they start print their own interpreter's traceback
-    before it (they have not run a case: Python's, not ridebio's, handling of the signal)."""
+    (``group``), the processes of a cluster caught while it starts (before they are told to leave
+    Ctrl-C to the run, :mod:`exudyn_models.studies.worker_signals`) print their own interpreter's
+    traceback before it: they have run no case."""
     assert status in (130, 0), f"{label}: exit {status}: {err}"
     if status == 130:
         lines = err.strip().splitlines()
         assert lines and lines[-1].startswith("ridebio: interrupted"), f"{label}: {err}"
         others = err.strip()[:-len(lines[-1])]
-        assert not others or (group and "spawn_main" in others and "KeyboardInterrupt" in others), f"{label}: {err}"
+        starting = ("spawn_main" in others or "Dask Worker process (from Nanny)" in others) and "KeyboardInterrupt" in others
+        assert not others or (group and starting), f"{label}: {err}"
     failures = list((out / "failures").glob("*.json")) if (out / "failures").exists() else []
     assert failures == [], f"{label}: a case recorded as failed: {[f.read_text()[:200] for f in failures]}"
     assert not [f for f in out.rglob("*") if ".tmp" in f.name], f"{label}: a half-written file is left"

@@ -605,6 +605,9 @@ def _run_dask(todo, runner, store, bar, workers, scheduler, case_timeout_s):
     else:
         cluster = _shared_clusters.get(workers) or start_local_cluster(workers)
         client = Client(cluster)
+        from exudyn_models.studies import worker_signals
+
+        worker_signals.register(client)
     try:
         parallel = workers if cluster is not None else max(EXTERNAL_PARALLELISM, len(client.scheduler_info()["workers"]))
         n = chunk_size(len(todo), parallel) if case_timeout_s is None else 1   # a deadline per case
