@@ -605,7 +605,7 @@ def _run_dask(todo, runner, store, bar, workers, scheduler, case_timeout_s):
     else:
         cluster = _shared_clusters.get(workers) or start_local_cluster(workers)
         client = Client(cluster)
-        from exudyn_models.studies import worker_signals
+        from exudyn_models.studies import worker_signals  # it imports dask: only for a study on a local cluster
 
         worker_signals.register(client)
     try:
