@@ -96,6 +96,7 @@ def test_a_stop_signal_inside_a_case_stops_the_run_and_records_no_failure(tmp_pa
         interrupts.reset()
 
 
+@pytest.mark.slow        # one of the loop's signals, on its own: for a quick check with -k sigterm
 def test_sigterm_during_a_run_exits_130_with_one_line_and_the_rerun_finishes(tmp_path):
     study, out = _study(tmp_path), tmp_path / "out"
     status, err = _interrupted_run(study, out, 2.0, "TERM", 1)

@@ -145,6 +145,7 @@ k3 = [1e5, 3e5, 5e5, 7e5, 9e5, 1.1e6, 1.3e6, 1.5e6]
 """8 cases of 20,000 steps each: the kill (once 4 are written) lands part-way."""
 
 
+@pytest.mark.slow        # a killed run: the default suite's damage and signal tests cover its parts
 def test_a_killed_and_damaged_study_reruns_to_the_uninterrupted_results(tmp_path, ridebio_cli):
     """SIGKILL part-way, one case file truncated and another case's file copied over a third's
     name: the rerun quarantines both, recomputes them and the cases the kill lost, keeps every
