@@ -63,8 +63,9 @@ def _check_stopped(out: Path, status: int, err: str, label: str, group: bool = F
     assert status in (130, 0), f"{label}: exit {status}: {err}"
     if status == 130:
         lines = err.strip().splitlines()
-        assert lines and lines[-1].startswith("ridebio: interrupted"), f"{label}: {err}"
-        others = err.strip()[:-len(lines[-1])]
+        ours = [line for line in lines if line.startswith("ridebio: ")]
+        assert len(ours) == 1 and ours[0].startswith("ridebio: interrupted"), f"{label}: {err}"
+        others = "\n".join(line for line in lines if line not in ours)   # before or after ours: they run on
         starting = ("spawn_main" in others or "Dask Worker process (from Nanny)" in others) and "KeyboardInterrupt" in others
         assert not others or (group and starting), f"{label}: {err}"
     failures = list((out / "failures").glob("*.json")) if (out / "failures").exists() else []
