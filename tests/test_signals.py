@@ -8,6 +8,7 @@ import os
 import random
 import signal
 import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -95,6 +96,34 @@ def test_a_stop_signal_inside_a_case_stops_the_run_and_records_no_failure(tmp_pa
         assert list((tmp_path / "failures").glob("*.json")) == []
     finally:
         interrupts.reset()
+
+
+INTERRUPTED_IMPORT = """
+import os, signal, sys
+class SignalInsideInit:
+    # The signal lands while a compiled module initialises; Python reports it as an ImportError.
+    def find_spec(self, name, path=None, target=None):
+        if name == "scipy.optimize":
+            try:
+                os.kill(os.getpid(), signal.SIGINT)
+                for _ in range(10 ** 6):
+                    pass
+            except KeyboardInterrupt as err:
+                raise ImportError("initialization failed") from err
+        return None
+sys.meta_path.insert(0, SignalInsideInit())
+sys.argv = ["ridebio", "--help"]
+import runpy
+runpy.run_module("ridebio.cli", run_name="__main__")
+"""
+
+
+def test_a_signal_inside_a_compiled_module_s_initialisation_is_a_stop_not_an_import_error():
+    """Ctrl-C while the command line loads, inside a compiled module's initialisation (which
+    reports it as ``ImportError: initialization failed``): exit 130 and the one line."""
+    p = subprocess.run([sys.executable, "-c", INTERRUPTED_IMPORT], capture_output=True, text=True, timeout=120)
+    assert p.returncode == interrupts.INTERRUPTED, p.stderr
+    assert p.stderr.strip() == "ridebio: interrupted while starting; nothing was run", p.stderr
 
 
 @pytest.mark.slow        # one of the loop's signals, on its own: for a quick check with -k sigterm

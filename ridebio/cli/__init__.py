@@ -18,7 +18,11 @@ os.environ["PYTHONWARNINGS"] = ",".join(filter(None, [os.environ.get("PYTHONWARN
                                                       "ignore::UserWarning:multiprocessing.resource_tracker"]))
 try:
     from ridebio.cli.program import main, run  # noqa: E402 - after the signal handler
-except KeyboardInterrupt:       # Ctrl-C or SIGTERM while the command line loads: nothing has run
+except BaseException:          # noqa: BLE001 - Ctrl-C or SIGTERM while the command line loads
+    # The interrupt may arrive as another error: inside a compiled module's initialisation
+    # (scipy's, Exudyn's) Python reports it as "ImportError: initialization failed".
+    if not interrupts.stop_requested():
+        raise
     sys.stderr.write("ridebio: interrupted while starting; nothing was run\n")
     interrupts.exit_if_stopped(interrupts.INTERRUPTED)
 
