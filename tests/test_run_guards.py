@@ -11,7 +11,9 @@ from exudyn_models.analyses.transient import (
     MAX_STEPS,
     STEPS_PER_MODE_PERIOD,
     check_finite_states,
+    check_kept_memory,
     check_run_grid,
+    default_step_s,
     grid_indices,
     highest_frequency_hz,
     max_step_s,
@@ -86,7 +88,7 @@ def test_absurd_parameters_are_refused_at_once_instead_of_hanging(parameter, val
     assert highest_frequency_hz(model) > 1e5              # sqrt(k / m) / 2 pi: enormous
     with pytest.raises(ParameterError, match=r"step_s = 0.001 is out of range: allowed <= .* highest natural"):
         run_transient(model, IsolatedIrregularity(0.1, 10.0), 3.0, 1e-3)
-    with pytest.raises(ParameterError, match=r"would take .* steps .*allowed max_steps = 1000000; raise max_steps"):
+    with pytest.raises(ParameterError, match=rf"would take .* steps: allowed max_steps = {MAX_STEPS}; raise max_steps"):
         run_transient(model, IsolatedIrregularity(0.1, 10.0), 3.0)          # the default step shrinks with the mode
 
 
@@ -96,11 +98,18 @@ def test_the_cost_limit_refuses_before_any_work(coupled, step, count):
         run_transient(coupled, IsolatedIrregularity(0.1, 10.0), 3.0, step)
 
 
-def test_the_cost_limit_estimates_the_memory_and_takes_max_steps(coupled):
-    with pytest.raises(ParameterError, match=r"3e\+06 steps \(about [0-9.]+ GB of histories") as err:
-        check_run_grid(IsolatedIrregularity(0.1, 10.0), 3000.0, 1e-3, model=coupled)
-    gigabytes = float(str(err.value).split("about ")[1].split(" GB")[0])
-    assert 1.0 < gigabytes < 3.0        # 3e6 steps x (t + 7 x (x, v, a) in the sensors and the result, ...) x 8 B
+def test_the_cost_limit_takes_max_steps_and_the_kept_histories_are_bounded(coupled):
+    """max_steps guards the cost; what a run returns whole is bounded by MAX_KEPT_BYTES."""
+    with pytest.raises(ParameterError, match=r"would take 3e\+07 steps: allowed max_steps = 20000000"):
+        check_run_grid(IsolatedIrregularity(0.1, 10.0), 30000.0, 1e-3, model=coupled)
+    steps = 30_000_000 // 2
+    with pytest.raises(ParameterError, match=r"output_every = 1 keeps 15000001 samples .*about ([0-9.]+) GB\): "
+                                             r"allowed <= 4 GB; keep every 2th sample") as err:
+        check_kept_memory(coupled, steps, 1)
+    per_sample = 8 * (1 + 3 * 7 + 3 * 7 + 2)                # t, (x, v, a) x 7 masses, (d, d', F) x 7 elements, base
+    assert float(err.value.args[0].split("about ")[1].split(" GB")[0]) == pytest.approx((steps + 1) * per_sample / 1e9,
+                                                                                          rel=1e-3)
+    check_kept_memory(coupled, steps, 2)
     with pytest.raises(ParameterError, match="allowed max_steps = 100;"):
         run_transient(coupled, IsolatedIrregularity(0.1, 10.0), 1.0, 1e-3, max_steps=100)
     assert run_transient(quarter_car_model(), Stationary(), 0.1, 1e-3, max_steps=100).t.size == 101
@@ -108,12 +117,12 @@ def test_the_cost_limit_estimates_the_memory_and_takes_max_steps(coupled):
         check_run_grid(Stationary(), 1.0, 1e-3, max_steps=0)
 
 
-def test_a_10_km_profile_at_60_kmh_fits_the_cost_limit(coupled):
+def test_an_hour_of_profile_at_60_kmh_fits_the_cost_limit_at_the_default_step(coupled):
     v0 = 60 / 3.6
-    t = np.arange(0, 10e3 / v0, 0.05 / v0)
-    road = TabulatedRoad(tuple(t), tuple(np.zeros_like(t)), "10 km", v0)
-    assert 10e3 / v0 / 1e-3 <= MAX_STEPS
-    check_run_grid(road, float(t[-1]), 1e-3, model=coupled, comfort=True)
+    t = np.arange(0, 60e3 / v0, 0.05 / v0)
+    road = TabulatedRoad(tuple(t), tuple(np.zeros_like(t)), "60 km", v0)
+    assert default_step_s(road, coupled) == 5e-4 and 60e3 / v0 / 5e-4 <= MAX_STEPS
+    check_run_grid(road, float(t[-1]), 5e-4, model=coupled, comfort=True)
 
 
 def test_grid_indices_drop_the_duplicate_end_sample_and_off_grid_samples():
@@ -212,7 +221,7 @@ def test_a_failed_solver_names_the_time_and_the_step(monkeypatch):
     def fail(*args, **kwargs):
         raise exu.exudynCPP.SolverError("SolveDynamic terminated")
 
-    monkeypatch.setattr(exu.MainSystem, "SolveDynamic", fail)
+    monkeypatch.setattr(exu.MainSolverImplicitSecondOrder, "SolveSteps", fail)
     with pytest.raises(SolverFailed, match=r"solver failed \(DYNAMIC SOLVER FAILED\) at t = .* for quarter-car "
                                            r"\(nonlinear\) with .* \(highest natural frequency 9.531 Hz\) at "
                                            r"step_s = 0.001: Newton did not converge even with reduced steps"):

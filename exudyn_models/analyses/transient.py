@@ -29,7 +29,7 @@ from exudyn_models.solver.integration import (
     NewtonTolerance,
     case_context,
     road_name,
-    solve,
+    solve_in_pieces,
 )
 from postprocess.measures.contact import zero_force_intervals
 
@@ -50,12 +50,23 @@ below which the mode aliases), 15 % at N = 4, 4.8 % at N = 8 and 2.5 % at N = 11
 scripts/step_convergence.py (<= 1 ms) passes, while a step that aliases the mode is refused.
 The default step leaves more (:data:`DEFAULT_STEPS_PER_MODE_PERIOD`)."""
 
-MAX_STEPS = 1_000_000
-"""Default ``max_steps`` of a run (cost limit). A 10 km profile at 60 km/h at 1 ms, 600,000
-steps, runs (coupled model: 16 s wall, 0.58 GB peak resident memory with the summary and ISO
-2631-1 values, tests/test_run_guards.py, slow); 1e6 steps keep the histories near 0.7 GB
-(coupled) or 1.4 GB (half car) by :func:`history_bytes_per_step`. A request beyond, like the
-1e9 steps of a 3 s run at 3 ns, is refused before any work: raise max_steps if you mean it."""
+MAX_STEPS = 20_000_000
+"""Default ``max_steps`` of a run: a cost limit, not a memory one (a long run is integrated in
+pieces of :data:`PIECE_STEPS` steps, so Exudyn's sensors hold one piece; what the run keeps is
+bounded by :data:`MAX_KEPT_BYTES`). 2e7 steps are an hour of road at the 0.5 ms of the models with
+a passenger with room to spare (7.2e6 steps) and take about 2 min (coupled model) to 6 min (full
+car) of solver time on this machine; a request beyond, like the 1e9 steps of a 3 s run at 3 ns,
+is refused before any work: raise max_steps if you mean it."""
+
+PIECE_STEPS = 100_000
+"""Steps of one piece of a long run (:func:`transient_pieces`): the integration runs through,
+and Exudyn's sensors are read and emptied after each piece, so they hold one piece (about 0.2 GB
+for the full car)."""
+
+MAX_KEPT_BYTES = 4e9
+"""Largest memory [bytes] of the histories a run returns whole (:func:`run_transient`): a longer
+run is either thinned (``output_every``) or reduced piece by piece (:func:`transient_pieces`,
+as ``ridebio profile`` does)."""
 
 BYTES_PER_VALUE = 8
 """A stored history value is a float64."""
@@ -202,28 +213,36 @@ def max_step_s(model: ChainModel | None, road, comfort: bool = False) -> tuple[f
     return min(limits, key=lambda limit: limit[0])
 
 
-def history_bytes_per_step(model: ChainModel) -> int:
-    """Estimated memory [bytes] per step of a run: Exudyn's sensors (time and value of x, v, a
-    of every coordinate) and the result's t, x, v, a, d, d', F, x_base, v_base."""
-    n, e = model.dofs, len(model.elements)
-    return BYTES_PER_VALUE * (3 * 2 * n + 1 + 3 * n + 3 * e + 2)
+def kept_bytes_per_sample(model: ChainModel) -> int:
+    """Memory [bytes] of one kept sample of a :class:`TransientResult`: t, x, v, a of every
+    coordinate, d, d', F of every element, x_base and v_base."""
+    return BYTES_PER_VALUE * (1 + 3 * model.dofs + 3 * len(model.elements) + 2)
 
 
 def check_steps(model: ChainModel | None, duration_s: float, step_s: float, max_steps: int = MAX_STEPS) -> int:
-    """The number of steps of the run, duration_s / step_s; ParameterError (with the estimate
-    and the memory of the histories) if it exceeds ``max_steps``. Computed in floating point
-    first: step_s = 1e-320 gives inf steps, not an OverflowError."""
+    """The number of steps of the run, duration_s / step_s; ParameterError (with the estimate)
+    if it exceeds ``max_steps``, the cost limit. Computed in floating point first: step_s =
+    1e-320 gives inf steps, not an OverflowError."""
     if not (isinstance(max_steps, (int, np.integer)) and not isinstance(max_steps, bool) and max_steps >= 1):
         raise ParameterError(f"max_steps = {max_steps!r} is out of range: allowed an integer >= 1")
     estimate = duration_s / step_s
     if not estimate <= max_steps:
-        per_step = history_bytes_per_step(model) if model is not None else 0
-        memory = f" (about {estimate * per_step / 1e9:.3g} GB of histories, {per_step} bytes per step)" \
-            if per_step and math.isfinite(estimate) else ""
         count = f"{estimate:.3g}" if math.isfinite(estimate) else "more than 1e+308"
-        raise ParameterError(f"step_s = {step_s} for duration_s = {duration_s} would take {count} steps{memory}: "
+        raise ParameterError(f"step_s = {step_s} for duration_s = {duration_s} would take {count} steps: "
                              f"allowed max_steps = {max_steps}; raise max_steps if you mean it")
     return int(round(estimate))
+
+
+def check_kept_memory(model: ChainModel, steps: int, output_every: int) -> None:
+    """ParameterError if the histories a run returns whole (every ``output_every``-th of
+    ``steps`` + 1 samples) would exceed :data:`MAX_KEPT_BYTES`."""
+    kept = (steps // output_every + 1) * kept_bytes_per_sample(model)
+    if kept > MAX_KEPT_BYTES:
+        needed = math.ceil(steps * kept_bytes_per_sample(model) / MAX_KEPT_BYTES)
+        raise ParameterError(f"output_every = {output_every} keeps {steps // output_every + 1} samples of the "
+                             f"{steps}-step run (about {kept / 1e9:.3g} GB): allowed <= {MAX_KEPT_BYTES / 1e9:g} GB; "
+                             f"keep every {needed}th sample or more (output_every), or reduce the run piece by "
+                             "piece (transient_pieces, as ridebio profile does)")
 
 
 def check_run_grid(road, duration_s: float, step_s: float, rear_delay_s: float = 0.0, model: ChainModel | None = None,
@@ -272,9 +291,10 @@ def default_step_s(road, model: ChainModel | None = None) -> float:
     return min(step, tau / STEPS_PER_CROSSING, max_step_s(model, road)[0])
 
 
-def grid_indices(t_stored: np.ndarray, step_s: float, steps: int, output_every: int = 1) -> tuple[np.ndarray, int]:
-    """(indices of the stored samples at t = k step_s, k = 0, output_every, ..., steps; the
-    number of samples off that grid).
+def grid_indices(t_stored: np.ndarray, step_s: float, steps: int, output_every: int = 1,
+                 first: int = 0) -> tuple[np.ndarray, int]:
+    """(indices of the stored samples at t = k step_s, k = first .. first + steps a multiple of
+    output_every; the number of samples off that grid).
 
     Exudyn writes a sensor sample after every step, and again at the end time; its time is the
     sum of the steps, so the last one may repeat the previous sample a rounding error later
@@ -288,20 +308,25 @@ def grid_indices(t_stored: np.ndarray, step_s: float, steps: int, output_every: 
     k = np.rint(t_stored / step_s)
     offset = np.abs(t_stored - k * step_s)
     on_grid = offset <= GRID_TOLERANCE * step_s
-    wanted = np.flatnonzero(on_grid & (k % output_every == 0) & (k >= 0) & (k <= steps))
+    wanted = np.flatnonzero(on_grid & (k % output_every == 0) & (k >= first) & (k <= first + steps))
     order = wanted[np.lexsort((offset[wanted], k[wanted]))]     # by grid time, nearest first
-    _, first = np.unique(k[order], return_index=True)
-    indices = order[first]
-    expected = steps // output_every + 1
-    if len(indices) != expected:
+    _, nearest = np.unique(k[order], return_index=True)
+    indices = order[nearest]
+    expected = _kept_steps(first, steps, output_every)
+    if len(indices) != len(expected):
         have = set(k[indices].astype(np.int64).tolist())
-        missing = next(j for j in range(0, steps + 1, output_every) if j not in have)
+        missing = next(j for j in expected if j not in have)
         raise RuntimeError(f"Exudyn's output has no sample at t = {missing * step_s:.6g} s (step_s = {step_s}): "
                            f"the solver left the uniform grid ({int(np.sum(~on_grid))} samples off it, the first at "
                            f"t = {t_stored[np.argmax(~on_grid)]:.6g} s; it halves "
                            "its step when Newton does not converge: the step is too long for the stiffest element "
                            "or a parameter is extreme)")
     return indices, int(np.sum(~on_grid))
+
+
+def _kept_steps(first: int, steps: int, output_every: int) -> range:
+    """The grid steps k = first .. first + steps that are multiples of ``output_every``."""
+    return range(-(-first // output_every) * output_every, first + steps + 1, output_every)
 
 
 def check_finite_states(model: ChainModel, road, t: np.ndarray, x: np.ndarray, v: np.ndarray, a: np.ndarray,
@@ -322,65 +347,134 @@ def run_transient(model: ChainModel, road, duration_s: float = 3.0, step_s: floa
                   user_functions: str = "symbolic", spectral_radius: float = DEFAULT_SPECTRAL_RADIUS,
                   output_every: int = 1, initial_state=None, max_steps: int = MAX_STEPS,
                   comfort: bool = False) -> TransientResult:
-    """Integrate the model over ``duration_s`` with the base following ``road``.
+    """Integrate the model over ``duration_s`` with the base following ``road``; every
+    ``output_every``-th sample of the histories.
 
     It starts from static equilibrium, or from ``initial_state`` = (x0 [m], v0 [m/s]) at t = 0.
     ``step_s`` None takes :func:`default_step_s`. Before any work the grid is checked
     (:func:`check_run_grid`: the road, the highest mode, the Wk band if ``comfort`` (the run's
-    accelerations will be Wk-weighted), at most ``max_steps`` steps); after the run, that the
-    solver kept the uniform grid and did not diverge.
+    accelerations will be Wk-weighted), at most ``max_steps`` steps) and the memory of the kept
+    samples (:func:`check_kept_memory`); after the run, that the solver kept the uniform grid and
+    did not diverge. A run of more than :data:`PIECE_STEPS` steps is integrated in pieces
+    (:func:`transient_pieces`) and its kept samples joined.
     """
-    check_kind("model", model, ChainModel, "a ChainModel (e.g. coupled_model())")
-    if not (hasattr(road, "position") and hasattr(road, "step_limit")):
-        raise ArgumentTypeError(f"road: expected a road input (e.g. IsolatedIrregularity.bump(0.1, 10.0), a profile "
-                                f"road), got {type(road).__name__}")
-    import exudyn as exu  # Exudyn on first use: the command line starts without it
+    run = _TransientRun.checked(model, road, duration_s, step_s, user_functions, spectral_radius, output_every,
+                                initial_state, max_steps, comfort)
+    check_kept_memory(model, run.steps, run.output_every)
+    if run.steps <= PIECE_STEPS:
+        return next(run.pieces(PIECE_STEPS, run.output_every))
+    kept, settings = [], []
+    for piece in run.pieces(PIECE_STEPS):
+        k = np.rint(piece.t / run.step_s).astype(np.int64)
+        chosen = (k % run.output_every == 0) & ((k > k[0]) | (len(kept) == 0))    # a shared first sample once
+        kept.append((piece.t[chosen], piece.x[chosen], piece.v[chosen], piece.a[chosen]))
+        settings.append(piece.settings)
+    t, x, v, a = (np.concatenate(column) for column in zip(*kept))
+    return TransientResult.from_states(model, road, t, x, v, a, joined_settings(settings))
 
-    given = step_s
-    step_s = default_step_s(road, model) if step_s is None else step_s
-    if not 0.0 <= spectral_radius <= 1.0:
-        raise InputError(f"spectral_radius = {spectral_radius} is out of range: allowed 0 .. 1")
-    if isinstance(output_every, bool) or int(output_every) != output_every or int(output_every) < 1:
-        raise InputError(f"output_every = {output_every} is out of range: allowed an integer >= 1")
-    output_every = int(output_every)
-    try:
-        check_run_grid(road, duration_s, step_s, float(np.max(model.base_delays_s(road.speed_m_s))),
-                       model=model, comfort=comfort, max_steps=max_steps)
-    except ParameterError as err:
-        if given is None and step_s < DEFAULT_STEP_S:    # say why the default step became so short
-            raise ParameterError(f"{err} (the default step, shortened because {max_step_s(model, road)[1]})") from None
-        raise
-    steps = int(round(duration_s / step_s))
-    x0, v0 = (static_equilibrium(model).x, None) if initial_state is None else initial_state
-    with build_exudyn_system(model, x0, v0, base_motion=road, user_functions=user_functions,
-                             base_grid=(step_s, steps)) as system:
-        mbs = system.mbs
-        kinds = {"x": exu.OutputVariableType.Coordinates, "v": exu.OutputVariableType.Coordinates_t,
-                 "a": exu.OutputVariableType.Coordinates_tt}
-        sensors = {q: [mbs.AddSensor(exu.itemInterface.SensorNode(nodeNumber=n, storeInternal=True,
-                                                                  writeToFile=False, outputVariableType=kind))
-                       for n in system.nodes] for q, kind in kinds.items()}
-        columns = [(system.nodes.index(n), 1 + i) for n, i in system.coordinates]   # column 0 is the time
-        mbs.Assemble()
-        # the tolerance is read here, not bound at import, so that a study can tighten
-        # transient.NEWTON_RELATIVE_TOLERANCE (tests/test_half_car.py compares two systems to round-off)
-        wall = solve(mbs, steps * step_s, steps, spectral_radius=spectral_radius, adaptive_step=True,
-                     newton=NewtonTolerance(NEWTON_RELATIVE_TOLERANCE, NEWTON_ABSOLUTE_TOLERANCE),
-                     context=f"{case_context(model, road)} (highest natural frequency "
-                             f"{highest_frequency_hz(model):.4g} Hz)")
-        t_stored = mbs.GetSensorStoredData(sensors["x"][0])[:, 0]
-        data = {}
-        for q, sl in sensors.items():
-            stored = [mbs.GetSensorStoredData(s) for s in sl]
-            data[q] = np.stack([stored[k][:, c] for k, c in columns], axis=1)
-            del stored
-    data["x"] += system.offsets
-    check_finite_states(model, road, t_stored, data["x"], data["v"], data["a"], step_s)
-    keep, off_grid = grid_indices(t_stored, step_s, steps, output_every)
-    t = np.arange(0, steps + 1, output_every) * step_s            # the exact grid of the kept samples
-    return TransientResult.from_states(
-        model, road, t, data["x"][keep], data["v"][keep], data["a"][keep],
-        {"step_s": step_s, "user_functions": user_functions, "solver": "Exudyn GeneralizedAlpha",
-         "spectral_radius": spectral_radius, "wall_time_s": wall, "steps": steps,
-         "solver_reduced_steps": off_grid})
 
+def transient_pieces(model: ChainModel, road, duration_s: float, step_s: float | None = None,
+                     user_functions: str = "symbolic", spectral_radius: float = DEFAULT_SPECTRAL_RADIUS,
+                     initial_state=None, max_steps: int = MAX_STEPS, comfort: bool = False,
+                     piece_steps: int = PIECE_STEPS):
+    """The run of :func:`run_transient` as consecutive :class:`TransientResult` pieces of at most
+    ``piece_steps`` steps, every sample kept: each piece starts from the state at the end of the one
+    before (the two share that sample: the piece's first), so a reduction that reads the pieces in
+    turn (:class:`postprocess.measures.summary.RunSummary`, :class:`postprocess.iso2631.part1.ComfortScan`)
+    needs the memory of one piece whatever the run's length. The checks of :func:`run_transient`
+    are made here, before any work; the pieces are integrated as they are iterated."""
+    if isinstance(piece_steps, bool) or not isinstance(piece_steps, (int, np.integer)) or piece_steps < 1:
+        raise InputError(f"piece_steps = {piece_steps!r} is out of range: allowed an integer >= 1")
+    run = _TransientRun.checked(model, road, duration_s, step_s, user_functions, spectral_radius, 1,
+                                initial_state, max_steps, comfort)
+    return run.pieces(int(piece_steps))
+
+
+def joined_settings(settings: list[dict]) -> dict:
+    """The settings of a run from those of its pieces: their steps, wall times and reduced
+    steps summed, the number of pieces."""
+    joined = dict(settings[0])
+    for key in ("wall_time_s", "steps", "solver_reduced_steps"):
+        joined[key] = sum(s[key] for s in settings)
+    joined["pieces"] = len(settings)
+    return joined
+
+
+@dataclass(frozen=True)
+class _TransientRun:
+    """A checked run: what :func:`run_transient` and :func:`transient_pieces` integrate."""
+
+    model: ChainModel
+    road: object
+    step_s: float
+    steps: int
+    user_functions: str
+    spectral_radius: float
+    output_every: int
+    x0: np.ndarray
+    v0: np.ndarray | None
+
+    @classmethod
+    def checked(cls, model, road, duration_s, step_s, user_functions, spectral_radius, output_every, initial_state,
+                max_steps, comfort) -> "_TransientRun":
+        check_kind("model", model, ChainModel, "a ChainModel (e.g. coupled_model())")
+        if not (hasattr(road, "position") and hasattr(road, "step_limit")):
+            raise ArgumentTypeError(f"road: expected a road input (e.g. IsolatedIrregularity.bump(0.1, 10.0), a "
+                                    f"profile road), got {type(road).__name__}")
+        given = step_s
+        step_s = default_step_s(road, model) if step_s is None else step_s
+        if not 0.0 <= spectral_radius <= 1.0:
+            raise InputError(f"spectral_radius = {spectral_radius} is out of range: allowed 0 .. 1")
+        if isinstance(output_every, bool) or int(output_every) != output_every or int(output_every) < 1:
+            raise InputError(f"output_every = {output_every} is out of range: allowed an integer >= 1")
+        try:
+            check_run_grid(road, duration_s, step_s, float(np.max(model.base_delays_s(road.speed_m_s))),
+                           model=model, comfort=comfort, max_steps=max_steps)
+        except ParameterError as err:
+            if given is None and step_s < DEFAULT_STEP_S:    # say why the default step became so short
+                raise ParameterError(f"{err} (the default step, shortened because {max_step_s(model, road)[1]})") \
+                    from None
+            raise
+        x0, v0 = (static_equilibrium(model).x, None) if initial_state is None else initial_state
+        return cls(model, road, step_s, int(round(duration_s / step_s)), user_functions, spectral_radius,
+                   int(output_every), x0, v0)
+
+    def pieces(self, piece_steps: int, output_every: int = 1):
+        """The run in pieces of at most ``piece_steps`` steps: one Exudyn system and one
+        integration through (:func:`~exudyn_models.solver.integration.solve_in_pieces`), whose
+        sensors are read and emptied after each piece; every ``output_every``-th sample of each."""
+        import exudyn as exu  # Exudyn on first use: the command line starts without it
+
+        model, road, step_s = self.model, self.road, self.step_s
+        with build_exudyn_system(model, self.x0, self.v0, base_motion=road, user_functions=self.user_functions,
+                                 base_grid=(step_s, self.steps)) as system:
+            mbs = system.mbs
+            kinds = {"x": exu.OutputVariableType.Coordinates, "v": exu.OutputVariableType.Coordinates_t,
+                     "a": exu.OutputVariableType.Coordinates_tt}
+            sensors = {q: [mbs.AddSensor(exu.itemInterface.SensorNode(nodeNumber=n, storeInternal=True,
+                                                                      writeToFile=False, outputVariableType=kind))
+                           for n in system.nodes] for q, kind in kinds.items()}
+            columns = [(system.nodes.index(n), 1 + i) for n, i in system.coordinates]   # column 0 is the time
+            mbs.Assemble()
+            # the tolerance is read here, not bound at import, so that a study can tighten
+            # transient.NEWTON_RELATIVE_TOLERANCE (tests/test_half_car.py compares two systems to round-off)
+            integration = solve_in_pieces(
+                mbs, self.steps * step_s, self.steps, piece_steps, spectral_radius=self.spectral_radius,
+                adaptive_step=True, newton=NewtonTolerance(NEWTON_RELATIVE_TOLERANCE, NEWTON_ABSOLUTE_TOLERANCE),
+                context=f"{case_context(model, road)} (highest natural frequency {highest_frequency_hz(model):.4g} Hz)")
+            for first, steps, wall in integration:
+                t_stored = mbs.GetSensorStoredData(sensors["x"][0])[:, 0]
+                data = {}
+                for q, sl in sensors.items():
+                    stored = [mbs.GetSensorStoredData(s) for s in sl]
+                    data[q] = np.stack([stored[k][:, c] for k, c in columns], axis=1)
+                    del stored
+                data["x"] += system.offsets
+                check_finite_states(model, road, t_stored, data["x"], data["v"], data["a"], step_s)
+                keep, off_grid = grid_indices(t_stored, step_s, steps, output_every, first)
+                t = np.array(_kept_steps(first, steps, output_every), dtype=float) * step_s   # the exact grid
+                yield TransientResult.from_states(
+                    model, road, t, data["x"][keep], data["v"][keep], data["a"][keep],
+                    {"step_s": step_s, "user_functions": self.user_functions, "solver": "Exudyn GeneralizedAlpha",
+                     "spectral_radius": self.spectral_radius, "wall_time_s": wall, "steps": steps,
+                     "solver_reduced_steps": off_grid})

@@ -8,8 +8,9 @@ named symbolic variables, the base's displacement x_b and velocity v_b, and
 :func:`sampled_bases_update` sets them once per step, before the step's Newton iterations, from
 the table at the step's end time, where an implicit step evaluates every force (Exudyn's
 ``PreStepUserFunction`` gets that time, and is called again for a step the solver reduces). On
-the run's step grid the values are read from arrays interpolated once for the whole run; at any
-other time (a reduced step) the table is interpolated as the Python path does, so both paths
+the run's step grid the values are read from lists interpolated a block of
+:data:`BLOCK_POINTS` grid points at a time (a long drive keeps one block, not the whole run); at
+any other time (a reduced step) the table is interpolated as the Python path does, so both paths
 see the same numbers.
 """
 from __future__ import annotations
@@ -24,6 +25,10 @@ sum of steps, 1e-7 of a step off the grid after 30,000 steps (the road moves by 
 below 1e-11 m, in that time)."""
 
 
+BLOCK_POINTS = 100_000
+"""Grid points of the road interpolated at a time (two lists of Python floats, about 6 MB)."""
+
+
 class SampledBase:
     """The base motion ``road`` of one element (any road input: ``position``, ``velocity``)
     sampled on the grid k ``step_s``, k = 0 .. ``steps``, and fed to a compiled element as two
@@ -35,12 +40,17 @@ class SampledBase:
     def __init__(self, road, step_s: float, steps: int):
         import exudyn as exu  # the symbolic variables: only when a system is built
 
-        self.road, self.step_s = road, float(step_s)
-        grid = np.arange(int(steps) + 1) * self.step_s
-        self._x = np.asarray(road.position(grid, NUMPY), dtype=float).tolist()     # floats: SetValue's type
-        self._v = np.asarray(road.velocity(grid, NUMPY), dtype=float).tolist()
+        self.road, self.step_s, self.points = road, float(step_s), int(steps) + 1
         self._symbols = (exu.symbolic.Real("x_b", 0.0), exu.symbolic.Real("v_b", 0.0))
+        self.fill(0)
         self.update(0.0, 0)           # the initial accelerations, at t = 0
+
+    def fill(self, first: int) -> None:
+        """Interpolate the block of grid points from ``first`` (at most BLOCK_POINTS, up to the run's end)."""
+        grid = np.arange(first, min(first + BLOCK_POINTS, self.points)) * self.step_s
+        self.first = first
+        self._x = np.asarray(self.road.position(grid, NUMPY), dtype=float).tolist()     # floats: SetValue's type
+        self._v = np.asarray(self.road.velocity(grid, NUMPY), dtype=float).tolist()
 
     def position(self, t, ops: MathOps = NUMPY):
         """x_b(t) [m]: the symbolic variable in a compiled element, the road's own value otherwise."""
@@ -51,8 +61,8 @@ class SampledBase:
         return self._symbols[1] if ops.name == "symbolic" else self.road.velocity(t, ops)
 
     def update(self, t: float, i: int | None) -> None:
-        """Set the variables to the base motion at time ``t`` [s], grid point ``i`` (None: off the grid)."""
-        if i is not None and i < len(self._x):
+        """Set the variables to the base motion at time ``t`` [s], grid point ``i`` of the block (None: off the grid)."""
+        if i is not None and 0 <= i < len(self._x):
             self._symbols[0].SetValue(self._x[i])
             self._symbols[1].SetValue(self._v[i])
         else:
@@ -68,13 +78,24 @@ def sampled_bases_update(bases: list):
     benchmarks/bench_per_step.py)."""
     step_s = bases[0].step_s
     tolerance = _ON_GRID * step_s
-    points = min(len(base._x) for base in bases)
-    on_grid = [(base._symbols[0].SetValue, base._symbols[1].SetValue, base._x, base._v) for base in bases]
+    points = bases[0].points
+    block = [0, 0, []]                 # first grid point, end, the bound setters and lists of the block
+
+    def fill(k: int) -> None:
+        for base in bases:
+            base.fill(k)
+        block[:] = [k, k + min(len(base._x) for base in bases),
+                    [(base._symbols[0].SetValue, base._symbols[1].SetValue, base._x, base._v) for base in bases]]
+
+    fill(0)
 
     def before_step(mbs, t):
-        i = int(t / step_s + 0.5)
-        if abs(t - i * step_s) <= tolerance and i < points:
-            for set_x, set_v, x, v in on_grid:
+        k = int(t / step_s + 0.5)
+        if abs(t - k * step_s) <= tolerance and k < points:
+            if not block[0] <= k < block[1]:
+                fill(k)
+            i = k - block[0]
+            for set_x, set_v, x, v in block[2]:
                 set_x(x[i])
                 set_v(v[i])
         else:

@@ -83,6 +83,62 @@ def solve(mbs, end_time_s: float, steps: int, *, context: str, spectral_radius: 
     """
     import exudyn as exu  # Exudyn on first use: the command line starts without it
 
+    settings = _settings(end_time_s, steps, spectral_radius, newton, adaptive_step)
+    return _integrate(lambda: mbs.SolveDynamic(settings, solverType=exu.DynamicSolverType.GeneralizedAlpha),
+                      lambda: _solver_time(mbs), end_time_s, steps, context, adaptive_step)
+
+
+def solve_in_pieces(mbs, end_time_s: float, steps: int, piece_steps: int, *, context: str,
+                    spectral_radius: float = DEFAULT_SPECTRAL_RADIUS, newton: NewtonTolerance = STANDARD_NEWTON,
+                    adaptive_step: bool = False):
+    """:func:`solve`, stopping after every ``piece_steps`` steps: a generator of (first step,
+    steps, wall time [s]) of each piece, after which the system's sensors hold that piece's
+    samples (the piece's first sample, where the one before ended, included); they are emptied
+    when the integration goes on. One solver runs through (Exudyn's
+    ``MainSolverImplicitSecondOrder``: ``SolveSteps`` to each piece's end time): the pieces are the
+    integration of :func:`solve`, within round-off (on 15 s of the coupled model over a rough
+    profile in pieces of 2 s, the accelerations within 2e-8 of their largest value). Failures
+    raise SolverFailed as in :func:`solve`."""
+    import exudyn as exu  # Exudyn on first use: the command line starts without it
+
+    settings = _settings(end_time_s, steps, spectral_radius, newton, adaptive_step)
+    step_s = end_time_s / steps
+    solver = exu.MainSolverImplicitSecondOrder()
+    solver.InitializeSolver(mbs, settings)
+    for first in range(0, steps, piece_steps):
+        count = min(piece_steps, steps - first)
+        if first:
+            solver.InitializeSolverOutput(mbs, settings)      # empties the sensors, keeps the state
+        solver.it.endTime = end_time_s if first + count == steps else (first + count) * step_s
+        wall = _integrate(lambda: solver.SolveSteps(mbs, settings), lambda: f"{float(solver.it.currentTime):.6g} s",
+                          end_time_s, steps, context, adaptive_step)
+        yield first, count, wall
+    solver.FinalizeSolver(mbs, settings)
+
+
+def _integrate(call, reached, end_time_s: float, steps: int, context: str, adaptive_step: bool) -> float:
+    """Run Exudyn's ``call()`` (True: success) with its output captured; the wall time [s], or
+    SolverFailed at the time ``reached()`` says (see :func:`solve`)."""
+    printed = io.StringIO()
+    start = time.perf_counter()
+    try:
+        with contextlib.redirect_stdout(printed):
+            ok, cause = call(), None
+    except RuntimeError as err:                  # exu.SolverError derives from RuntimeError
+        ok, cause = False, err
+    wall = time.perf_counter() - start
+    if not ok:
+        raise_if_requested()                     # a stop signal inside a step: Exudyn reports it as a failure
+        raise SolverFailed(_failure_message(reached(), end_time_s, steps, context, adaptive_step,
+                                            printed.getvalue())) from cause
+    print(printed.getvalue(), end="")           # a successful run's messages (warnings) still reach the user
+    return wall
+
+
+def _settings(end_time_s: float, steps: int, spectral_radius: float, newton: NewtonTolerance, adaptive_step: bool):
+    """Exudyn's simulation settings of :func:`solve` (see there)."""
+    import exudyn as exu  # Exudyn on first use: the command line starts without it
+
     settings = exu.SimulationSettings()
     ti = settings.timeIntegration
     ti.numberOfSteps = steps
@@ -97,26 +153,15 @@ def solve(mbs, end_time_s: float, steps: int, *, context: str, spectral_radius: 
     # period of several steps drifted against the summed step times and, past about 300 s,
     # let a duplicate sample through
     settings.solution.sensors.writePeriod = 0.0
-    printed = io.StringIO()
-    start = time.perf_counter()
-    try:
-        with contextlib.redirect_stdout(printed):
-            ok, cause = mbs.SolveDynamic(settings, solverType=exu.DynamicSolverType.GeneralizedAlpha), None
-    except RuntimeError as err:                  # exu.SolverError derives from RuntimeError
-        ok, cause = False, err
-    wall = time.perf_counter() - start
-    if not ok:
-        raise_if_requested()                     # a stop signal inside a step: Exudyn reports it as a failure
-        raise SolverFailed(_failure_message(mbs, end_time_s, steps, context, adaptive_step, printed.getvalue())) from cause
-    print(printed.getvalue(), end="")           # a successful run's messages (warnings) still reach the user
-    return wall
+    return settings
 
 
-def _failure_message(mbs, end_time_s: float, steps: int, context: str, adaptive_step: bool, printed: str) -> str:
+def _failure_message(reached: str, end_time_s: float, steps: int, context: str, adaptive_step: bool,
+                     printed: str) -> str:
     reduced = " even with reduced steps" if adaptive_step else ""
     said = _first_line(printed)
     said = f" (Exudyn: {said})" if said else ""
-    return (f"Exudyn's generalized-alpha solver failed (DYNAMIC SOLVER FAILED) at t = {_solver_time(mbs)} of "
+    return (f"Exudyn's generalized-alpha solver failed (DYNAMIC SOLVER FAILED) at t = {reached} of "
             f"{end_time_s:.6g} s for {context} at step_s = {end_time_s / steps:.6g}: Newton did not converge{reduced}; "
             f"likely the step is too long for the stiffest element or a parameter is extreme{said}")
 
