@@ -194,11 +194,11 @@ def test_comfort_floor_under_each_seat_is_the_seat_mount_motion(half_car):
     """ISO 2631-1 weights the floor under each seat: heave + x pitch of the body. Checked
     against the second difference of the seat-mount position read from the seat suspension's
     deformation (d3 = floor - seat), which Exudyn's run gives independently."""
-    from postprocess.iso2631.part1 import _comfort_places
+    from postprocess.iso2631.part1 import _comfort_places, floor_acceleration
 
     m = half_car
     r = run_transient(m, IsolatedIrregularity.from_speed(0.03, 20 / 3.6, 1.0), 2.0, step_s=1e-3)
-    places = {prefix: (seat, floor) for prefix, seat, floor in _comfort_places(m, r)}
+    places = {prefix: (seat, floor_acceleration(r, floor)) for prefix, seat, floor in _comfort_places(m)}
     assert set(places) == {"driver_", "rear_"}
     for prefix, offset in (("driver_", 300), ("rear_", 400)):
         seat, floor = places[prefix]

@@ -16,8 +16,17 @@ from pathlib import Path
 
 import numpy as np
 
-from exudyn_models.analyses.transient import MAX_STEPS, TransientResult, check_run_grid, default_step_s, run_transient
+from exudyn_models.analyses.transient import (
+    MAX_STEPS,
+    TransientResult,
+    check_run_grid,
+    default_step_s,
+    join_kept,
+    kept_samples,
+    transient_pieces,
+)
 from exudyn_models.analyses.transient_scalars import transient_scalars
+from exudyn_models.core.checks import ParameterError
 from exudyn_models.model.linearization import linearized
 from exudyn_models.roads.inputs import TRACKS
 from exudyn_models.roads.profile import (
@@ -30,8 +39,14 @@ from exudyn_models.roads.profile import (
     roughness,
 )
 from postprocess.datasets.described import ACCELERATION_UNITS, describe, scalar_attributes
-from postprocess.iso2631.part1 import comfort_scalars
-from postprocess.measures.summary import transient_summary
+from postprocess.iso2631.part1 import ComfortScan, comfort_scalars
+from postprocess.measures.summary import RunSummary
+
+MAX_KEPT_SAMPLES = 200_000
+"""Default largest number of history samples a profile run keeps (``histories.nc``, the figure):
+every step of a run of up to 100 s at 0.5 ms; a longer drive keeps every n-th step (n the
+smallest that fits), about 0.18 GB for the full car. Every reported number (peaks, HIC15,
+contact loss, ISO 2631-1, the RMS values) is computed from every step, piece by piece."""
 
 
 @dataclass(frozen=True)
@@ -50,6 +65,8 @@ class ProfilePlan:
     step_s: float
     max_steps: int
     elevation_scale: float | None = None
+    output_every: int = 1
+    """Every how many steps a history sample is kept (:data:`MAX_KEPT_SAMPLES`)."""
 
     @property
     def duration_s(self) -> float:
@@ -62,7 +79,8 @@ class ProfilePlan:
 
 
 def plan_profile_run(profile, speed_kmh: float, model, detrend: str = "linear", step_s: float | None = None,
-                     max_steps: int = MAX_STEPS, elevation_scale: float | None = None) -> ProfilePlan:
+                     max_steps: int = MAX_STEPS, elevation_scale: float | None = None,
+                     output_step_s: float | None = None) -> ProfilePlan:
     """Read ``profile`` (a file of distance [m], elevation [m] or distance, left and right
     elevation [m], or a (distance, elevation) pair of arrays, elevation (n,) or (n, 2)), build the
     road at v0 = ``speed_kmh`` [km/h] (two tracks only on a model that has them: the full car)
@@ -70,7 +88,9 @@ def plan_profile_run(profile, speed_kmh: float, model, detrend: str = "linear", 
     None: :func:`exudyn_models.analyses.transient.default_step_s`) for the road, the model's highest mode
     and the ISO 2631-1 Wk band, at most ``max_steps`` steps. The elevations are multiplied by
     ``elevation_scale`` (0.001 for mm); without one, elevations evidently not in metres are
-    refused (:func:`exudyn_models.roads.profile.elevation_in_metres`)."""
+    refused (:func:`exudyn_models.roads.profile.elevation_in_metres`). The histories are kept
+    every ``output_step_s`` [s] (a whole multiple of the step; None: every step up to
+    :data:`MAX_KEPT_SAMPLES` samples, else the shortest multiple that fits)."""
     if isinstance(profile, (str, Path)):
         file = Path(profile)
         distance, elevation = read_profile(file)
@@ -85,7 +105,43 @@ def plan_profile_run(profile, speed_kmh: float, model, detrend: str = "linear", 
     step = default_step_s(road, model) if step_s is None else step_s
     delays = model.base_delays_s(road.speed_m_s)
     check_run_grid(road, float(road.end_s), step, float(max(delays)), model=model, comfort=True, max_steps=max_steps)
-    return ProfilePlan(model, distance, elevation, file, speed_kmh, detrend, road, step, max_steps, elevation_scale)
+    steps = round(float(road.end_s) / step)
+    return ProfilePlan(model, distance, elevation, file, speed_kmh, detrend, road, step, max_steps, elevation_scale,
+                       output_every(output_step_s, step, steps))
+
+
+def output_every(output_step_s: float | None, step_s: float, steps: int) -> int:
+    """Every how many steps a history sample is kept: ``output_step_s`` / ``step_s`` (a whole
+    number >= 1, else ParameterError), or by default the fewest that keep at most
+    MAX_KEPT_SAMPLES samples."""
+    if output_step_s is None:
+        return max(1, -(-(steps + 1) // MAX_KEPT_SAMPLES))
+    ratio = output_step_s / step_s if isinstance(output_step_s, (int, float)) and output_step_s > 0 else float("nan")
+    if not (np.isfinite(ratio) and ratio >= 1 - 1e-9 and abs(ratio - round(ratio)) <= 1e-9 * ratio):
+        raise ParameterError(f"output_step_s = {output_step_s!r} is out of range: allowed a whole multiple of the "
+                             f"step, {step_s:g} s, of at least one step")
+    return int(round(ratio))
+
+
+class RmsAfter:
+    """RMS [m/s^2] of every mass's absolute acceleration from ``start_s`` [s] on, of a run read
+    whole or piece by piece (:meth:`add`, each piece's first sample the previous piece's last)."""
+
+    def __init__(self, mass_names, start_s: float):
+        self.mass_names, self.start_s = list(mass_names), start_s
+        self._sums, self._count, self._pieces = np.zeros(len(self.mass_names)), 0, 0
+
+    def add(self, piece) -> "RmsAfter":
+        keep = piece.t >= self.start_s
+        if self._pieces:
+            keep[0] = False
+        self._pieces += 1
+        self._sums += np.sum(piece.a[keep] ** 2, axis=0)
+        self._count += int(np.sum(keep))
+        return self
+
+    def rms(self) -> dict[str, float]:
+        return {m: float(np.sqrt(s / self._count)) for m, s in zip(self.mass_names, self._sums)}
 
 
 def linear_comparison(model, result, calibration: str = "tangent") -> dict:
@@ -93,12 +149,19 @@ def linear_comparison(model, result, calibration: str = "tangent") -> dict:
     static equilibrium (contacts bilateral) driven by the same profile through Exudyn, and the
     RMS accelerations of both after the fade-in. For one road sample this is what eq. (11)
     gives on average, without estimating the road's spectral density."""
-    linear = run_transient(linearized(model, calibration), result.road, float(result.t[-1]),
-                           float(result.settings["step_s"]))
-    keep = result.t >= RAMP_S
-    rms = lambda r: {m: float(np.sqrt(np.mean(r.a[keep, i] ** 2))) for i, m in enumerate(model.mass_names)}
-    return {"calibration": calibration, "rms_acceleration_m_s2": rms(result),
-            "linear_rms_acceleration_m_s2": rms(linear)}
+    return _linear_comparison(model, RmsAfter(model.mass_names, RAMP_S).add(result), result.road,
+                              float(result.t[-1]), float(result.settings["step_s"]), calibration)
+
+
+def _linear_comparison(model, nonlinear: RmsAfter, road, duration_s: float, step_s: float,
+                       calibration: str = "tangent", max_steps: int = MAX_STEPS) -> dict:
+    """:func:`linear_comparison` with the nonlinear run's RMS already read; the linearized run
+    is read piece by piece."""
+    linear = RmsAfter(model.mass_names, RAMP_S)
+    for piece in transient_pieces(linearized(model, calibration), road, duration_s, step_s, max_steps=max_steps):
+        linear.add(piece)
+    return {"calibration": calibration, "rms_acceleration_m_s2": nonlinear.rms(),
+            "linear_rms_acceleration_m_s2": linear.rms()}
 
 
 def profile_comfort(model, result: TransientResult) -> dict:
@@ -161,16 +224,32 @@ class ProfileRun:
         return ds
 
 
-def run_profile(plan: ProfilePlan) -> ProfileRun:
+def run_profile(plan: ProfilePlan, progress=None) -> ProfileRun:
     """Run ``plan`` (:func:`plan_profile_run`); the summary is the transient summary with the
     road, the roughness class (of a two-track profile: the left track's, and the right one's
     as ``right_track_roughness``), the warnings (profile and run), ISO 2631-1 per seat and the
-    RMS accelerations against the linearized model on the same road."""
+    RMS accelerations against the linearized model on the same road.
+
+    The run is read piece by piece (:func:`~exudyn_models.analyses.transient.transient_pieces`):
+    every reported number comes from every step, while the result keeps every
+    ``plan.output_every``-th sample, so an hour's drive fits in memory. ``progress(done_s,
+    total_s)`` is called after each piece."""
     p = plan
     tracks = p.elevation_m.T if p.elevation_m.ndim == 2 else [p.elevation_m]
     rough, *right = [_roughness(p.distance_m, track, p.detrend) for track in tracks]
-    result = run_transient(p.model, p.road, p.duration_s, p.step_s, max_steps=p.max_steps, comfort=True)
-    summary = transient_summary(result)
+    reduction, comfort = RunSummary(p.model, p.road), ComfortScan(p.model, 1.0 / p.step_s, RAMP_S)
+    nonlinear, kept = RmsAfter(p.model.mass_names, RAMP_S), []
+    for piece in transient_pieces(p.model, p.road, p.duration_s, p.step_s, max_steps=p.max_steps, comfort=True):
+        for scan in (reduction, comfort, nonlinear):
+            scan.add(piece)
+        kept.append(kept_samples(piece, p.output_every, first=not kept))
+        if progress is not None:
+            progress(float(piece.t[-1]), p.duration_s)
+    result = join_kept(p.model, p.road, kept, reduction.settings)
+    summary = reduction.summary()
+    summary["histories"] = {"output_step_s": p.output_every * p.step_s, "samples": len(result.t),
+                            "note": "the histories keep every output_step_s; every reported number is computed "
+                                    "from every step"}
     summary["road"] = {"file": None if p.file is None else str(p.file), "points": len(p.distance_m),
                        "length_m": float(p.distance_m[-1] - p.distance_m[0]), "speed_kmh": p.speed_kmh,
                        "detrend": p.detrend, "ramp_s": RAMP_S}
@@ -182,8 +261,8 @@ def run_profile(plan: ProfilePlan) -> ProfileRun:
         summary["right_track_roughness"] = _without_spectra(right[0])
     summary["warnings"] = profile_warnings(p.distance_m, p.elevation_m, p.road.speed_m_s, p.detrend) + \
         summary.get("warnings", [])
-    summary["iso2631"] = {k.removeprefix("iso2631_"): v for k, v in profile_comfort(p.model, result).items()}
-    summary["linear"] = linear_comparison(p.model, result)
+    summary["iso2631"] = {k.removeprefix("iso2631_"): v for k, v in comfort.scalars().items()}
+    summary["linear"] = _linear_comparison(p.model, nonlinear, p.road, p.duration_s, p.step_s, max_steps=p.max_steps)
     return ProfileRun(plan, result, rough, summary)
 
 

@@ -365,24 +365,38 @@ def run_transient(model: ChainModel, road, duration_s: float = 3.0, step_s: floa
         return next(run.pieces(PIECE_STEPS, run.output_every))
     kept, settings = [], []
     for piece in run.pieces(PIECE_STEPS):
-        k = np.rint(piece.t / run.step_s).astype(np.int64)
-        chosen = (k % run.output_every == 0) & ((k > k[0]) | (len(kept) == 0))    # a shared first sample once
-        kept.append((piece.t[chosen], piece.x[chosen], piece.v[chosen], piece.a[chosen]))
+        kept.append(kept_samples(piece, run.output_every, first=not kept))
         settings.append(piece.settings)
+    return join_kept(model, road, kept, settings)
+
+
+def kept_samples(piece: TransientResult, output_every: int, first: bool) -> tuple[np.ndarray, ...]:
+    """(t, x, v, a) of the samples of a piece at the steps that are multiples of
+    ``output_every``, its first sample (the previous piece's last) only in the ``first`` piece."""
+    k = np.rint(piece.t / piece.settings["step_s"]).astype(np.int64)
+    chosen = (k % output_every == 0) & ((k > k[0]) | first)
+    return piece.t[chosen], piece.x[chosen], piece.v[chosen], piece.a[chosen]
+
+
+def join_kept(model: ChainModel, road, kept: list[tuple], settings: list[dict]) -> TransientResult:
+    """The result of the pieces' :func:`kept_samples` (their deformations, forces and contact
+    loss from the kept samples) with the pieces' :func:`joined_settings`."""
     t, x, v, a = (np.concatenate(column) for column in zip(*kept))
-    return TransientResult.from_states(model, road, t, x, v, a, joined_settings(settings))
+    return TransientResult.from_states(model, road, t, x, v, a,
+                                       settings[0] if len(settings) == 1 else joined_settings(settings))
 
 
 def transient_pieces(model: ChainModel, road, duration_s: float, step_s: float | None = None,
                      user_functions: str = "symbolic", spectral_radius: float = DEFAULT_SPECTRAL_RADIUS,
                      initial_state=None, max_steps: int = MAX_STEPS, comfort: bool = False,
-                     piece_steps: int = PIECE_STEPS):
+                     piece_steps: int | None = None):
     """The run of :func:`run_transient` as consecutive :class:`TransientResult` pieces of at most
-    ``piece_steps`` steps, every sample kept: each piece starts from the state at the end of the one
+    ``piece_steps`` steps (None: :data:`PIECE_STEPS`), every sample kept: each piece starts from the state at the end of the one
     before (the two share that sample: the piece's first), so a reduction that reads the pieces in
     turn (:class:`postprocess.measures.summary.RunSummary`, :class:`postprocess.iso2631.part1.ComfortScan`)
     needs the memory of one piece whatever the run's length. The checks of :func:`run_transient`
     are made here, before any work; the pieces are integrated as they are iterated."""
+    piece_steps = PIECE_STEPS if piece_steps is None else piece_steps
     if isinstance(piece_steps, bool) or not isinstance(piece_steps, (int, np.integer)) or piece_steps < 1:
         raise InputError(f"piece_steps = {piece_steps!r} is out of range: allowed an integer >= 1")
     run = _TransientRun.checked(model, road, duration_s, step_s, user_functions, spectral_radius, 1,

@@ -136,32 +136,112 @@ def _bilinear_prewarped_sos(num, den, fs, f_warp):
     return zpk2sos(*bilinear_zpk(z, p, gain, fs=k / 2))
 
 
+class WeightedScan:
+    """:func:`comfort_measures` of a record read in consecutive pieces (:meth:`add`, each piece's
+    first sample the previous piece's last, which it skips), in the memory of a piece: the Wk
+    filter's state and the last second of the weighted signal (the running RMS's window) are
+    carried, the sums of a_w^2 and a_w^4 and the largest values accumulated."""
+
+    def __init__(self, fs_hz: float, skip_s: float = 0.0):
+        check_positive("fs_hz", fs_hz)
+        check_wk_sampling(fs_hz)
+        if not (is_finite_number(skip_s) and skip_s >= 0):
+            raise InputError(f"skip_s = {skip_s!r} is out of range: allowed >= 0")
+        self.fs_hz, self.skip_s = fs_hz, skip_s
+        self._sos = _bilinear_prewarped_sos(*_polynomials(WK), fs_hz, 6.3)
+        self._state = np.zeros((self._sos.shape[0], 2))
+        self._skip = int(round(skip_s * fs_hz))
+        self._window = max(1, int(round(RUNNING_RMS_TAU_S * fs_hz)))
+        self._tail = np.empty(0)                 # the last window - 1 values of a_w^2 after the skip
+        self._samples = self._read = 0
+        self._square = self._fourth = self._peak = 0.0
+        self._running = -np.inf                  # the largest 1-s mean of a_w^2
+
+    def add(self, acceleration_m_s2: np.ndarray) -> None:
+        """Read the next piece of the acceleration [m/s^2]."""
+        a = check_samples("acceleration_m_s2", acceleration_m_s2)
+        if self._read:
+            a = a[1:]
+        if len(a) and np.abs(a).max() > MAX_ACCELERATION_M_S2:
+            raise InputError(f"acceleration_m_s2: {np.abs(a).max():.3g} m/s^2 is out of range: allowed within "
+                             f"+-{MAX_ACCELERATION_M_S2:g} m/s^2 (1e5 g, beyond any ride, shock or crash pulse)")
+        aw, self._state = sosfilt(self._sos, a, zi=self._state)
+        aw = aw[max(0, self._skip - self._read):]
+        self._read += len(a)
+        if not len(aw):
+            return
+        squares = aw ** 2
+        self._samples += len(aw)
+        self._square += float(np.sum(squares))
+        self._fourth += float(np.sum(aw ** 4))
+        self._peak = max(self._peak, float(np.max(np.abs(aw))))
+        joined = np.concatenate([self._tail, squares])
+        if len(joined) >= self._window:
+            self._running = max(self._running, float(np.convolve(joined, np.ones(self._window) / self._window,
+                                                                 mode="valid").max()))
+        self._tail = joined[-(self._window - 1):] if self._window > 1 else np.empty(0)
+
+    def measures(self) -> dict:
+        """Weighted RMS, MTVV, VDV and crest factor of what was read (:data:`COMFORT_KEYS`)."""
+        duration = self._read / self.fs_hz
+        if not self.skip_s < duration - 1.0 / self.fs_hz:
+            raise InputError(f"skip_s = {self.skip_s!r} is out of range: allowed 0 <= skip_s < the record's "
+                             f"{duration:.4g} s less one sample")
+        rms = float(np.sqrt(self._square / self._samples))
+        values = (rms, float(np.sqrt(self._running)) if np.isfinite(self._running) else rms,
+                  float((self._fourth / self.fs_hz) ** 0.25), self._peak / rms)
+        return dict(zip(COMFORT_KEYS, values))
+
+
 def comfort_measures(acceleration_m_s2: np.ndarray, fs_hz: float, skip_s: float = 0.0) -> dict:
     """Weighted RMS [m/s^2], MTVV [m/s^2] (largest 1-s running RMS), VDV [m/s^1.75] and crest factor,
-    of the weighted signal after its first ``skip_s`` (the filter's start transient)."""
+    of the weighted signal after its first ``skip_s`` (the filter's start transient).
+    (:class:`WeightedScan` reads the record in pieces.)"""
     a = check_samples("acceleration_m_s2", acceleration_m_s2)
-    if np.abs(a).max() > MAX_ACCELERATION_M_S2:
-        raise InputError(f"acceleration_m_s2: {np.abs(a).max():.3g} m/s^2 is out of range: allowed within "
-                         f"+-{MAX_ACCELERATION_M_S2:g} m/s^2 (1e5 g, beyond any ride, shock or crash pulse)")
     check_positive("fs_hz", fs_hz)
     duration = len(a) / fs_hz
     if not (is_finite_number(skip_s) and 0 <= skip_s < duration - 1.0 / fs_hz):
         raise InputError(f"skip_s = {skip_s!r} is out of range: allowed 0 <= skip_s < the record's {duration:.4g} s "
                          "less one sample")
-    aw = weighted(a, fs_hz)[int(round(skip_s * fs_hz)):]
-    dt = 1.0 / fs_hz
-    rms = float(np.sqrt(np.mean(aw**2)))
-    n = max(1, int(round(RUNNING_RMS_TAU_S * fs_hz)))
-    running = np.sqrt(np.convolve(aw**2, np.ones(n) / n, mode="valid")) if n <= len(aw) else np.array([])
-    values = (rms, float(running.max()) if len(running) else rms, float((np.sum(aw**4) * dt) ** 0.25),
-              float(np.max(np.abs(aw)) / rms))
-    return dict(zip(COMFORT_KEYS, values))
+    scan = WeightedScan(fs_hz, skip_s)
+    scan.add(a)
+    return scan.measures()
 
 
 def seat(seat_acceleration, floor_acceleration, fs_hz: float, skip_s: float = 0.0) -> float:
     """SEAT [%]: Wk-weighted RMS on the seat over that on the floor, x 100 (ISO 2631-1 / ISO 10326-1)."""
     return 100.0 * comfort_measures(seat_acceleration, fs_hz, skip_s)["weighted_rms_m_s2"] / \
         comfort_measures(floor_acceleration, fs_hz, skip_s)["weighted_rms_m_s2"]
+
+
+class ComfortScan:
+    """:func:`comfort_scalars` of a run read piece by piece (:meth:`add`: the pieces of
+    :func:`exudyn_models.analyses.transient.transient_pieces`), one :class:`WeightedScan` per
+    seat and floor."""
+
+    def __init__(self, model, fs_hz: float, skip_s: float):
+        self.places = _comfort_places(model)
+        self._scans = {(prefix, place): WeightedScan(fs_hz, skip_s)
+                       for prefix, seat, _ in self.places for place in (("seat",) if seat else ()) + ("floor",)}
+
+    def add(self, res) -> None:
+        """Read the next piece (a transient result: ``t``, ``of_mass``)."""
+        for prefix, seat, floor in self.places:
+            if seat is not None:
+                self._scans[prefix, "seat"].add(res.of_mass("a", seat))
+            self._scans[prefix, "floor"].add(floor_acceleration(res, floor))
+
+    def scalars(self) -> dict:
+        """``iso2631_<passenger>_seat_weighted_rms_m_s2``, ... and SEAT (see :func:`comfort_scalars`)."""
+        scalars = {}
+        for prefix, seat, _ in self.places:
+            for place in (("seat",) if seat else ()) + ("floor",):
+                for key, value in self._scans[prefix, place].measures().items():
+                    scalars[f"iso2631_{prefix}{place}_{key}"] = value
+            if seat is not None:
+                scalars[f"iso2631_{prefix}seat_percent"] = (100 * scalars[f"iso2631_{prefix}seat_weighted_rms_m_s2"]
+                                                            / scalars[f"iso2631_{prefix}floor_weighted_rms_m_s2"])
+        return scalars
 
 
 def comfort_scalars(model, res, skip_s: float) -> dict:
@@ -172,24 +252,23 @@ def comfort_scalars(model, res, skip_s: float) -> dict:
     ``res`` is a transient result (``t``, ``of_mass``) and ``model`` its model
     (``res.model``): its passengers, coordinates and seat mounts say where the seats and the
     floors are (:meth:`~exudyn_models.model.compositions.ChainModel.passenger_names`)."""
-    fs = 1.0 / float(np.median(np.diff(res.t)))
-    scalars = {}
-    for prefix, seat, floor in _comfort_places(model, res):
-        for place, a in (("seat", None if seat is None else res.of_mass("a", seat)), ("floor", floor)):
-            for key, value in (comfort_measures(a, fs, skip_s=skip_s) if a is not None else {}).items():
-                scalars[f"iso2631_{prefix}{place}_{key}"] = value
-        if seat is not None:
-            scalars[f"iso2631_{prefix}seat_percent"] = (100 * scalars[f"iso2631_{prefix}seat_weighted_rms_m_s2"]
-                                                        / scalars[f"iso2631_{prefix}floor_weighted_rms_m_s2"])
-    return scalars
+    scan = ComfortScan(model, 1.0 / float(np.median(np.diff(res.t))), skip_s)
+    scan.add(res)
+    return scan.scalars()
 
 
-def _comfort_places(model, res):
-    """(key prefix, seat mass, floor acceleration) of each passenger: the floor is the car body
-    under the seat mount, the body's coordinates weighted by how the mount point moves with each
-    (heave, plus x times pitch on a half car, plus y times roll on a full car; small angles)."""
+def floor_acceleration(res, floor) -> np.ndarray:
+    """The floor's acceleration [m/s^2] in the run ``res``: sum of coefficient x the body
+    coordinate's acceleration over ``floor`` (from :func:`_comfort_places`)."""
+    return sum(c * res.of_mass("a", coordinate) for c, coordinate in floor)
+
+
+def _comfort_places(model):
+    """(key prefix, seat mass, floor) of each passenger: the floor is the car body under the seat
+    mount, [(coefficient, body coordinate), ...] by how the mount point moves with each (heave,
+    plus x times pitch on a half car, plus y times roll on a full car; small angles)."""
     if not model.passenger_names() and "body" in model.mass_names:      # a car without passenger: the floor only
-        return [("", None, res.of_mass("a", "body"))]
+        return [("", None, [(1.0, "body")])]
     places = []
     for name in model.passenger_names():
         seat = model.passenger_coordinate(name, "seat")
@@ -197,8 +276,7 @@ def _comfort_places(model, res):
         if mount.lower == "base" or mount.lower not in model.mass_names:
             continue
         body = model.body(mount.lower)
-        floor = sum(c * res.of_mass("a", coordinate) for c, coordinate in
-                    zip(body.point_coefficients(mount.lower_x_m, mount.lower_y_m), body.coordinate_names))
+        floor = list(zip(body.point_coefficients(mount.lower_x_m, mount.lower_y_m), body.coordinate_names))
         places.append((seat_prefix(name), seat, floor))
     return places
 

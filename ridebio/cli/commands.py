@@ -481,18 +481,33 @@ def _rerun_sample(args, road: dict) -> dict:
     return out
 
 
+def _run_profile_with_progress(plan, quiet: bool):
+    """:func:`~exudyn_models.analyses.profile_run.run_profile` with a bar over the drive's
+    seconds (updated after each piece) unless ``quiet``."""
+    from exudyn_models.analyses.profile_run import run_profile
+    from exudyn_models.core.progress import no_progress, progress_bar
+
+    with (no_progress if quiet else progress_bar)(round(plan.duration_s), 0, "s", "drive") as bar:
+        return run_profile(plan, progress=lambda done_s, total_s: bar.update(round(done_s) - bar.n))
+
+
 def profile_command(args) -> dict:
     """A run over a measured road profile: peaks, HIC15, contact loss, ISO 2631-1 per seat, and
     the profile's roughness class."""
-    from exudyn_models.analyses.profile_run import plan_profile_run, run_profile
+    from exudyn_models.analyses.profile_run import plan_profile_run
+    from exudyn_models.core.checks import ParameterError
 
     model = _model(args)
-    profile_plan = plan_profile_run(args.file, args.speed_kmh, model, args.detrend, args.step, args.max_steps,
-                            args.elevation_scale)
+    try:
+        profile_plan = plan_profile_run(args.file, args.speed_kmh, model, args.detrend, args.step, args.max_steps,
+                                        args.elevation_scale, args.output_step)
+    except ParameterError as err:
+        raise ParameterError(f"--output-step: {err}" if str(err).startswith("output_step_s") else str(err)) from None
     if args.dry_run:
         return dry_run_plan("profile", model=model.name, file=str(args.file), points=len(profile_plan.distance_m),
-                     duration_s=profile_plan.duration_s, step_s=profile_plan.step_s, steps=profile_plan.steps)
-    run = run_profile(profile_plan)
+                            duration_s=profile_plan.duration_s, step_s=profile_plan.step_s, steps=profile_plan.steps,
+                            output_step_s=profile_plan.output_every * profile_plan.step_s)
+    run = _run_profile_with_progress(profile_plan, quiet=args.quiet or args.json)
     summary, result, rough = run.summary, run.result, run.roughness
     render.print_warnings(summary["warnings"])
     if args.out:

@@ -363,6 +363,10 @@ def build_parser() -> argparse.ArgumentParser:
     for option in ("--detrend", "--step"):
         add_field(pr, TRANSIENT_FIELDS, option)
     add_field(pr, TRANSIENT_FIELDS, "--elevation-scale", metavar="FACTOR")
+    pr.add_argument("--output-step", type=float, metavar="S", help="keep the histories every S seconds, a whole "
+                    "multiple of the step (default: every step up to 200,000 samples, else the shortest multiple "
+                    "that fits); every reported number is computed from every step")
+    pr.add_argument("--quiet", action="store_true", help="no progress bar")
     pr.add_argument("--out", type=_writable_folder, help="folder for histories (.nc, .csv), profile_run.png, summary.json")
     pr.set_defaults(run=commands.profile_command, fields=TRANSIENT_FIELDS)
 
