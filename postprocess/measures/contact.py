@@ -38,7 +38,7 @@ class ZeroForceScan:
 
     def intervals(self) -> list[tuple[float, float]]:
         """The intervals of the record read so far, as :func:`zero_force_intervals` gives them."""
-        t, f = self._t, self._f
+        t = self._t
         done, still_open = list(self._done), self._open
         if len(t):
             saved = self._done, self._open
