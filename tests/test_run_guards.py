@@ -1,8 +1,6 @@
 """Guards of a transient run: the largest step (road, highest mode, Wk band), the cost limit,
 a uniform output grid at any length, clear solver errors, and the summary's physics warnings."""
 import math
-import resource
-import time
 
 import numpy as np
 import pytest
@@ -184,34 +182,33 @@ def test_half_car_warnings_name_the_axle_and_the_passenger():
 
 
 @pytest.mark.slow
-def test_a_10_km_profile_at_60_kmh_runs_and_reports(coupled, tmp_path):
-    """10 km of a class B road (eq. (12), 0.05 m spacing) at 60 km/h: 600 s, 600,000 steps, through
-    the path of ``ridebio profile`` (profile_road, run_transient, transient_summary,
-    comfort_scalars). Checks the grid, HIC and comfort values against the run's own histories
-    (the Wk RMS of the seat lies between 0.3 and 1.1 of its unweighted RMS: |Wk| <= 1.05)."""
-    from exudyn_models.roads.profile import RAMP_S, profile_road, read_profile
-    from exudyn_models.roads.random import density_per_rad, synthesise_profile
-    from postprocess.iso2631.part1 import comfort_scalars
+def test_a_10_km_profile_at_60_kmh_runs_with_default_options(tmp_path, ridebio_cli):
+    """10 km of a class B road (eq. (12), 0.05 m spacing) at 60 km/h: 600 s, 1.2 million steps at the
+    default 0.5 ms, through ``ridebio profile`` with no option but the speed (it was refused by the
+    step limit before long drives were read piece by piece). The histories are kept every 3 ms
+    (200,000 samples at most); the comfort values are checked against the run's own kept
+    histories (the Wk RMS of the seat lies between 0.3 and 1.1 of its unweighted RMS: |Wk| <= 1.05)."""
+    import json
 
-    v0 = 60 / 3.6
+    import xarray as xr
+
+    from exudyn_models.roads.random import density_per_rad, synthesise_profile
+
     z, e, _ = synthesise_profile(density_per_rad(16e-6), 1.0, 10e3, 5.0, 0.05, seed=7)
     path = tmp_path / "road_10km.csv"
     np.savetxt(path, np.column_stack([z, e]), delimiter=",", header="distance_m,elevation_m")
-    distance, elevation = read_profile(path)
-    model = coupled
-    road = profile_road(distance, elevation, v0)
-    start = time.perf_counter()
-    result = run_transient(model, road, float(road.t_s[-1]), 1e-3, comfort=True)
-    summary = transient_summary(result)
-    iso = comfort_scalars(model, result, RAMP_S)
-    wall = time.perf_counter() - start
-    peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-    print(f"\n10 km at 60 km/h: {result.settings['steps']} steps, {wall:.1f} s wall, peak RSS {peak_mb:.0f} MB")
-    assert result.t[-1] > 599.0 and np.allclose(np.diff(result.t), 1e-3, rtol=1e-9, atol=0)
-    assert summary["hic15"] >= 0 and summary["warnings"] == []
-    seat = result.of_mass("a", "seat")[int(RAMP_S / 1e-3):]
-    rms = np.sqrt(np.mean(seat ** 2))
-    assert 0.3 * rms < iso["iso2631_seat_weighted_rms_m_s2"] < 1.1 * rms
+    p = ridebio_cli("profile", path, "--speed-kmh", 60, "--out", tmp_path / "out", "--json", timeout=900)
+    assert p.returncode == 0, p.stderr
+    summary = json.loads(p.stdout)
+    assert summary["settings"]["steps"] == 1_199_964 and summary["settings"]["pieces"] == 12
+    assert summary["histories"]["output_step_s"] == pytest.approx(3e-3) and summary["warnings"] == []
+    assert summary["hic15"] >= 0
+    with xr.open_dataset(tmp_path / "out" / "histories.nc") as ds:
+        seat = ds["a"].sel(mass="seat").values
+        t = ds["time"].values
+    assert t[-1] > 599.0 and np.allclose(np.diff(t), 3e-3, rtol=1e-9, atol=0)
+    rms = np.sqrt(np.mean(seat[t >= 2.0] ** 2))
+    assert 0.3 * rms < summary["iso2631"]["seat_weighted_rms_m_s2"] < 1.1 * rms
 
 
 def test_a_failed_solver_names_the_time_and_the_step(monkeypatch):

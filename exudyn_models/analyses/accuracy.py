@@ -4,6 +4,14 @@ from __future__ import annotations
 import numpy as np
 
 from exudyn_models.analyses.transient import TransientResult, default_step_s, run_transient
+from exudyn_models.analyses.transient_scalars import transient_scalars
+from postprocess.measures.summary import transient_summary
+
+PEAK_TARGET = 0.01
+"""The accuracy a transient run promises on every reported peak (of every mass, the body's heave,
+pitch and roll included), peak load, HIC15, deformation range and seat travel: 1 % (relative)."""
+TIME_TARGET_S = 1e-3
+"""... and on every contact-loss time (interval edges and total durations): 1 ms."""
 
 HALVING_FACTOR = 2.0
 """Error of the run at step h estimated as this factor times abs(result(h) - result(h/2)). For a
@@ -33,12 +41,61 @@ def interval_time_error_s(intervals, reference) -> float:
 
 
 def errors_against(result: TransientResult, reference: TransientResult) -> dict:
-    """Relative peak-acceleration errors of every mass and contact-time errors [s] of a run."""
-    out = {f"peak_{n}_rel": abs(_peak(result, n) - _peak(reference, n)) / _peak(reference, n)
-           for n in result.mass_names}
+    """The errors of every number a run reports, against a reference run: the peak acceleration
+    of every mass (``peak_<mass>_rel``, relative) and the contact-loss interval edges of every
+    contact (``<contact>_time_s`` [s], :func:`interval_time_error_s`), then every other scalar of
+    :func:`~exudyn_models.analyses.transient_scalars.transient_scalars`: durations ``..._s`` in
+    seconds, counts ``..._count`` as the difference, the rest (loads, HIC15, deformations, travel)
+    relative, ``<scalar>_rel``."""
+    out = {f"peak_{n}_rel": _relative(_peak(result, n), _peak(reference, n)) for n in result.mass_names}
     for key, number in result.model.contact_elements().items():      # tyre_liftoff, front_tyre_liftoff, ...
         if number in result.contact_loss:
             out[f"{key}_time_s"] = interval_time_error_s(result.contact_loss[number], reference.contact_loss[number])
+    ours, theirs = (transient_scalars(transient_summary(r)) for r in (result, reference))
+    for name, value in ours.items():
+        if name.startswith("peak_abs_acceleration_") or name not in theirs:      # the peaks: above
+            continue
+        if name.endswith("_count"):
+            out[name] = float(abs(value - theirs[name]))
+        elif name.endswith("_s"):
+            out[name] = float(abs(value - theirs[name]))
+        else:
+            out[f"{name}_rel"] = _relative(value, theirs[name])
+    return out
+
+
+def _relative(value: float, reference: float) -> float:
+    """abs(value - reference) / abs(reference); 0 for two zeros, over the larger if the reference is 0."""
+    scale = abs(reference) or abs(value)
+    return float(abs(value - reference) / scale) if scale else 0.0
+
+
+def accuracy_warnings(estimate: dict) -> list[str]:
+    """A warning for every estimated error of :func:`step_halving_estimate` beyond its target
+    (:data:`PEAK_TARGET` on relative errors, :data:`TIME_TARGET_S` on times, any change of a
+    count), naming the quantity and the step to rerun with: the step that would meet the target
+    if the error shrank only in proportion to the step (first order, as at contact switches),
+    halved from the run's step."""
+    step = estimate["step_s"]
+    out = []
+    for name, value in estimate.items():
+        if name == "step_s":
+            continue
+        if name.endswith("_count"):
+            if value > 0:
+                out.append(f"the number of intervals {name} changes by {value:g} when the step is halved (from "
+                           f"step_s = {step:g} s): a short contact loss is found or missed; rerun with step_s = "
+                           f"{step / 4:g} s to check")
+            continue
+        target, shown = (TIME_TARGET_S, f"{value * 1e3:.3g} ms") if name.endswith("_s") else \
+            (PEAK_TARGET, f"{value:.2%}")
+        if value > target:
+            suggested = step / 2
+            while suggested > step * target / value:
+                suggested /= 2
+            limit = f"{target * 1e3:g} ms" if name.endswith("_s") else f"{target:.0%}"
+            out.append(f"the estimated error of {name} is {shown} at step_s = {step:g} s (step halving), beyond "
+                       f"the {limit} promised: rerun with step_s = {suggested:g} s or shorter")
     return out
 
 
@@ -46,13 +103,14 @@ def step_halving_estimate(model, road, duration_s: float, step_s: float | None =
                           **options) -> tuple[TransientResult, dict]:
     """Run at step_s (default: the run's default step) and step_s / 2; return the step_s run and its estimated errors.
 
-    The estimates are HALVING_FACTOR times the differences between the two runs, for the
-    peak absolute acceleration of every mass (relative) and the contact-loss times [s].
+    The estimates are HALVING_FACTOR times the differences between the two runs
+    (:func:`errors_against`): every number the run reports (a count's change as it is);
+    :func:`accuracy_warnings` says which miss their target.
     """
     step_s = default_step_s(road, model) if step_s is None else step_s
     coarse = run_transient(model, road, duration_s, step_s, **options)
     fine = run_transient(model, road, duration_s, step_s / 2, **options)
-    estimate = {k: HALVING_FACTOR * v for k, v in errors_against(coarse, fine).items()}
+    estimate = {k: v if k.endswith("_count") else HALVING_FACTOR * v for k, v in errors_against(coarse, fine).items()}
     estimate["step_s"] = step_s
     return coarse, estimate
 

@@ -32,6 +32,7 @@ from exudyn_models.solver.integration import (
     solve_in_pieces,
 )
 from postprocess.measures.contact import zero_force_intervals
+from postprocess.measures.summary import joined_settings
 
 STEPS_PER_CROSSING = 25
 """Steps per crossing time tau of the default step (the 20 Hz case of the study has 25)."""
@@ -402,16 +403,6 @@ def transient_pieces(model: ChainModel, road, duration_s: float, step_s: float |
     run = _TransientRun.checked(model, road, duration_s, step_s, user_functions, spectral_radius, 1,
                                 initial_state, max_steps, comfort)
     return run.pieces(int(piece_steps))
-
-
-def joined_settings(settings: list[dict]) -> dict:
-    """The settings of a run from those of its pieces: their steps, wall times and reduced
-    steps summed, the number of pieces."""
-    joined = dict(settings[0])
-    for key in ("wall_time_s", "steps", "solver_reduced_steps"):
-        joined[key] = sum(s[key] for s in settings)
-    joined["pieces"] = len(settings)
-    return joined
 
 
 @dataclass(frozen=True)

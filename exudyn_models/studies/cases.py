@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import ClassVar
 
-from exudyn_models.analyses.accuracy import step_halving_estimate
+from exudyn_models.analyses.accuracy import accuracy_warnings, step_halving_estimate
 from exudyn_models.analyses.harmonic import sweep_frequencies, sweep_record
 from exudyn_models.analyses.profile_run import profile_comfort
 from exudyn_models.analyses.random_ensemble import (
@@ -235,8 +235,9 @@ class TransientCase(_TypedCase):
         if self.quantities:
             scalars = {k: v for k, v in scalars.items() if k in self.quantities}
         scalars.update({f"estimated_error_{k}": v for k, v in estimate.items() if k != "step_s"})
+        warnings = summary["warnings"] + (accuracy_warnings(estimate) if estimate else [])
         return {"scalars": scalars, "dataset": to_dataset(result) if self.histories else None,
-                "settings": result.settings, "warnings": summary["warnings"]}
+                "settings": result.settings, "warnings": warnings}
 
 
 @dataclass(frozen=True)

@@ -23,6 +23,16 @@ the stopper then carries more than 10 static loads (10 g on the sprung mass), wh
 rubber bump stop (a few cm long) is crushed solid and the linear stopper of eq. (3) means nothing."""
 
 
+def joined_settings(settings: list[dict]) -> dict:
+    """The settings of a run from those of its pieces: their steps, wall times and reduced
+    steps summed, the number of pieces."""
+    joined = dict(settings[0])
+    for key in ("wall_time_s", "steps", "solver_reduced_steps"):
+        joined[key] = sum(s[key] for s in settings)
+    joined["pieces"] = len(settings)
+    return joined
+
+
 class RunSummary:
     """The summary of a transient run (:func:`transient_summary`) read piece by piece
     (:meth:`add`: the run itself, or the pieces of
@@ -87,8 +97,6 @@ class RunSummary:
 
     def summary(self) -> dict:
         """JSON-ready summary of the run (the keys of ``ridebio bump --json``)."""
-        from exudyn_models.analyses.transient import joined_settings  # the settings of several pieces
-
         model = self.model
         settings = self.settings[0] if len(self.settings) == 1 else joined_settings(self.settings)
         summary = {
@@ -163,8 +171,6 @@ class RunSummary:
         the reader is told): a stopper driven far beyond its clearance, a tyre off the road or a
         passenger off the seat for most of the run, a body thrown upwards by metres, a solver that
         had to shorten its step. Each says what, how much and what it means."""
-        from exudyn_models.analyses.transient import joined_settings  # the settings of several pieces
-
         if settings is None:
             settings = self.settings[0] if len(self.settings) == 1 else joined_settings(self.settings)
         out = []

@@ -106,9 +106,12 @@ def bump_command(args) -> dict:
     model, result, accuracy = case.integrate(plan=plan)
     summary = transient_summary(result)
     summary["scalars"] = transient_scalars(summary)
-    render.print_warnings(summary.get("warnings", []))
     if args.check_accuracy:
+        from exudyn_models.analyses.accuracy import accuracy_warnings
+
         summary["accuracy"] = accuracy
+        summary["warnings"] += accuracy_warnings(accuracy)
+    render.print_warnings(summary.get("warnings", []))
     if args.out:
         from postprocess.datasets.histories import write_histories
         from postprocess.plots.figures import plot_transient_histories

@@ -363,7 +363,7 @@ def build_parser() -> argparse.ArgumentParser:
     for option in ("--detrend", "--step"):
         add_field(pr, TRANSIENT_FIELDS, option)
     add_field(pr, TRANSIENT_FIELDS, "--elevation-scale", metavar="FACTOR")
-    pr.add_argument("--output-step", type=float, metavar="S", help="keep the histories every S seconds, a whole "
+    pr.add_argument("--output-step", type=float, metavar="S", help="keep the histories every S [s], a whole "
                     "multiple of the step (default: every step up to 200,000 samples, else the shortest multiple "
                     "that fits); every reported number is computed from every step")
     pr.add_argument("--quiet", action="store_true", help="no progress bar")

@@ -123,14 +123,29 @@ def bump_lines(summary: dict, args, model) -> list[str]:
                      f"{plural(len(summary['seat_separation_intervals']), 'interval')}")
     lines.append(f"wall time {summary['settings']['wall_time_s']:.3f} s at step {summary['settings']['step_s'] * 1e3:g} ms")
     if args.check_accuracy:
-        a = summary["accuracy"]
-        pelvis = ", ".join(f"peak {m.replace('_', ' ')} {a[f'peak_{m}_rel'] * 100:.3f} %"
-                           for m in model.passenger_coordinates("pelvis"))
-        times = ", ".join(f"{key.replace('_', ' ')} times {a[f'{key}_time_s'] * 1e3:.3f} ms"
-                          for key in model.contact_elements() if f"{key}_time_s" in a)
-        lines.append(f"estimated error (step halving): {pelvis}, {times}")
+        lines += accuracy_lines(summary["accuracy"])
     for f in summary.get("files", []):
         lines.append(f"wrote {f}")
+    return lines
+
+
+def accuracy_lines(estimate: dict) -> list[str]:
+    """The step-halving error estimate of every reported number, worst first within each kind
+    (relative errors, times, counts), those beyond the target marked."""
+    from exudyn_models.analyses.accuracy import PEAK_TARGET, TIME_TARGET_S  # noqa: PLC0415 - only when printed
+
+    kinds = {"relative": [], "time": [], "count": []}
+    for name, value in estimate.items():
+        if name != "step_s":
+            kind = "count" if name.endswith("_count") else "time" if name.endswith("_s") else "relative"
+            kinds[kind].append((value, name))
+    lines = [f"estimated errors (step halving from step_s = {estimate['step_s']:g} s; targets {PEAK_TARGET:.0%} "
+             f"relative, {TIME_TARGET_S * 1e3:g} ms on times, counts unchanged; ! beyond):"]
+    for kind, items in kinds.items():
+        for value, name in sorted(items, reverse=True):
+            over = value > {"relative": PEAK_TARGET, "time": TIME_TARGET_S, "count": 0.0}[kind]
+            shown = {"relative": f"{value:.3%}", "time": f"{value * 1e3:.3f} ms", "count": f"{value:g}"}[kind]
+            lines.append(f"  {'!' if over else ' '} {name.removesuffix('_rel')}: {shown}")
     return lines
 
 
