@@ -1,0 +1,83 @@
+"""``--check-accuracy``: every reported number gets its step-halving estimate, and one beyond its
+target (1 % on peaks, loads, HIC15, deformations and travel; 1 ms on contact times; counts
+unchanged) is a warning that names it and the step to rerun with."""
+from __future__ import annotations
+
+import pytest
+
+from exudyn_models.analyses.accuracy import (
+    HALVING_FACTOR,
+    accuracy_warnings,
+    errors_against,
+    step_halving_estimate,
+)
+from exudyn_models.analyses.transient import run_transient
+from exudyn_models.analyses.transient_scalars import transient_scalars
+from exudyn_models.roads.inputs import IsolatedIrregularity
+from postprocess.measures.summary import transient_summary
+
+STOPPER_CASE = ("bump", "--model", "full-car", "--damper", "bilinear", "--amplitude", "0.1", "--length", "0.5",
+                "--speed-kmh", "40", "--check-accuracy")
+"""The bilinear full car over a 10 cm, 0.5 m bump at 40 km/h on both tracks: the body's roll
+acceleration peaks where the rear-right suspension hits its compression stopper, between two
+samples; against an event-located reference (rtol 1e-10) the default 0.5 ms misses it by 1.56 %."""
+
+
+def test_the_stopper_impact_that_misses_its_target_is_named_with_the_step_to_rerun(ridebio_main):
+    """The estimate of the body-roll peak (2.1 %) is beyond 1 %: a warning in the JSON and on stderr,
+    and a suggested step at which the estimate is within the target."""
+    s = ridebio_main.json(*STOPPER_CASE, "--json")
+    a = s["accuracy"]
+    assert a["peak_body_roll_rel"] > 0.01 and a["step_s"] == 5e-4
+    assert a.keys() >= {"hic15_rel" if "hic15" in s else "driver_hic15_rel", "rear_right_d2_max_m_rel",
+                        "front_left_tyre_liftoff_s", "driver_seat_separation_count", "driver_peak_load_pelvis_N_rel"}
+    ours = [w for w in s["warnings"] if "peak_body_roll_rel" in w]
+    assert len(ours) == 1 and "beyond the 1% promised: rerun with step_s = 0.000125 s or shorter" in ours[0]
+    assert all(v <= 0.01 for k, v in a.items() if k.endswith("_rel") and k != "peak_body_roll_rel")
+    finer = ridebio_main.json(*STOPPER_CASE, "--step", "0.000125", "--json")
+    assert finer["accuracy"]["peak_body_roll_rel"] < 0.01
+    assert not [w for w in finer["warnings"] if "estimated error" in w]
+
+
+def test_every_estimate_is_printed_and_the_ones_beyond_the_target_are_marked(ridebio_main):
+    p = ridebio_main(*STOPPER_CASE)
+    assert p.returncode == 0, p.stderr
+    lines = p.stdout.splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith("estimated errors (step halving"))
+    printed = lines[start + 1:]
+    assert sum(line.startswith("  ! ") for line in printed) == 1 and "! peak_body_roll: 2.1" in printed[0]
+    s = transient_summary(run_transient(*_full_car_stopper_case()))
+    assert len(printed) >= len(transient_scalars(s)) - 1     # every scalar (the peaks once, by mass)
+    assert "warning: the estimated error of peak_body_roll_rel" in p.stderr
+
+
+def _full_car_stopper_case():
+    from exudyn_models.model.parameters import FULL_CAR_DEFAULTS, PAPER_DEFAULTS
+    from exudyn_models.model.registry import full_car_model
+    from exudyn_models.roads.inputs import TwoTrackRoad
+
+    model = full_car_model(PAPER_DEFAULTS.replace(damper="bilinear"), FULL_CAR_DEFAULTS)
+    bump = IsolatedIrregularity.from_speed(0.1, 40 / 3.6, 0.5)
+    return model, TwoTrackRoad(bump, bump), 3.0
+
+
+def test_the_estimates_are_the_halving_factor_times_the_difference_of_two_runs(coupled):
+    """Independent of the estimate's code: the two runs made here, their summaries compared."""
+    road = IsolatedIrregularity(0.1, 10.0)
+    coarse, estimate = step_halving_estimate(coupled, road, 1.0, 1e-3)
+    fine = run_transient(coupled, road, 1.0, 5e-4)
+    a, b = transient_scalars(transient_summary(coarse)), transient_scalars(transient_summary(fine))
+    assert estimate["hic15_rel"] == pytest.approx(HALVING_FACTOR * abs(a["hic15"] - b["hic15"]) / b["hic15"])
+    assert estimate["tyre_liftoff_s"] == pytest.approx(HALVING_FACTOR * abs(a["tyre_liftoff_s"] - b["tyre_liftoff_s"]))
+    assert estimate["tyre_liftoff_count"] == abs(a["tyre_liftoff_count"] - b["tyre_liftoff_count"])
+    assert errors_against(fine, fine) == {k: 0.0 for k in errors_against(fine, fine)}
+
+
+def test_warnings_name_each_quantity_beyond_its_target_and_a_halved_step():
+    estimate = {"step_s": 1e-3, "peak_seat_rel": 0.035, "hic15_rel": 0.009, "tyre_liftoff_time_s": 2.5e-3,
+                "seat_separation_count": 1.0, "tyre_liftoff_count": 0.0}
+    warnings = accuracy_warnings(estimate)
+    assert len(warnings) == 3
+    assert "peak_seat_rel is 3.50% at step_s = 0.001 s" in warnings[0] and "step_s = 0.00025 s" in warnings[0]
+    assert "tyre_liftoff_time_s is 2.5 ms" in warnings[1] and "step_s = 0.00025 s" in warnings[1]
+    assert "seat_separation_count changes by 1" in warnings[2]
