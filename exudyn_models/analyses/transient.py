@@ -105,10 +105,16 @@ class TransientResult:
     contact_loss: dict = field(default_factory=dict)
     """Zero-force intervals [[start, end], ...] [s] of each contact, keyed by element number
     (1: tyre lift-off, 4: pelvis-seat separation)."""
+    peak_abs_a: np.ndarray | None = None
+    """The largest abs(a) of each mass over every computed sample: the grid's and, where the run
+    was refined around a contact switch or a stopper impact (:func:`run_transient`'s
+    ``refine_peaks``), the finer steps' between the grid points. None: the grid's alone."""
 
     @classmethod
-    def from_states(cls, model: ChainModel, road, t, x, v, a, settings: dict) -> "TransientResult":
-        """Complete a run from mass states on the grid t: base motion, deformations, forces, contact loss."""
+    def from_states(cls, model: ChainModel, road, t, x, v, a, settings: dict,
+                    peak_abs_a: np.ndarray | None = None) -> "TransientResult":
+        """Complete a run from mass states on the grid t: base motion, deformations, forces, contact
+        loss (and ``peak_abs_a``, the peaks over the finer samples of a refined run)."""
         t = np.asarray(t, dtype=float)
         x_base = np.asarray(road.position(t), dtype=float) * np.ones_like(t)
         v_base = np.asarray(road.velocity(t), dtype=float) * np.ones_like(t)
@@ -118,7 +124,7 @@ class TransientResult:
         F = model.forces(d, d_dot)
         contact_loss = {e.number: zero_force_intervals(t, F[:, i])
                         for i, e in enumerate(model.elements) if e.unilateral}
-        return cls(model, road, t, x, v, a, d, d_dot, F, x_base, v_base, settings, contact_loss)
+        return cls(model, road, t, x, v, a, d, d_dot, F, x_base, v_base, settings, contact_loss, peak_abs_a)
 
     @property
     def mass_names(self) -> list[str]:
@@ -347,9 +353,14 @@ def check_finite_states(model: ChainModel, road, t: np.ndarray, x: np.ndarray, v
 def run_transient(model: ChainModel, road, duration_s: float = 3.0, step_s: float | None = None,
                   user_functions: str = "symbolic", spectral_radius: float = DEFAULT_SPECTRAL_RADIUS,
                   output_every: int = 1, initial_state=None, max_steps: int = MAX_STEPS,
-                  comfort: bool = False) -> TransientResult:
+                  comfort: bool = False, refine_peaks: bool = False) -> TransientResult:
     """Integrate the model over ``duration_s`` with the base following ``road``; every
     ``output_every``-th sample of the histories.
+
+    ``refine_peaks``: where a mass's peak acceleration falls next to a contact switch or a
+    stopper impact (:func:`switch_windows`), integrate again with those grid intervals at
+    step_s / REFINED_SUBSTEPS, so that a peak on the kink between two samples is found
+    (``peak_abs_a``; for a run of at most PIECE_STEPS steps).
 
     It starts from static equilibrium, or from ``initial_state`` = (x0 [m], v0 [m/s]) at t = 0.
     ``step_s`` None takes :func:`default_step_s`. Before any work the grid is checked
@@ -363,12 +374,60 @@ def run_transient(model: ChainModel, road, duration_s: float = 3.0, step_s: floa
                                 initial_state, max_steps, comfort)
     check_kept_memory(model, run.steps, run.output_every)
     if run.steps <= PIECE_STEPS:
-        return next(run.pieces(PIECE_STEPS, run.output_every))
+        result, refined = next(run.pieces(PIECE_STEPS, run.output_every)), ()
+        for _ in range(REFINEMENT_PASSES if refine_peaks else 0):
+            windows = merged_windows(refined + switch_windows(result, run.output_every), run.steps)
+            if windows == refined:
+                break
+            result, refined = next(run.pieces(PIECE_STEPS, run.output_every, windows)), windows
+        return result
     kept, settings = [], []
     for piece in run.pieces(PIECE_STEPS):
         kept.append(kept_samples(piece, run.output_every, first=not kept))
         settings.append(piece.settings)
     return join_kept(model, road, kept, settings)
+
+
+REFINED_SUBSTEPS = 8
+"""Steps per grid step inside a refined window (:func:`switch_windows`): a peak on a stopper's
+kink between two samples is found 8 times closer to the kink."""
+
+REFINED_HALF_WIDTH = 2
+"""A refined window reaches this many grid steps either side of the peak sample."""
+
+REFINEMENT_PASSES = 3
+"""At most this many refined reruns: a rerun may move a peak next to another switch."""
+
+
+def switch_windows(result: TransientResult, output_every: int = 1) -> tuple[tuple[int, int], ...]:
+    """Windows (first step, last step) of REFINED_HALF_WIDTH grid steps either side of every mass's
+    peak sample that has a switch within them: a contact force reaching or leaving zero, or a
+    suspension crossing a stopper clearance (eq. (3)), between two of the window's samples."""
+    states = [result.F[:, i] <= 0.0 for i, e in enumerate(result.model.elements) if e.unilateral]
+    for i, e in enumerate(result.model.elements):
+        if e.has_stoppers:
+            compression, extension = e.clearances_m
+            states += [result.d[:, i] > compression, result.d[:, i] < extension]
+    if not states:
+        return ()
+    changes = np.any(np.diff(np.array(states), axis=1), axis=0)           # between samples j and j + 1
+    windows = []
+    for k in np.argmax(np.abs(result.a), axis=0):
+        lo, hi = max(0, k - REFINED_HALF_WIDTH), min(len(result.t) - 1, k + REFINED_HALF_WIDTH)
+        if changes[lo:hi].any():
+            windows.append((int(lo) * output_every, int(hi) * output_every))
+    return tuple(windows)
+
+
+def merged_windows(windows, steps: int) -> tuple[tuple[int, int], ...]:
+    """The windows sorted, overlapping ones merged, clipped to 0 .. steps."""
+    merged = []
+    for lo, hi in sorted((max(0, lo), min(steps, hi)) for lo, hi in windows):
+        if merged and lo <= merged[-1][1]:
+            merged[-1] = (merged[-1][0], max(merged[-1][1], hi))
+        else:
+            merged.append((lo, hi))
+    return tuple(merged)
 
 
 def kept_samples(piece: TransientResult, output_every: int, first: bool) -> tuple[np.ndarray, ...]:
@@ -444,10 +503,12 @@ class _TransientRun:
         return cls(model, road, step_s, int(round(duration_s / step_s)), user_functions, spectral_radius,
                    int(output_every), x0, v0)
 
-    def pieces(self, piece_steps: int, output_every: int = 1):
+    def pieces(self, piece_steps: int, output_every: int = 1, refined: tuple = ()):
         """The run in pieces of at most ``piece_steps`` steps: one Exudyn system and one
         integration through (:func:`~exudyn_models.solver.integration.solve_in_pieces`), whose
-        sensors are read and emptied after each piece; every ``output_every``-th sample of each."""
+        sensors are read and emptied after each piece; every ``output_every``-th sample of each.
+        ``refined``: windows of grid steps integrated at step_s / REFINED_SUBSTEPS; a piece's
+        ``peak_abs_a`` is then over every sample, the finer ones too."""
         import exudyn as exu  # Exudyn on first use: the command line starts without it
 
         model, road, step_s = self.model, self.road, self.step_s
@@ -466,7 +527,8 @@ class _TransientRun:
             integration = solve_in_pieces(
                 mbs, self.steps * step_s, self.steps, piece_steps, spectral_radius=self.spectral_radius,
                 adaptive_step=True, newton=NewtonTolerance(NEWTON_RELATIVE_TOLERANCE, NEWTON_ABSOLUTE_TOLERANCE),
-                context=f"{case_context(model, road)} (highest natural frequency {highest_frequency_hz(model):.4g} Hz)")
+                context=f"{case_context(model, road)} (highest natural frequency {highest_frequency_hz(model):.4g} Hz)",
+                refined=refined, substeps=REFINED_SUBSTEPS)
             for first, steps, wall in integration:
                 t_stored = mbs.GetSensorStoredData(sensors["x"][0])[:, 0]
                 data = {}
@@ -478,8 +540,12 @@ class _TransientRun:
                 check_finite_states(model, road, t_stored, data["x"], data["v"], data["a"], step_s)
                 keep, off_grid = grid_indices(t_stored, step_s, steps, output_every, first)
                 t = np.array(_kept_steps(first, steps, output_every), dtype=float) * step_s   # the exact grid
-                yield TransientResult.from_states(
-                    model, road, t, data["x"][keep], data["v"][keep], data["a"][keep],
-                    {"step_s": step_s, "user_functions": self.user_functions, "solver": "Exudyn GeneralizedAlpha",
-                     "spectral_radius": self.spectral_radius, "wall_time_s": wall, "steps": steps,
-                     "solver_reduced_steps": off_grid})
+                fine = sum(max(0, min(hi, first + steps) - max(lo, first)) for lo, hi in refined)
+                settings = {"step_s": step_s, "user_functions": self.user_functions,
+                            "solver": "Exudyn GeneralizedAlpha", "spectral_radius": self.spectral_radius,
+                            "wall_time_s": wall, "steps": steps,
+                            "solver_reduced_steps": off_grid - (REFINED_SUBSTEPS - 1) * fine}
+                if refined:
+                    settings["refined_steps"] = fine
+                yield TransientResult.from_states(model, road, t, data["x"][keep], data["v"][keep], data["a"][keep],
+                                                  settings, np.abs(data["a"]).max(axis=0) if refined else None)

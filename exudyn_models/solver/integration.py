@@ -90,7 +90,7 @@ def solve(mbs, end_time_s: float, steps: int, *, context: str, spectral_radius: 
 
 def solve_in_pieces(mbs, end_time_s: float, steps: int, piece_steps: int, *, context: str,
                     spectral_radius: float = DEFAULT_SPECTRAL_RADIUS, newton: NewtonTolerance = STANDARD_NEWTON,
-                    adaptive_step: bool = False):
+                    adaptive_step: bool = False, refined: tuple = (), substeps: int = 1):
     """:func:`solve`, stopping after every ``piece_steps`` steps: a generator of (first step,
     steps, wall time [s]) of each piece, after which the system's sensors hold that piece's
     samples (the piece's first sample, where the one before ended, included); they are emptied
@@ -98,7 +98,12 @@ def solve_in_pieces(mbs, end_time_s: float, steps: int, piece_steps: int, *, con
     ``MainSolverImplicitSecondOrder``: ``SolveSteps`` to each piece's end time): the pieces are the
     integration of :func:`solve`, within round-off (on 15 s of the coupled model over a rough
     profile in pieces of 2 s, the accelerations within 2e-8 of their largest value). Failures
-    raise SolverFailed as in :func:`solve`."""
+    raise SolverFailed as in :func:`solve`.
+
+    ``refined``: windows (first step, last step) of the grid integrated at step_s / ``substeps``
+    (Exudyn's step changed between ``SolveSteps`` calls, within the one integration): around a
+    contact switch or a stopper impact, where a peak falls between two samples. The sensors then
+    hold ``substeps - 1`` samples more per step of a window."""
     import exudyn as exu  # Exudyn on first use: the command line starts without it
 
     settings = _settings(end_time_s, steps, spectral_radius, newton, adaptive_step)
@@ -109,11 +114,21 @@ def solve_in_pieces(mbs, end_time_s: float, steps: int, piece_steps: int, *, con
         count = min(piece_steps, steps - first)
         if first:
             solver.InitializeSolverOutput(mbs, settings)      # empties the sensors, keeps the state
-        solver.it.endTime = end_time_s if first + count == steps else (first + count) * step_s
-        wall = _integrate(lambda: solver.SolveSteps(mbs, settings), lambda: f"{float(solver.it.currentTime):.6g} s",
-                          end_time_s, steps, context, adaptive_step)
+        wall = 0.0
+        for end, fine in _stretches(first, first + count, refined):
+            solver.it.endTime = end_time_s if end == steps else end * step_s
+            solver.it.maxStepSize = solver.it.currentStepSize = step_s / substeps if fine else step_s
+            wall += _integrate(lambda: solver.SolveSteps(mbs, settings), lambda: f"{float(solver.it.currentTime):.6g} s",
+                               end_time_s, steps, context, adaptive_step)
         yield first, count, wall
     solver.FinalizeSolver(mbs, settings)
+
+
+def _stretches(first: int, end: int, refined: tuple) -> list[tuple[int, bool]]:
+    """(end step, refined?) of the stretches of steps first .. end cut at the refined windows."""
+    cuts = sorted({first, end} | {min(max(k, first), end) for window in refined for k in window})
+    inside = lambda a, b: any(lo <= a and b <= hi for lo, hi in refined)     # noqa: E731
+    return [(b, inside(a, b)) for a, b in zip(cuts[:-1], cuts[1:]) if b > a]
 
 
 def _integrate(call, reached, end_time_s: float, steps: int, context: str, adaptive_step: bool) -> float:

@@ -206,16 +206,17 @@ class TransientCase(_TypedCase):
     def integrate(self, comfort: bool = False, plan: TransientPlan | None = None):
         """Run it: (model, :class:`~exudyn_models.analyses.transient.TransientResult`, the
         step-halving error estimates or {}): the one path of ``ridebio bump`` and of a study's
-        transient case. ``comfort``: the step must also resolve the Wk band; ``plan``: this
+        transient case; a peak next to a contact switch or a stopper impact is refined
+        (``refine_peaks`` of :func:`~exudyn_models.analyses.transient.run_transient`). ``comfort``: the step must also resolve the Wk band; ``plan``: this
         case's :meth:`plan`, whose model and road it then runs instead of building them again."""
         model, road, duration = (plan.model, plan.road, plan.duration_s) if plan is not None else self._built()
         max_steps = int(self.max_steps or MAX_STEPS)
         if self.check_accuracy:
-            result, estimate = step_halving_estimate(model, road, duration, self.step_s,
+            result, estimate = step_halving_estimate(model, road, duration, self.step_s, refine_peaks=True,
                                                      user_functions=self.user_functions, max_steps=2 * max_steps)
             return model, result, estimate
         return model, run_transient(model, road, duration, self.step_s, user_functions=self.user_functions,
-                                    max_steps=max_steps, comfort=comfort), {}
+                                    max_steps=max_steps, comfort=comfort, refine_peaks=True), {}
 
     def run(self) -> dict:
         """Run it; {"scalars", "dataset" (histories or None), "settings", "warnings"}.

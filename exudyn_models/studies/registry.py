@@ -30,17 +30,18 @@ class Analysis:
 
 
 ANALYSES: dict[str, Analysis] = {a.name: a for a in (
-    Analysis("transient", "transient", model_names(), 6,
+    Analysis("transient", "transient", model_names(), 7,
              "one run over a bump, a pothole, an irregularity (eq. (8)) or a measured profile, reduced to scalars "
-             "(transient 6: per-axle and per-passenger scalars of the half car)"),
+             "(transient 6: per-axle and per-passenger scalars of the half car; 7: a peak next to a contact switch "
+             "or a stopper impact refined)"),
     Analysis("harmonic-sweep", "harmonic-sweep", model_names(passengers=True), 5,
              "a sweep of a harmonic road by sequential continuation (Section 3.2): the models with a passenger, "
              "whose steady state it classifies"),
     Analysis("random-road", "random-road", model_names(road_contact=True), 5,
              "Monte Carlo samples of a random road (eqs. (10), (12), Section 3.3): the models on tyres"),
-    Analysis("journey", "journey-record", model_names(passengers=True, road_contact=True), 1,
+    Analysis("journey", "journey-record", model_names(passengers=True, road_contact=True), 2,
              "a day's journeys, its records composed into ISO 2631-1 and -5 verdicts per seat: the models "
-             "with a seated passenger on a road"),
+             "with a seated passenger on a road (journey-record 2: an event's peaks next to a switch refined)"),
 )}
 """The registered analyses, by their study-file name."""
 

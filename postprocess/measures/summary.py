@@ -52,7 +52,8 @@ class RunSummary:
         """Read the next piece (a :class:`~exudyn_models.analyses.transient.TransientResult`)."""
         first = not self.settings
         self.settings.append(dict(piece.settings))
-        peaks, d = np.max(np.abs(piece.a), axis=0), piece.d
+        peaks = np.max(np.abs(piece.a), axis=0) if piece.peak_abs_a is None else piece.peak_abs_a
+        d = piece.d
         if first:
             self.t_first, self.d_first, self.F_first = float(piece.t[0]), d[0].copy(), piece.F[0].copy()
             self.x_first = piece.x[0].copy()
