@@ -36,6 +36,19 @@ SHIPPED = json.loads((ROOT / "tests" / "data" / "shipped_case_ids.json").read_te
 OLD_DEFAULT_STEP_S = 1e-3
 """The default step of every transient case at commit e4569a1."""
 
+RECORDED_TRANSIENT_FORMAT = 6
+"""The transient case format of the recorded ids (tests/data/shipped_case_ids.json); format 7
+(peaks refined at switches) changes every transient id through its version alone."""
+
+
+@pytest.fixture
+def recorded_formats(monkeypatch):
+    """The case formats of the recorded ids, for the tests that compare ids with them."""
+    from exudyn_models.studies.registry import CASE_FORMAT_VERSIONS
+
+    assert CASE_FORMAT_VERSIONS["transient"] == RECORDED_TRANSIENT_FORMAT + 1
+    monkeypatch.setitem(CASE_FORMAT_VERSIONS, "transient", RECORDED_TRANSIENT_FORMAT)
+
 
 def _with_old_default_step(case):
     """The case's id with the default step of e4569a1 written out (a step it gave stays), and a
@@ -50,7 +63,7 @@ def _with_old_default_step(case):
 
 
 @pytest.mark.parametrize("name", sorted(SHIPPED))
-def test_the_shipped_studies_keep_their_case_ids(name):
+def test_the_shipped_studies_keep_their_case_ids(name, recorded_formats):
     """Every id is e4569a1's but for the default step and the settling: the random studies' ids
     are unchanged, a transient case's id with 1 ms written out is its old id, and a harmonic
     sweep's without its settling."""
@@ -58,7 +71,7 @@ def test_the_shipped_studies_keep_their_case_ids(name):
     assert [_with_old_default_step(c) for c in study.cases] == SHIPPED[name]
 
 
-def test_only_cases_whose_default_step_or_settling_changed_have_new_ids():
+def test_only_cases_whose_default_step_or_settling_changed_have_new_ids(recorded_formats):
     """A transient case of a model with a passenger runs at 0.5 ms by default, and a harmonic
     sweep settles by extrapolation, so their ids are new; every other case keeps its e4569a1 id
     as it is."""
