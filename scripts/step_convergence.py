@@ -26,7 +26,10 @@ mass; worst seat or pelvis), and the largest error of the tyre lift-off and seat
 times. A step that the model refuses (its highest mode needs 8 steps per period) is recorded
 as refused. Writes step_convergence.csv, .json and .png to --out, progress to stderr.
 
-    python scripts/step_convergence.py --out results/step_convergence [--models coupled half-car full-car]
+    python scripts/step_convergence.py --out results/step_convergence [--models coupled half-car full-car] [--refine]
+
+With ``--refine`` the runs refine their peaks next to a contact switch or a stopper impact, as
+every transient case does (``run_transient(refine_peaks=True)``).
 """
 import argparse
 import csv
@@ -122,7 +125,7 @@ def measures(result, reference) -> dict:
             "liftoff_time_s": times("tyre_liftoff_time_s"), "separation_time_s": times("seat_separation_time_s")}
 
 
-def run_case(model_name, damper, label, model, road, rule_steps_per_period):
+def run_case(model_name, damper, label, model, road, rule_steps_per_period, refine=False):
     fine = run_transient(model, road, DURATION_S, FINE_STEP_S)
     scipy = integrate_with_scipy(model, road, DURATION_S, REFERENCE_GRID_S, rtol=1e-10, atol=1e-13)
     base = {"model": model_name, "damper": damper, "road": label, "stopper": stoppers_engaged(fine),
@@ -134,8 +137,9 @@ def run_case(model_name, damper, label, model, road, rule_steps_per_period):
         row = {**base, "step_s": h, "kind": kind}
         try:
             start = time.perf_counter()
-            res = run_transient(model, road, DURATION_S, h)
+            res = run_transient(model, road, DURATION_S, h, refine_peaks=refine)
             row["wall_time_s"] = time.perf_counter() - start
+            row["refined_steps"] = res.settings.get("refined_steps", 0)
         except ParameterError as err:
             rows.append({**row, "refused": str(err)})
             continue
@@ -201,7 +205,7 @@ def plot(rows, path: Path) -> None:
     fig.savefig(path, dpi=160)
 
 
-def main(out: Path, models, rule_steps_per_period: float) -> None:
+def main(out: Path, models, rule_steps_per_period: float, refine: bool = False) -> None:
     out.mkdir(parents=True, exist_ok=True)
     all_cases = list(cases(models))
     rows = []
@@ -209,7 +213,7 @@ def main(out: Path, models, rule_steps_per_period: float) -> None:
     for k, case in enumerate(all_cases):
         print(f"[{k + 1}/{len(all_cases)}, {time.perf_counter() - start:.0f} s] {case[0]}, {case[2]}, {case[1]}",
               file=sys.stderr, flush=True)
-        rows += run_case(*case, rule_steps_per_period)
+        rows += run_case(*case, rule_steps_per_period, refine)
         (out / "step_convergence.json").write_text(json.dumps(rows, indent=1))      # so far: a long run can be read
     write_csv(rows, out / "step_convergence.csv")
     print_table(rows)
@@ -223,5 +227,8 @@ if __name__ == "__main__":
                         choices=["coupled", "half-car", "full-car"])
     parser.add_argument("--steps-per-mode-period", type=float, default=20.0,
                         help="N of the candidate rule step 1 / (N f_max)")
+    parser.add_argument("--refine", action="store_true",
+                        help="refine the peaks next to a contact switch or a stopper impact (refine_peaks, the default "
+                             "of every transient case and of ridebio bump)")
     args = parser.parse_args()
-    main(args.out, args.models, args.steps_per_mode_period)
+    main(args.out, args.models, args.steps_per_mode_period, args.refine)

@@ -20,45 +20,50 @@ STOPPER_CASE = ("bump", "--model", "full-car", "--damper", "bilinear", "--amplit
                 "--speed-kmh", "40", "--check-accuracy")
 """The bilinear full car over a 10 cm, 0.5 m bump at 40 km/h on both tracks: the body's roll
 acceleration peaks where the rear-right suspension hits its compression stopper, between two
-samples; against an event-located reference (rtol 1e-10) the default 0.5 ms misses it by 1.56 %."""
+samples; against an event-located reference (rtol 1e-10) the grid of the default 0.5 ms missed it
+by 1.56 %, and the check estimated 2.14 % (tests/test_peak_refinement.py: refined, -0.27 %)."""
+
+POTHOLE_AT_1_MS = ("bump", "--amplitude", "0.14", "--frequency", "10", "--pothole", "--damper", "bilinear",
+                   "--step", "0.001", "--check-accuracy")
+"""The coupled model in the 14 cm pothole at 10 Hz at 1 ms, twice the default step: its seat's peak
+misses 1 % (1.68 % against a 0.05 ms reference, docs/accuracy-performance.md)."""
 
 
-def test_the_stopper_impact_that_misses_its_target_is_named_with_the_step_to_rerun(ridebio_main):
-    """The estimate of the body-roll peak (2.1 %) is beyond 1 %: a warning in the JSON and on stderr,
-    and a suggested step at which the estimate is within the target."""
+def test_the_stopper_impact_of_the_default_step_is_within_its_target_now(ridebio_main):
+    """The peak on the stopper's kink is refined: its estimate is within 1 % and nothing warns."""
     s = ridebio_main.json(*STOPPER_CASE, "--json")
     a = s["accuracy"]
-    assert a["peak_body_roll_rel"] > 0.01 and a["step_s"] == 5e-4
-    assert a.keys() >= {"hic15_rel" if "hic15" in s else "driver_hic15_rel", "rear_right_d2_max_m_rel",
-                        "front_left_tyre_liftoff_s", "driver_seat_separation_count", "driver_peak_load_pelvis_N_rel"}
-    ours = [w for w in s["warnings"] if "peak_body_roll_rel" in w]
-    assert len(ours) == 1 and "beyond the 1% promised: rerun with step_s = 0.000125 s or shorter" in ours[0]
-    assert all(v <= 0.01 for k, v in a.items() if k.endswith("_rel") and k != "peak_body_roll_rel")
-    finer = ridebio_main.json(*STOPPER_CASE, "--step", "0.000125", "--json")
-    assert finer["accuracy"]["peak_body_roll_rel"] < 0.01
-    assert not [w for w in finer["warnings"] if "estimated error" in w]
+    assert a["step_s"] == 5e-4 and a["peak_body_roll_rel"] < 0.01
+    assert a.keys() >= {"driver_hic15_rel", "rear_right_d2_max_m_rel", "front_left_tyre_liftoff_s",
+                        "driver_seat_separation_count", "driver_peak_load_pelvis_N_rel"}
+    assert not [w for w in s["warnings"] if "estimated error" in w]
+
+
+def test_a_peak_beyond_its_target_is_named_with_the_step_to_rerun(ridebio_main):
+    """At 1 ms the seat's peak in the 14 cm pothole is estimated beyond 1 %: a warning in the JSON
+    with the step to rerun with, at which the estimate is within the target."""
+    s = ridebio_main.json(*POTHOLE_AT_1_MS, "--json")
+    ours = [w for w in s["warnings"] if "peak_seat_rel" in w]
+    assert s["accuracy"]["peak_seat_rel"] > 0.01 and len(ours) == 1
+    assert "at step_s = 0.001 s (step halving), beyond the 1% promised: rerun with step_s = 0.00025 s" in ours[0]
+    finer = ridebio_main.json(*POTHOLE_AT_1_MS[:-3], "--step", "0.00025", "--check-accuracy", "--json")
+    assert finer["accuracy"]["peak_seat_rel"] < 0.01
+    assert not [w for w in finer["warnings"] if "peak_seat_rel" in w]
 
 
 def test_every_estimate_is_printed_and_the_ones_beyond_the_target_are_marked(ridebio_main):
-    p = ridebio_main(*STOPPER_CASE)
+    p = ridebio_main(*POTHOLE_AT_1_MS)
     assert p.returncode == 0, p.stderr
     lines = p.stdout.splitlines()
     start = next(i for i, line in enumerate(lines) if line.startswith("estimated errors (step halving"))
-    printed = lines[start + 1:]
-    assert sum(line.startswith("  ! ") for line in printed) == 1 and "! peak_body_roll: 2.1" in printed[0]
-    s = transient_summary(run_transient(*_full_car_stopper_case()))
-    assert len(printed) >= len(transient_scalars(s)) - 1     # every scalar (the peaks once, by mass)
-    assert "warning: the estimated error of peak_body_roll_rel" in p.stderr
-
-
-def _full_car_stopper_case():
-    from exudyn_models.model.parameters import FULL_CAR_DEFAULTS, PAPER_DEFAULTS
-    from exudyn_models.model.registry import full_car_model
-    from exudyn_models.roads.inputs import TwoTrackRoad
-
-    model = full_car_model(PAPER_DEFAULTS.replace(damper="bilinear"), FULL_CAR_DEFAULTS)
-    bump = IsolatedIrregularity.from_speed(0.1, 40 / 3.6, 0.5)
-    return model, TwoTrackRoad(bump, bump), 3.0
+    printed = [line for line in lines[start + 1:] if line.startswith("    ") or line.startswith("  ! ")]
+    assert printed[0].startswith("  ! peak_seat: 2.")
+    marked = {line.split(":")[0].removeprefix("  ! ") for line in printed if line.startswith("  ! ")}
+    s = ridebio_main.json(*POTHOLE_AT_1_MS, "--json")
+    beyond = {k.removesuffix("_rel") for k, v in s["accuracy"].items()
+              if k != "step_s" and v > (0.0 if k.endswith("_count") else 1e-3 if k.endswith("_s") else 0.01)}
+    assert marked == beyond and len(printed) == len(s["accuracy"]) - 1          # every estimate, step_s aside
+    assert "warning: the estimated error of peak_seat_rel" in p.stderr
 
 
 def test_the_estimates_are_the_halving_factor_times_the_difference_of_two_runs(coupled):

@@ -22,6 +22,9 @@ measures (worst: a separation time estimated at 0.070 ms, 0.116 ms actual)."""
 
 
 def _peak(result: TransientResult, name: str) -> float:
+    """The run's peak abs(acceleration) of a mass: over the refined samples too, where there are."""
+    if result.peak_abs_a is not None:
+        return float(result.peak_abs_a[result.model.mass_index(name)])
     return float(np.max(np.abs(result.of_mass("a", name))))
 
 
@@ -89,7 +92,7 @@ def accuracy_warnings(estimate: dict) -> list[str]:
             continue
         target, shown = (TIME_TARGET_S, f"{value * 1e3:.3g} ms") if name.endswith("_s") else \
             (PEAK_TARGET, f"{value:.2%}")
-        if value > target:
+        if value > target * (1 + 1e-9):          # a stopper time is a sum of steps: 2 x half a step is no excess
             suggested = step / 2
             while suggested > step * target / value:
                 suggested /= 2

@@ -143,7 +143,7 @@ def accuracy_lines(estimate: dict) -> list[str]:
              f"relative, {TIME_TARGET_S * 1e3:g} ms on times, counts unchanged; ! beyond):"]
     for kind, items in kinds.items():
         for value, name in sorted(items, reverse=True):
-            over = value > {"relative": PEAK_TARGET, "time": TIME_TARGET_S, "count": 0.0}[kind]
+            over = value > {"relative": PEAK_TARGET, "time": TIME_TARGET_S, "count": 0.0}[kind] * (1 + 1e-9)
             shown = {"relative": f"{value:.3%}", "time": f"{value * 1e3:.3f} ms", "count": f"{value:g}"}[kind]
             lines.append(f"  {'!' if over else ' '} {name.removesuffix('_rel')}: {shown}")
     return lines
