@@ -6,6 +6,8 @@ joined, reduced by the whole-record functions (and those are checked against the
 before pieces existed, byte for byte, by tests/test_reduction_versions.py)."""
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 
@@ -127,11 +129,11 @@ def test_histories_kept_every_n_steps_change_no_reported_number(coupled):
     _assert_same(thinned.summary, every.summary, rel=0.0)
 
 
-@pytest.mark.parametrize("output_step_s", [0.0007, -1.0, 0.0, float("nan"), 1e-4])
-def test_an_output_step_that_is_not_a_whole_multiple_of_the_step_is_refused(coupled, output_step_s):
-    distance, elevation = _rough_profile(100.0, False)
-    with pytest.raises(ValueError, match=rf"output_step_s = {output_step_s!r} is out of range: allowed a whole "
-                                         r"multiple of the step, 0.0005 s"):
+@pytest.mark.parametrize("output_step_s", [0.0007, -1.0, 0.0, float("nan"), 1e-4, float("inf"), 1e300, 6.5])
+def test_an_output_step_that_is_not_a_whole_multiple_of_the_step_within_the_run_is_refused(coupled, output_step_s):
+    distance, elevation = _rough_profile(100.0, False)          # 6.0 s
+    with pytest.raises(ValueError, match=rf"output_step_s = {re.escape(repr(output_step_s))} is out of range: allowed a whole "
+                                         r"multiple of the step, 0.0005 s, from one step to the run's 5.997 s"):
         plan_profile_run((distance, elevation), 60.0, coupled, output_step_s=output_step_s)
 
 

@@ -112,14 +112,15 @@ def plan_profile_run(profile, speed_kmh: float, model, detrend: str = "linear", 
 
 def output_every(output_step_s: float | None, step_s: float, steps: int) -> int:
     """Every how many steps a history sample is kept: ``output_step_s`` / ``step_s`` (a whole
-    number >= 1, else ParameterError), or by default the fewest that keep at most
+    number from 1 to ``steps``, else ParameterError), or by default the fewest that keep at most
     MAX_KEPT_SAMPLES samples."""
     if output_step_s is None:
         return max(1, -(-(steps + 1) // MAX_KEPT_SAMPLES))
     ratio = output_step_s / step_s if isinstance(output_step_s, (int, float)) and output_step_s > 0 else float("nan")
-    if not (np.isfinite(ratio) and ratio >= 1 - 1e-9 and abs(ratio - round(ratio)) <= 1e-9 * ratio):
+    if not (np.isfinite(ratio) and 1 - 1e-9 <= ratio <= steps * (1 + 1e-9)
+            and abs(ratio - round(ratio)) <= 1e-9 * ratio):
         raise ParameterError(f"output_step_s = {output_step_s!r} is out of range: allowed a whole multiple of the "
-                             f"step, {step_s:g} s, of at least one step")
+                             f"step, {step_s:g} s, from one step to the run's {steps * step_s:.6g} s")
     return int(round(ratio))
 
 
