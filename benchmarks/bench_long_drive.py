@@ -50,7 +50,8 @@ def main() -> None:
     print(f"1 km (baseline): {summary['settings']['steps']} steps, {wall:.1f} s, peak RSS {base:.0f} MB")
     wall, summary = drive(model, args.km * 1e3, tracks)
     peak = peak_rss_mb()
-    print(f"{args.km:g} km: {summary['settings']['steps']} steps in {summary['settings']['pieces']} pieces, {wall:.1f} s "
+    print(f"{args.km:g} km: {summary['settings']['steps']} steps in {summary['settings']['pieces']} pieces, "
+          f"{wall:.1f} s "
           f"({wall / summary['settings']['steps'] * 1e6:.1f} us per step, both runs), peak RSS {peak:.0f} MB "
           f"({peak / base:.2f}x the 1 km drive); histories kept every "
           f"{summary['histories']['output_step_s'] * 1e3:g} ms ({summary['histories']['samples']} samples)")

@@ -132,8 +132,8 @@ def test_histories_kept_every_n_steps_change_no_reported_number(coupled):
 @pytest.mark.parametrize("output_step_s", [0.0007, -1.0, 0.0, float("nan"), 1e-4, float("inf"), 1e300, 6.5])
 def test_an_output_step_that_is_not_a_whole_multiple_of_the_step_within_the_run_is_refused(coupled, output_step_s):
     distance, elevation = _rough_profile(100.0, False)          # 6.0 s
-    with pytest.raises(ValueError, match=rf"output_step_s = {re.escape(repr(output_step_s))} is out of range: allowed a whole "
-                                         r"multiple of the step, 0.0005 s, from one step to the run's 5.997 s"):
+    with pytest.raises(ValueError, match=rf"output_step_s = {re.escape(repr(output_step_s))} is out of range: "
+                                         r"allowed a whole multiple of the step, 0.0005 s, from one step to the run's 5.997 s"):
         plan_profile_run((distance, elevation), 60.0, coupled, output_step_s=output_step_s)
 
 

@@ -4,9 +4,10 @@ HIC15 (eq. (9)), contact loss, ISO 2631-1 ride comfort at every seat after the f
 profile's roughness class (eq. (10), ISO 8608) and the same road through the linearized model
 (eq. (1)).
 
-:func:`plan_profile_run` reads and checks (nothing is run), :func:`run_profile` runs the plan;
-:func:`profile_comfort` is the one reduction to ISO 2631-1 scalars that a study case over a
-profile (:func:`exudyn_models.studies.cases.run_case`) uses too.
+:func:`plan_profile_run` reads and checks (nothing is run), :func:`run_profile` runs the plan,
+piece by piece (a long drive in the memory of one piece); its ISO 2631-1 values and those of a
+study case over a profile (:func:`profile_comfort`, :func:`exudyn_models.studies.cases.run_case`)
+are one reduction, :class:`postprocess.iso2631.part1.ComfortScan`.
 """
 from __future__ import annotations
 
@@ -19,6 +20,7 @@ import numpy as np
 from exudyn_models.analyses.transient import (
     MAX_STEPS,
     TransientResult,
+    check_kept_memory,
     check_run_grid,
     default_step_s,
     join_kept,
@@ -106,8 +108,11 @@ def plan_profile_run(profile, speed_kmh: float, model, detrend: str = "linear", 
     delays = model.base_delays_s(road.speed_m_s)
     check_run_grid(road, float(road.end_s), step, float(max(delays)), model=model, comfort=True, max_steps=max_steps)
     steps = round(float(road.end_s) / step)
+    every = output_every(output_step_s, step, steps)
+    check_kept_memory(model, steps, every, "output_step_s", every * step,
+                      hint="a longer output_step_s (--output-step), a whole multiple of the step")
     return ProfilePlan(model, distance, elevation, file, speed_kmh, detrend, road, step, max_steps, elevation_scale,
-                       output_every(output_step_s, step, steps))
+                       every)
 
 
 def output_every(output_step_s: float | None, step_s: float, steps: int) -> int:
@@ -238,7 +243,7 @@ def run_profile(plan: ProfilePlan, progress=None) -> ProfileRun:
     p = plan
     tracks = p.elevation_m.T if p.elevation_m.ndim == 2 else [p.elevation_m]
     rough, *right = [_roughness(p.distance_m, track, p.detrend) for track in tracks]
-    reduction, comfort = RunSummary(p.model, p.road), ComfortScan(p.model, 1.0 / p.step_s, RAMP_S)
+    reduction, comfort = RunSummary(p.model, p.road), ComfortScan(p.model, RAMP_S)
     nonlinear, kept = RmsAfter(p.model.mass_names, RAMP_S), []
     for piece in transient_pieces(p.model, p.road, p.duration_s, p.step_s, max_steps=p.max_steps, comfort=True):
         for scan in (reduction, comfort, nonlinear):
@@ -247,6 +252,7 @@ def run_profile(plan: ProfilePlan, progress=None) -> ProfileRun:
         if progress is not None:
             progress(float(piece.t[-1]), p.duration_s)
     result = join_kept(p.model, p.road, kept, reduction.settings)
+    result.contact_loss = reduction.contact_loss           # from every step, not the kept samples
     summary = reduction.summary()
     summary["histories"] = {"output_step_s": p.output_every * p.step_s, "samples": len(result.t),
                             "note": "the histories keep every output_step_s; every reported number is computed "

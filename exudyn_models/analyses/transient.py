@@ -220,6 +220,11 @@ def max_step_s(model: ChainModel | None, road, comfort: bool = False) -> tuple[f
     return min(limits, key=lambda limit: limit[0])
 
 
+WHOLE_RUN_HINT = ("a study case keeps its run whole: a shorter run, or ridebio profile, which reads a drive "
+                  "piece by piece")
+"""What :func:`check_kept_memory` suggests for a run a study case or a journey record keeps whole."""
+
+
 def kept_bytes_per_sample(model: ChainModel) -> int:
     """Memory [bytes] of one kept sample of a :class:`TransientResult`: t, x, v, a of every
     coordinate, d, d', F of every element, x_base and v_base."""
@@ -240,16 +245,23 @@ def check_steps(model: ChainModel | None, duration_s: float, step_s: float, max_
     return int(round(estimate))
 
 
-def check_kept_memory(model: ChainModel, steps: int, output_every: int) -> None:
+def check_kept_memory(model: ChainModel, steps: int, output_every: int, name: str = "output_every",
+                      value=None, hint: str | None = None) -> None:
     """ParameterError if the histories a run returns whole (every ``output_every``-th of
-    ``steps`` + 1 samples) would exceed :data:`MAX_KEPT_BYTES`."""
-    kept = (steps // output_every + 1) * kept_bytes_per_sample(model)
+    ``steps`` + 1 samples) would exceed :data:`MAX_KEPT_BYTES` (while they are joined, the run's
+    memory peaks at about twice that). ``name`` = ``value`` is the setting the message names,
+    ``hint`` what to do (default: keep fewer samples)."""
+    per_sample = kept_bytes_per_sample(model)
+    kept = (steps // output_every + 1) * per_sample
     if kept > MAX_KEPT_BYTES:
-        needed = math.ceil(steps * kept_bytes_per_sample(model) / MAX_KEPT_BYTES)
-        raise ParameterError(f"output_every = {output_every} keeps {steps // output_every + 1} samples of the "
-                             f"{steps}-step run (about {kept / 1e9:.3g} GB): allowed <= {MAX_KEPT_BYTES / 1e9:g} GB; "
-                             f"keep every {needed}th sample or more (output_every), or reduce the run piece by "
-                             "piece (transient_pieces, as ridebio profile does)")
+        needed = output_every
+        while (steps // needed + 1) * per_sample > MAX_KEPT_BYTES:
+            needed += 1
+        hint = hint or (f"keep every {needed}th step or fewer (output_every), or reduce the run piece by piece "
+                        "(transient_pieces, as ridebio profile does)")
+        raise ParameterError(f"{name} = {output_every if value is None else value} keeps {steps // output_every + 1} "
+                             f"samples of the {steps}-step run (about {kept / 1e9:.3g} GB): allowed <= "
+                             f"{MAX_KEPT_BYTES / 1e9:g} GB; {hint}")
 
 
 def check_run_grid(road, duration_s: float, step_s: float, rear_delay_s: float = 0.0, model: ChainModel | None = None,
@@ -374,18 +386,33 @@ def run_transient(model: ChainModel, road, duration_s: float = 3.0, step_s: floa
                                 initial_state, max_steps, comfort)
     check_kept_memory(model, run.steps, run.output_every)
     if run.steps <= PIECE_STEPS:
-        result, refined = next(run.pieces(PIECE_STEPS, run.output_every)), ()
-        for _ in range(REFINEMENT_PASSES if refine_peaks else 0):
-            windows = merged_windows(refined + switch_windows(result, run.output_every), run.steps)
-            if windows == refined:
-                break
-            result, refined = next(run.pieces(PIECE_STEPS, run.output_every, windows)), windows
-        return result
+        return _refined(run) if refine_peaks else next(run.pieces(PIECE_STEPS, run.output_every))
     kept, settings = [], []
     for piece in run.pieces(PIECE_STEPS):
         kept.append(kept_samples(piece, run.output_every, first=not kept))
         settings.append(piece.settings)
-    return join_kept(model, road, kept, settings)
+    result = join_kept(model, road, kept, settings)
+    if refine_peaks:                 # a rerun would integrate the whole long run again: said, not done
+        result.settings["refine_peaks"] = f"not done: a run of more than {PIECE_STEPS} steps is not refined"
+    return result
+
+
+def _refined(run: "_TransientRun") -> TransientResult:
+    """The run, integrated again with :func:`switch_windows` refined until no peak sits next to an
+    unrefined switch (at most REFINEMENT_PASSES reruns); its settings count every pass's steps
+    and wall time."""
+    result, refined, walls, steps = next(run.pieces(PIECE_STEPS, run.output_every)), (), [], []
+    for _ in range(REFINEMENT_PASSES):
+        windows = merged_windows(refined + switch_windows(result, run.output_every), run.steps)
+        if windows == refined:
+            break
+        walls.append(result.settings["wall_time_s"])
+        steps.append(result.settings["steps"])
+        result, refined = next(run.pieces(PIECE_STEPS, run.output_every, windows)), windows
+    if walls:
+        result.settings.update(refinement_passes=len(walls), wall_time_s=result.settings["wall_time_s"] + sum(walls),
+                               integrated_steps=result.settings["steps"] + sum(steps))
+    return result
 
 
 REFINED_SUBSTEPS = 8
@@ -451,10 +478,11 @@ def transient_pieces(model: ChainModel, road, duration_s: float, step_s: float |
                      initial_state=None, max_steps: int = MAX_STEPS, comfort: bool = False,
                      piece_steps: int | None = None):
     """The run of :func:`run_transient` as consecutive :class:`TransientResult` pieces of at most
-    ``piece_steps`` steps (None: :data:`PIECE_STEPS`), every sample kept: each piece starts from the state at the end of the one
-    before (the two share that sample: the piece's first), so a reduction that reads the pieces in
-    turn (:class:`postprocess.measures.summary.RunSummary`, :class:`postprocess.iso2631.part1.ComfortScan`)
-    needs the memory of one piece whatever the run's length. The checks of :func:`run_transient`
+    ``piece_steps`` steps (None: :data:`PIECE_STEPS`), every sample kept: each piece starts from the
+    state at the end of the one before (the two share that sample: the piece's first), so a
+    reduction that reads the pieces in turn (:class:`postprocess.measures.summary.RunSummary`,
+    :class:`postprocess.iso2631.part1.ComfortScan`) needs the memory of one piece whatever the
+    run's length. The checks of :func:`run_transient`
     are made here, before any work; the pieces are integrated as they are iterated."""
     piece_steps = PIECE_STEPS if piece_steps is None else piece_steps
     if isinstance(piece_steps, bool) or not isinstance(piece_steps, (int, np.integer)) or piece_steps < 1:
@@ -512,6 +540,7 @@ class _TransientRun:
         import exudyn as exu  # Exudyn on first use: the command line starts without it
 
         model, road, step_s = self.model, self.road, self.step_s
+        refined = merged_windows(refined, self.steps)
         with build_exudyn_system(model, self.x0, self.v0, base_motion=road, user_functions=self.user_functions,
                                  base_grid=(step_s, self.steps)) as system:
             mbs = system.mbs
@@ -529,23 +558,31 @@ class _TransientRun:
                 adaptive_step=True, newton=NewtonTolerance(NEWTON_RELATIVE_TOLERANCE, NEWTON_ABSOLUTE_TOLERANCE),
                 context=f"{case_context(model, road)} (highest natural frequency {highest_frequency_hz(model):.4g} Hz)",
                 refined=refined, substeps=REFINED_SUBSTEPS)
-            for first, steps, wall in integration:
-                t_stored = mbs.GetSensorStoredData(sensors["x"][0])[:, 0]
-                data = {}
-                for q, sl in sensors.items():
-                    stored = [mbs.GetSensorStoredData(s) for s in sl]
-                    data[q] = np.stack([stored[k][:, c] for k, c in columns], axis=1)
-                    del stored
-                data["x"] += system.offsets
-                check_finite_states(model, road, t_stored, data["x"], data["v"], data["a"], step_s)
-                keep, off_grid = grid_indices(t_stored, step_s, steps, output_every, first)
-                t = np.array(_kept_steps(first, steps, output_every), dtype=float) * step_s   # the exact grid
-                fine = sum(max(0, min(hi, first + steps) - max(lo, first)) for lo, hi in refined)
-                settings = {"step_s": step_s, "user_functions": self.user_functions,
-                            "solver": "Exudyn GeneralizedAlpha", "spectral_radius": self.spectral_radius,
-                            "wall_time_s": wall, "steps": steps,
-                            "solver_reduced_steps": off_grid - (REFINED_SUBSTEPS - 1) * fine}
-                if refined:
-                    settings["refined_steps"] = fine
-                yield TransientResult.from_states(model, road, t, data["x"][keep], data["v"][keep], data["a"][keep],
-                                                  settings, np.abs(data["a"]).max(axis=0) if refined else None)
+            try:
+                yield from self._read_pieces(integration, system, sensors, columns, output_every, refined)
+            finally:                 # the integration ends (Exudyn's solver finalised) while its system lives
+                integration.close()
+
+    def _read_pieces(self, integration, system, sensors: dict, columns: list, output_every: int, refined: tuple):
+        """The pieces of the running ``integration``: its sensors read after each (see :meth:`pieces`)."""
+        model, road, step_s, mbs = self.model, self.road, self.step_s, system.mbs
+        for first, steps, wall in integration:
+            t_stored = mbs.GetSensorStoredData(sensors["x"][0])[:, 0]
+            data = {}
+            for q, sl in sensors.items():
+                stored = [mbs.GetSensorStoredData(s) for s in sl]
+                data[q] = np.stack([stored[k][:, c] for k, c in columns], axis=1)
+                del stored
+            data["x"] += system.offsets
+            check_finite_states(model, road, t_stored, data["x"], data["v"], data["a"], step_s)
+            keep, off_grid = grid_indices(t_stored, step_s, steps, output_every, first)
+            t = np.array(_kept_steps(first, steps, output_every), dtype=float) * step_s   # the exact grid
+            fine = sum(max(0, min(hi, first + steps) - max(lo, first)) for lo, hi in refined)
+            settings = {"step_s": step_s, "user_functions": self.user_functions,
+                        "solver": "Exudyn GeneralizedAlpha", "spectral_radius": self.spectral_radius,
+                        "wall_time_s": wall, "steps": steps,
+                        "solver_reduced_steps": off_grid - (REFINED_SUBSTEPS - 1) * fine}
+            if refined:
+                settings["refined_steps"] = fine
+            yield TransientResult.from_states(model, road, t, data["x"][keep], data["v"][keep], data["a"][keep],
+                                              settings, np.abs(data["a"]).max(axis=0) if refined else None)

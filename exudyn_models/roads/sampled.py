@@ -19,10 +19,11 @@ import numpy as np
 
 from exudyn_models.core.mathops import NUMPY, SCALAR, MathOps
 
-_ON_GRID = 1e-6
+_ON_GRID = 1e-4
 """A time within this fraction of a step of a grid point is that grid point: Exudyn's time is a
-sum of steps, 1e-7 of a step off the grid after 30,000 steps (the road moves by v_b 1e-10 s,
-below 1e-11 m, in that time)."""
+sum of steps, 1e-7 of a step off the grid after 30,000 steps and up to a few 1e-6 after a
+million (an hour's drive); the road moves by v_b 1e-4 step_s (below 1e-7 m at 0.5 ms) in that
+time. A step Exudyn reduced, or a refined window's (step_s / 8), lands far off the grid."""
 
 
 BLOCK_POINTS = 100_000
@@ -61,7 +62,8 @@ class SampledBase:
         return self._symbols[1] if ops.name == "symbolic" else self.road.velocity(t, ops)
 
     def update(self, t: float, i: int | None) -> None:
-        """Set the variables to the base motion at time ``t`` [s], grid point ``i`` of the block (None: off the grid)."""
+        """Set the variables to the base motion at time ``t`` [s], grid point ``i`` of the block
+        (None: off the grid)."""
         if i is not None and 0 <= i < len(self._x):
             self._symbols[0].SetValue(self._x[i])
             self._symbols[1].SetValue(self._v[i])

@@ -96,9 +96,10 @@ def solve_in_pieces(mbs, end_time_s: float, steps: int, piece_steps: int, *, con
     samples (the piece's first sample, where the one before ended, included); they are emptied
     when the integration goes on. One solver runs through (Exudyn's
     ``MainSolverImplicitSecondOrder``: ``SolveSteps`` to each piece's end time): the pieces are the
-    integration of :func:`solve`, within round-off (on 15 s of the coupled model over a rough
-    profile in pieces of 2 s, the accelerations within 2e-8 of their largest value). Failures
-    raise SolverFailed as in :func:`solve`.
+    integration of :func:`solve` but for Newton's tolerance (a piece starts with a fresh Jacobian;
+    the last step of a piece is cut to land on its end): on 6 s of a class D road in pieces of
+    1.25 s every peak within 3.1e-6 (tests/test_long_drive.py). Failures raise SolverFailed as in
+    :func:`solve`.
 
     ``refined``: windows (first step, last step) of the grid integrated at step_s / ``substeps``
     (Exudyn's step changed between ``SolveSteps`` calls, within the one integration): around a
@@ -110,18 +111,21 @@ def solve_in_pieces(mbs, end_time_s: float, steps: int, piece_steps: int, *, con
     step_s = end_time_s / steps
     solver = exu.MainSolverImplicitSecondOrder()
     solver.InitializeSolver(mbs, settings)
-    for first in range(0, steps, piece_steps):
-        count = min(piece_steps, steps - first)
-        if first:
-            solver.InitializeSolverOutput(mbs, settings)      # empties the sensors, keeps the state
-        wall = 0.0
-        for end, fine in _stretches(first, first + count, refined):
-            solver.it.endTime = end_time_s if end == steps else end * step_s
-            solver.it.maxStepSize = solver.it.currentStepSize = step_s / substeps if fine else step_s
-            wall += _integrate(lambda: solver.SolveSteps(mbs, settings), lambda: f"{float(solver.it.currentTime):.6g} s",
-                               end_time_s, steps, context, adaptive_step)
-        yield first, count, wall
-    solver.FinalizeSolver(mbs, settings)
+    try:
+        for first in range(0, steps, piece_steps):
+            count = min(piece_steps, steps - first)
+            if first:
+                solver.InitializeSolverOutput(mbs, settings)      # empties the sensors, keeps the state
+            wall = 0.0
+            for end, fine in _stretches(first, first + count, refined):
+                solver.it.endTime = end_time_s if end == steps else end * step_s
+                solver.it.maxStepSize = solver.it.currentStepSize = step_s / substeps if fine else step_s
+                wall += _integrate(lambda: solver.SolveSteps(mbs, settings),
+                                   lambda: f"{float(solver.it.currentTime):.6g} s", end_time_s, steps, context,
+                                   adaptive_step)
+            yield first, count, wall
+    finally:                             # also when the reader stops early or a piece fails
+        solver.FinalizeSolver(mbs, settings)
 
 
 def _stretches(first: int, end: int, refined: tuple) -> list[tuple[int, bool]]:

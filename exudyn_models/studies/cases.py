@@ -32,7 +32,14 @@ from exudyn_models.analyses.random_ensemble import (
     sample_record,
     sample_seeds,
 )
-from exudyn_models.analyses.transient import MAX_STEPS, check_run_grid, default_step_s, run_transient
+from exudyn_models.analyses.transient import (
+    MAX_STEPS,
+    WHOLE_RUN_HINT,
+    check_kept_memory,
+    check_run_grid,
+    default_step_s,
+    run_transient,
+)
 from exudyn_models.analyses.transient_scalars import (
     AXLE_SCALARS,
     MASSES,
@@ -194,21 +201,26 @@ class TransientCase(_TypedCase):
         """Everything checked before any work (the model, the road under it, the step grid
         against the road, the highest mode and ``max_steps``): the run as it will go, nothing run.
         With ``check_accuracy`` the half-step run counts too: all runs together take at most
-        ``max_steps`` steps (three times the steps of one)."""
+        ``max_steps`` steps (three times the steps of one). A refined rerun around a peak at a
+        switch (up to REFINEMENT_PASSES, only for a run of at most PIECE_STEPS steps) is not
+        counted."""
         model, road, duration = self._built()
         step = default_step_s(road, model) if self.step_s is None else self.step_s
         runs = 3 if self.check_accuracy else 1
         max_steps = int(self.max_steps or MAX_STEPS)
         check_run_grid(road, duration, step, float(max(model.base_delays_s(road.speed_m_s))), model=model,
                        comfort=comfort, max_steps=max(1, max_steps // runs))
+        check_kept_memory(model, round(duration / step), 1, "duration_s", duration,
+                      hint=WHOLE_RUN_HINT)
         return TransientPlan(model, road, duration, step, runs * round(duration / step))
 
     def integrate(self, comfort: bool = False, plan: TransientPlan | None = None):
         """Run it: (model, :class:`~exudyn_models.analyses.transient.TransientResult`, the
         step-halving error estimates or {}): the one path of ``ridebio bump`` and of a study's
         transient case; a peak next to a contact switch or a stopper impact is refined
-        (``refine_peaks`` of :func:`~exudyn_models.analyses.transient.run_transient`). ``comfort``: the step must also resolve the Wk band; ``plan``: this
-        case's :meth:`plan`, whose model and road it then runs instead of building them again."""
+        (``refine_peaks`` of :func:`~exudyn_models.analyses.transient.run_transient`).
+        ``comfort``: the step must also resolve the Wk band; ``plan``: this case's :meth:`plan`,
+        whose model and road it then runs instead of building them again."""
         model, road, duration = (plan.model, plan.road, plan.duration_s) if plan is not None else self._built()
         max_steps = int(self.max_steps or MAX_STEPS)
         if self.check_accuracy:

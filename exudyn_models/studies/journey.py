@@ -40,7 +40,14 @@ from exudyn_models.analyses.random_ensemble import (
     check_sample_step,
     sample_seeds,
 )
-from exudyn_models.analyses.transient import MAX_STEPS, check_run_grid, default_step_s, irregularities
+from exudyn_models.analyses.transient import (
+    MAX_STEPS,
+    WHOLE_RUN_HINT,
+    check_kept_memory,
+    check_run_grid,
+    default_step_s,
+    irregularities,
+)
 from exudyn_models.core.checks import ParameterError, is_finite_number
 from exudyn_models.core.errors import InputError
 from exudyn_models.roads.profile import RAMP_S as PROFILE_RAMP_S
@@ -358,6 +365,8 @@ def _check_transient(case: TransientCase, model=None, road=None) -> float:
     step = default_step_s(road, model) if case.step_s is None else case.step_s
     check_run_grid(road, duration, step, float(delays.max()), model=model, comfort=True,
                    max_steps=int(case.max_steps or MAX_STEPS))
+    check_kept_memory(model, round(duration / step), 1, "duration_s", duration,
+                      hint=WHOLE_RUN_HINT)
     return float(duration)
 
 

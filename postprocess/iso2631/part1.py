@@ -189,7 +189,7 @@ class WeightedScan:
                              f"{duration:.4g} s less one sample")
         rms = float(np.sqrt(self._square / self._samples))
         values = (rms, float(np.sqrt(self._running)) if np.isfinite(self._running) else rms,
-                  float((self._fourth / self.fs_hz) ** 0.25), self._peak / rms)
+                  float((self._fourth * (1.0 / self.fs_hz)) ** 0.25), self._peak / rms if rms else float("nan"))
         return dict(zip(COMFORT_KEYS, values))
 
 
@@ -219,13 +219,17 @@ class ComfortScan:
     :func:`exudyn_models.analyses.transient.transient_pieces`), one :class:`WeightedScan` per
     seat and floor."""
 
-    def __init__(self, model, fs_hz: float, skip_s: float):
-        self.places = _comfort_places(model)
-        self._scans = {(prefix, place): WeightedScan(fs_hz, skip_s)
-                       for prefix, seat, _ in self.places for place in (("seat",) if seat else ()) + ("floor",)}
+    def __init__(self, model, skip_s: float):
+        self.places, self.skip_s = _comfort_places(model), skip_s
+        self._scans = None
 
     def add(self, res) -> None:
-        """Read the next piece (a transient result: ``t``, ``of_mass``)."""
+        """Read the next piece (a transient result: ``t``, ``of_mass``); the sampling rate is the
+        first piece's, 1 / median(diff(t))."""
+        if self._scans is None:
+            fs = 1.0 / float(np.median(np.diff(res.t)))
+            self._scans = {(prefix, place): WeightedScan(fs, self.skip_s)
+                           for prefix, seat, _ in self.places for place in (("seat",) if seat else ()) + ("floor",)}
         for prefix, seat, floor in self.places:
             if seat is not None:
                 self._scans[prefix, "seat"].add(res.of_mass("a", seat))
@@ -252,7 +256,7 @@ def comfort_scalars(model, res, skip_s: float) -> dict:
     ``res`` is a transient result (``t``, ``of_mass``) and ``model`` its model
     (``res.model``): its passengers, coordinates and seat mounts say where the seats and the
     floors are (:meth:`~exudyn_models.model.compositions.ChainModel.passenger_names`)."""
-    scan = ComfortScan(model, 1.0 / float(np.median(np.diff(res.t))), skip_s)
+    scan = ComfortScan(model, skip_s)
     scan.add(res)
     return scan.scalars()
 

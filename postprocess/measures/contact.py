@@ -23,6 +23,7 @@ class ZeroForceScan:
         self._open: float | None = None          # the start of an interval still open
         self._done: list[tuple[float, float]] = []
         self._pieces = 0
+        self._read = 0                           # samples of the record read before this piece
 
     def add(self, t: np.ndarray, force: np.ndarray) -> None:
         """Read the next piece (``t`` [s], contact ``force`` [N]); after the first, its first
@@ -32,8 +33,11 @@ class ZeroForceScan:
             t, force = t[1:], force[1:]
         self._pieces += 1
         carried = len(self._t)
+        if self._read == 0 and len(t) and force[0] <= 0.0:      # the record starts without contact
+            self._open = float(t[0])
         self._t, self._f = np.concatenate([self._t, t]), np.concatenate([self._f, force])
-        self._edges(max(carried - 1, 0), len(self._t) - 1)   # the last sample's edge waits for its successor
+        self._edges(max(carried - 1, 1), len(self._t) - 1)   # the last sample's edge waits for its successor
+        self._read += len(self._t) - carried
         self._t, self._f = self._t[-self.CARRY:], self._f[-self.CARRY:]
 
     def intervals(self) -> list[tuple[float, float]]:
@@ -42,7 +46,7 @@ class ZeroForceScan:
         done, still_open = list(self._done), self._open
         if len(t):
             saved = self._done, self._open
-            self._edges(len(t) - 1, len(t))
+            self._edges(max(len(t) - 1, 1), len(t))
             done, still_open = self._done, self._open
             self._done, self._open = saved
         if still_open is not None:
@@ -50,22 +54,20 @@ class ZeroForceScan:
         return done
 
     def _edges(self, lo: int, hi: int) -> None:
-        """Settle the edges at samples lo .. hi - 1 of the carried and new samples."""
+        """Settle the edges at samples lo .. hi - 1 of the carried and new samples (only the
+        samples where contact is lost or comes back are visited)."""
         t, force = self._t, self._f
         off = force <= 0.0
         self._done = list(self._done)
-        for i in range(lo, hi):
-            if i == 0:                            # the record's first sample (only the first piece has it)
-                if off[0] and self._pieces == 1:  # the record starts without contact
-                    self._open = float(t[0])
-                continue
-            if off[i] and not off[i - 1]:         # contact lost
+        changed = np.flatnonzero(off[1:] != off[:-1]) + 1
+        for i in changed[(changed >= lo) & (changed < hi)]:
+            if off[i]:                            # contact lost
                 if i >= 2 and force[i - 2] > force[i - 1]:
                     start = min(max(_zero_crossing(t[i - 2], force[i - 2], t[i - 1], force[i - 1]), t[i - 1]), t[i])
                 else:
                     start = t[i]
                 self._open = float(start)
-            elif off[i - 1] and not off[i] and self._open is not None:     # contact back
+            elif self._open is not None:          # contact back
                 if i + 1 < len(t) and force[i + 1] > force[i]:
                     end = min(max(_zero_crossing(t[i], force[i], t[i + 1], force[i + 1]), t[i - 1]), t[i])
                 else:
