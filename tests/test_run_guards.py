@@ -102,7 +102,7 @@ def test_the_cost_limit_takes_max_steps_and_the_kept_histories_are_bounded(coupl
         check_run_grid(IsolatedIrregularity(0.1, 10.0), 30000.0, 1e-3, model=coupled)
     steps = 30_000_000 // 2
     with pytest.raises(ParameterError, match=r"output_every = 1 keeps 15000001 samples .*about ([0-9.]+) GB\): "
-                                             r"allowed <= 4 GB; keep every 2th sample") as err:
+                                             r"allowed <= 4 GB; keep every 2th step or fewer") as err:
         check_kept_memory(coupled, steps, 1)
     per_sample = 8 * (1 + 3 * 7 + 3 * 7 + 2)                # t, (x, v, a) x 7 masses, (d, d', F) x 7 elements, base
     assert float(err.value.args[0].split("about ")[1].split(" GB")[0]) == pytest.approx((steps + 1) * per_sample / 1e9,
@@ -218,7 +218,7 @@ def test_a_failed_solver_names_the_time_and_the_step(monkeypatch):
     def fail(*args, **kwargs):
         raise exu.exudynCPP.SolverError("SolveDynamic terminated")
 
-    monkeypatch.setattr(exu.MainSolverImplicitSecondOrder, "SolveSteps", fail)
+    monkeypatch.setattr(exu.MainSolverImplicitSecondOrder, "SolveSystem", fail)
     with pytest.raises(SolverFailed, match=r"solver failed \(DYNAMIC SOLVER FAILED\) at t = .* for quarter-car "
                                            r"\(nonlinear\) with .* \(highest natural frequency 9.531 Hz\) at "
                                            r"step_s = 0.001: Newton did not converge even with reduced steps"):

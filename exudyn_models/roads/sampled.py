@@ -81,23 +81,25 @@ def sampled_bases_update(bases: list):
     step_s = bases[0].step_s
     tolerance = _ON_GRID * step_s
     points = bases[0].points
-    block = [0, 0, []]                 # first grid point, end, the bound setters and lists of the block
+    first = end = 0                    # the block's grid points: first .. end - 1
+    setters: list = []
 
     def fill(k: int) -> None:
+        nonlocal first, end, setters
         for base in bases:
             base.fill(k)
-        block[:] = [k, k + min(len(base._x) for base in bases),
-                    [(base._symbols[0].SetValue, base._symbols[1].SetValue, base._x, base._v) for base in bases]]
+        first, end = k, k + min(len(base._x) for base in bases)
+        setters = [(base._symbols[0].SetValue, base._symbols[1].SetValue, base._x, base._v) for base in bases]
 
     fill(0)
 
     def before_step(mbs, t):
         k = int(t / step_s + 0.5)
         if abs(t - k * step_s) <= tolerance and k < points:
-            if not block[0] <= k < block[1]:
+            if not first <= k < end:
                 fill(k)
-            i = k - block[0]
-            for set_x, set_v, x, v in block[2]:
+            i = k - first
+            for set_x, set_v, x, v in setters:
                 set_x(x[i])
                 set_v(v[i])
         else:

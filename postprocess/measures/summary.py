@@ -38,13 +38,14 @@ class RunSummary:
     (:meth:`add`: the run itself, or the pieces of
     :func:`exudyn_models.analyses.transient.transient_pieces`, each piece's first sample the
     previous piece's last): what it reports is accumulated (peaks, extremes, times on the
-    stoppers, contact-loss intervals, HIC15), so a long drive needs the memory of one piece."""
+    stoppers, contact-loss intervals, HIC15), so a long drive needs the memory of one piece.
+    ``hic`` False leaves HIC15 out (for :func:`physics_warnings` alone)."""
 
-    def __init__(self, model, road):
+    def __init__(self, model, road, hic: bool = True):
         self.model, self.road = model, road
         self.settings: list[dict] = []
         self._contacts = {e.number: ZeroForceScan() for e in model.elements if e.unilateral}
-        heads = [n for n in model.mass_names if n == "head" or n.endswith("_head")]
+        heads = [n for n in model.mass_names if n == "head" or n.endswith("_head")] if hic else []
         self._hic = {n: HicScan() for n in heads}
         self._stoppers = [i for i, e in enumerate(model.elements) if e.has_stoppers or e.role == "suspension"]
 
@@ -241,8 +242,8 @@ def passenger_measures(result, name: str) -> dict:
 
 
 def physics_warnings(result) -> list[str]:
-    """:meth:`RunSummary.physics_warnings` of a run."""
-    return RunSummary(result.model, result.road).add(result).physics_warnings()
+    """:meth:`RunSummary.physics_warnings` of a run (HIC15 not computed: no warning needs it)."""
+    return RunSummary(result.model, result.road, hic=False).add(result).physics_warnings()
 
 
 def _airborne_warning(model, number: int, lost: float, duration: float) -> str:
