@@ -23,6 +23,12 @@ the stopper then carries more than 10 static loads (10 g on the sprung mass), wh
 rubber bump stop (a few cm long) is crushed solid and the linear stopper of eq. (3) means nothing."""
 
 
+def _columns(history: np.ndarray) -> np.ndarray:
+    """A history (time, column) as contiguous rows per column: numpy reduces a row 6 times as fast
+    as a column of a (60,000, 7) array."""
+    return np.ascontiguousarray(history.T)
+
+
 def joined_settings(settings: list[dict]) -> dict:
     """The settings of a run from those of its pieces: their steps, wall times and reduced
     steps summed, the number of pieces."""
@@ -45,27 +51,39 @@ class RunSummary:
         self.model, self.road = model, road
         self.settings: list[dict] = []
         self._contacts = {e.number: ZeroForceScan() for e in model.elements if e.unilateral}
+        self._whole_loss: dict | None = None     # a whole run's own intervals (:meth:`of`)
         heads = [n for n in model.mass_names if n == "head" or n.endswith("_head")] if hic else []
         self._hic = {n: HicScan() for n in heads}
         self._stoppers = [i for i, e in enumerate(model.elements) if e.has_stoppers or e.role == "suspension"]
+
+    @classmethod
+    def of(cls, result, hic: bool = True) -> "RunSummary":
+        """The summary of a whole run: its contact-loss intervals are the result's own (computed
+        from the same samples by the same law, :func:`~postprocess.measures.contact.zero_force_intervals`)."""
+        summary = cls(result.model, result.road, hic)
+        summary._contacts = {}
+        summary._whole_loss = dict(result.contact_loss)
+        return summary.add(result)
 
     def add(self, piece) -> "RunSummary":
         """Read the next piece (a :class:`~exudyn_models.analyses.transient.TransientResult`)."""
         first = not self.settings
         self.settings.append(dict(piece.settings))
-        peaks = np.max(np.abs(piece.a), axis=0) if piece.peak_abs_a is None else piece.peak_abs_a
+        peaks = np.abs(_columns(piece.a)).max(axis=1) if piece.peak_abs_a is None else piece.peak_abs_a
         d = piece.d
+        by_element = _columns(d)
         if first:
             self.t_first, self.d_first, self.F_first = float(piece.t[0]), d[0].copy(), piece.F[0].copy()
             self.x_first = piece.x[0].copy()
-            self.peaks, self.d_max, self.d_min = peaks, d.max(axis=0), d.min(axis=0)
-            self.x_max = piece.x.max(axis=0)
+            self.peaks, self.d_max, self.d_min = peaks, by_element.max(axis=1), by_element.min(axis=1)
+            self.x_max = _columns(piece.x).max(axis=1)
             self.compression_s = np.zeros(d.shape[1])
             self.extension_s = np.zeros(d.shape[1])
         else:
             self.peaks = np.maximum(self.peaks, peaks)
-            self.d_max, self.d_min = np.maximum(self.d_max, d.max(axis=0)), np.minimum(self.d_min, d.min(axis=0))
-            self.x_max = np.maximum(self.x_max, piece.x.max(axis=0))
+            self.d_max = np.maximum(self.d_max, by_element.max(axis=1))
+            self.d_min = np.minimum(self.d_min, by_element.min(axis=1))
+            self.x_max = np.maximum(self.x_max, _columns(piece.x).max(axis=1))
         self.t_last = float(piece.t[-1])
         steps = np.diff(piece.t)
         for i in self._stoppers:                 # the steps that end beyond a clearance (eq. (3))
@@ -82,6 +100,8 @@ class RunSummary:
     @property
     def contact_loss(self) -> dict:
         """Zero-force intervals [[start, end], ...] [s] of each contact, by element number."""
+        if self._whole_loss is not None:
+            return self._whole_loss
         return {number: scan.intervals() for number, scan in self._contacts.items()}
 
     def element_index(self, number: int) -> int:
@@ -228,22 +248,22 @@ class RunSummary:
 def transient_summary(result) -> dict:
     """JSON-ready summary of a transient run (the keys of ``ridebio bump --json``): :class:`RunSummary`
     of the whole run."""
-    return RunSummary(result.model, result.road).add(result).summary()
+    return RunSummary.of(result).summary()
 
 
 def peak_abs_accelerations(result) -> dict[str, float]:
     """Peak abs(absolute acceleration) [m/s^2] of every mass."""
-    return RunSummary(result.model, result.road).add(result).peak_abs_accelerations()
+    return RunSummary.of(result, hic=False).peak_abs_accelerations()
 
 
 def passenger_measures(result, name: str) -> dict:
     """:meth:`RunSummary.passenger_measures` of the passenger ``name`` of a run."""
-    return RunSummary(result.model, result.road).add(result).passenger_measures(name)
+    return RunSummary.of(result).passenger_measures(name)
 
 
 def physics_warnings(result) -> list[str]:
     """:meth:`RunSummary.physics_warnings` of a run (HIC15 not computed: no warning needs it)."""
-    return RunSummary(result.model, result.road, hic=False).add(result).physics_warnings()
+    return RunSummary.of(result, hic=False).physics_warnings()
 
 
 def _airborne_warning(model, number: int, lost: float, duration: float) -> str:
