@@ -12,7 +12,7 @@ run with that rule set aside here (``STEPS_PER_MODE_PERIOD`` lowered for this sc
 question is whether what an ensemble reports needs the mode resolved. Writes
 ensemble_step_convergence.csv and .json to --out, progress to stderr.
 
-    python scripts/ensemble_step_convergence.py --out results/ensemble_steps [--seeds 3]
+    python benchmarks/ensemble_step_convergence.py --out results/ensemble_steps [--seeds 3]
 """
 import argparse
 import csv
