@@ -1,6 +1,6 @@
 """Peak memory and wall time of a long measured drive through ``ridebio profile``'s path
 (:func:`exudyn_models.analyses.profile_run.run_profile`): a synthesised class B road (eq. (12),
-0.05 m spacing; two tracks for the full car) at 60 km/h, at the default step, with the
+0.05 m spacing; two correlated tracks for the full car) at 60 km/h, at the default step, with the
 linearized comparison run. The drive is integrated and reduced piece by piece, so its peak
 resident memory should not grow with its length; the script prints it against a 1 km drive
 run first in the same process (the baseline).
@@ -15,7 +15,7 @@ import numpy as np
 
 from exudyn_models.analyses.profile_run import plan_profile_run, run_profile
 from exudyn_models.model.registry import build_model
-from exudyn_models.roads.random import density_per_rad, synthesise_profile
+from exudyn_models.roads.random import density_per_rad, synthesise_profile, synthesise_two_tracks
 
 
 def peak_rss_mb() -> float:
@@ -23,10 +23,13 @@ def peak_rss_mb() -> float:
 
 
 def profile(length_m: float, tracks: int):
-    z, left, _ = synthesise_profile(density_per_rad(16e-6), 1.0, length_m, 5.0, 0.05, seed=7)
+    """Distance [m] and elevation [m] every 5 cm; two tracks 1.5 m apart correlated as eq. (12)
+    with the isotropic coherence (two independent tracks would differ by metres at the longest
+    wavelengths of an hour's road and roll the car over)."""
     if tracks == 1:
+        z, left, _ = synthesise_profile(density_per_rad(16e-6), 1.0, length_m, 5.0, 0.05, seed=7)
         return z, left
-    _, right, _ = synthesise_profile(density_per_rad(16e-6), 1.0, length_m, 5.0, 0.05, seed=8)
+    z, left, right, _ = synthesise_two_tracks(density_per_rad(16e-6), 1.0, length_m, 5.0, 0.05, 1.5, seed=7)
     return z, np.column_stack([left, right])
 
 

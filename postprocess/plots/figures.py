@@ -17,6 +17,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
+from matplotlib.ticker import MaxNLocator  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 from matplotlib.ticker import FuncFormatter, NullLocator  # noqa: E402
 
@@ -562,11 +563,15 @@ def plot_profile_run(result, rough: dict, path: Path, title: str, window_s: floa
         for ax in (axes[0, 0], axes[1, 0]):
             ax.axvspan(start, start + window_s, color="C1", alpha=0.15, lw=0, label="window of (b)")
         front = "front wheels" if len(result.model.tracks()) > 1 else "front wheel"
+        spacing, step = float(np.median(np.diff(t))), float(result.settings.get("step_s", 0.0))
+        if step and spacing > 1.5 * step:         # a long drive's histories, thinned (the numbers are every step's)
+            title = f"{title}; histories drawn every {spacing * 1e3:.3g} ms (the peaks and comfort values: every step)"
         for ax, name in ((axes[0, 0], f"(a) road under the {front}"),
                          (axes[0, 1], f"(b) wheel, the {window_s:g} s around its peak (t = {t[peak]:.2f} s)"),
                          (axes[1, 0], "(c) pelvis, the whole run")):
             ax.set_title(name, loc="left")
             ax.set_xlabel("time [s]")
+            ax.xaxis.set_major_locator(MaxNLocator(6))
         for ax in (axes[0, 1], axes[1, 0]):
             ax.set_ylabel(r"acceleration [m/s$^2$]")
         for ax in axes.ravel()[:3]:
