@@ -200,7 +200,8 @@ def test_a_10_km_profile_at_60_kmh_runs_with_default_options(tmp_path, ridebio_c
     p = ridebio_cli("profile", path, "--speed-kmh", 60, "--out", tmp_path / "out", "--json", timeout=900)
     assert p.returncode == 0, p.stderr
     summary = json.loads(p.stdout)
-    assert summary["settings"]["steps"] == 1_199_964 and summary["settings"]["pieces"] == 12
+    steps = round(float(z[-1]) / (60 / 3.6) / 5e-4)           # the profile's length at 0.5 ms: 1,199,994
+    assert summary["settings"]["steps"] == steps and summary["settings"]["pieces"] == 12
     assert summary["histories"]["output_step_s"] == pytest.approx(3e-3) and summary["warnings"] == []
     assert summary["hic15"] >= 0
     with xr.open_dataset(tmp_path / "out" / "histories.nc") as ds:
