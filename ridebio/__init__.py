@@ -76,6 +76,8 @@ _EXPORTS = {
     "journey_verdicts": "exudyn_models.studies.journey",
     # results and what is computed from them
     "TransientResult": "exudyn_models.analyses.transient", "transient_summary": "postprocess.measures.summary",
+    "transient_pieces": "exudyn_models.analyses.transient", "RunSummary": "postprocess.measures.summary",
+    "ComfortScan": "postprocess.iso2631.part1",
     "SteadyState": "exudyn_models.analyses.harmonic_results", "Sweep": "exudyn_models.analyses.harmonic_results",
     "PoincareSection": "exudyn_models.analyses.harmonic_results", "Orbit": "exudyn_models.analyses.harmonic_results",
     "HarmonicSweep": "ridebio.designs.sweeps", "Branch": "ridebio.designs.branches",
