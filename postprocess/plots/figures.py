@@ -566,7 +566,7 @@ def plot_profile_run(result, rough: dict, path: Path, title: str, window_s: floa
         for ax in (axes[0, 0], axes[1, 0]):
             ax.axvspan(start, start + window_s, color="C1", alpha=0.15, lw=0, label="window of (b)")
         front = "front wheels" if len(result.model.tracks()) > 1 else "front wheel"
-        spacing, step = float(np.median(np.diff(t))), float(result.settings.get("step_s", 0.0))
+        spacing, step = float(np.median(np.diff(t))), float(getattr(result, "settings", {}).get("step_s", 0.0))
         if step and spacing > 1.5 * step:         # a long drive's histories, thinned (the numbers are every step's)
             title = f"{title}; histories drawn every {spacing * 1e3:.3g} ms (the peaks and comfort values: every step)"
         for ax, name in ((axes[0, 0], f"(a) road under the {front}"),
