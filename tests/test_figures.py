@@ -305,3 +305,20 @@ def test_full_car_histories_show_four_wheels_and_both_body_angles(tmp_path, figu
     assert [t.get_text() for t in panels[1].get_legend().get_texts()] == ["pitch", "roll"]
     assert panels[1].get_title(loc="left") == "(b) body pitch and roll"
     assert "\n" in figures[-1]._suptitle.get_text()          # a long title wraps instead of running off the page
+
+
+def test_profile_run_says_when_its_histories_are_thinned(tmp_path, figures):
+    """A long drive's histories kept every 10 ms of a 0.5 ms run: the figure's title says so (the
+    numbers beside it come from every step)."""
+    t = np.arange(0.0, 30.0, 1e-2)
+    rng = np.random.default_rng(1)
+    signals = {"wheel": rng.standard_normal(len(t)), "pelvis": 0.1 * rng.standard_normal(len(t))}
+    model = SimpleNamespace(tracks=lambda: ("",), wheel_coordinates=lambda: ("wheel",),
+                            passenger_coordinates=lambda part: (part,))
+    rough = {"error": "too short"}
+    for step, thinned in ((5e-4, True), (1e-2, False)):
+        result = _Run(t=t, signals=signals, mass_names=("wheel", "pelvis"), x_base=0.01 * np.sin(t), model=model,
+                      settings={"step_s": step})
+        plots.plot_profile_run(result, rough, tmp_path / f"p{step}.png", "profile at 60 km/h")
+        title = figures[-1]._suptitle.get_text()
+        assert ("histories drawn every 10 ms" in title) == thinned, title
