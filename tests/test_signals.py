@@ -64,8 +64,10 @@ def _check_stopped(out: Path, status: int, err: str, label: str, group: bool = F
     assert status in (130, 0), f"{label}: exit {status}: {err}"
     if status == 130:
         lines = err.strip().splitlines()
-        ours = [line for line in lines if line.startswith("ridebio: ")]
-        assert len(ours) == 1 and ours[0].startswith("ridebio: interrupted"), f"{label}: {err}"
+        # a starting cluster process writes its traceback to the same stderr at the same time:
+        # our line may land in the middle of one of its lines (after its indent)
+        ours = [line for line in lines if "ridebio: " in line]
+        assert len(ours) == 1 and "ridebio: interrupted" in ours[0], f"{label}: {err}"
         others = "\n".join(line for line in lines if line not in ours)   # before or after ours: they run on
         starting = ("spawn_main" in others or "Dask Worker process (from Nanny)" in others) and "KeyboardInterrupt" in others
         assert not others or (group and starting), f"{label}: {err}"
