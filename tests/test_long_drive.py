@@ -141,3 +141,12 @@ def test_pieces_need_a_whole_number_of_steps(coupled):
     road = profile_road(*_rough_profile(100.0, False), V0)
     with pytest.raises(ValueError, match="piece_steps = 0 is out of range"):
         transient_pieces(coupled, road, 1.0, piece_steps=0)
+
+
+def test_a_refinement_flag_and_a_piece_that_are_not_what_they_say_are_refused(coupled):
+    road = profile_road(*_rough_profile(100.0, False), V0)
+    with pytest.raises(TypeError, match="refine_peaks: expected True or False, got str"):
+        run_transient(coupled, road, 1.0, refine_peaks="yes")
+    from postprocess.measures.summary import RunSummary
+    with pytest.raises(TypeError, match="piece: expected a transient result"):
+        RunSummary(coupled, road).add("x")

@@ -382,6 +382,7 @@ def run_transient(model: ChainModel, road, duration_s: float = 3.0, step_s: floa
     did not diverge. A run of more than :data:`PIECE_STEPS` steps is integrated in pieces
     (:func:`transient_pieces`) and its kept samples joined.
     """
+    check_kind("refine_peaks", refine_peaks, bool, "True or False")
     run = _TransientRun.checked(model, road, duration_s, step_s, user_functions, spectral_radius, output_every,
                                 initial_state, max_steps, comfort)
     check_kept_memory(model, run.steps, run.output_every)

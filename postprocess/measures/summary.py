@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from exudyn_models.core.errors import ArgumentTypeError
 from postprocess.measures.contact import ZeroForceScan, total_duration_s
 from postprocess.measures.injury import HicScan
 
@@ -67,6 +68,9 @@ class RunSummary:
 
     def add(self, piece) -> "RunSummary":
         """Read the next piece (a :class:`~exudyn_models.analyses.transient.TransientResult`)."""
+        if not all(hasattr(piece, q) for q in ("t", "x", "a", "d", "F", "settings", "peak_abs_a")):
+            raise ArgumentTypeError(f"piece: expected a transient result (run_transient, transient_pieces), got "
+                                    f"{type(piece).__name__}")
         first = not self.settings
         self.settings.append(dict(piece.settings))
         peaks = np.abs(_columns(piece.a)).max(axis=1) if piece.peak_abs_a is None else piece.peak_abs_a
