@@ -77,7 +77,8 @@ _EXPORTS = {
     # results and what is computed from them
     "TransientResult": "exudyn_models.analyses.transient", "transient_summary": "postprocess.measures.summary",
     "transient_pieces": "exudyn_models.analyses.transient", "RunSummary": "postprocess.measures.summary",
-    "ComfortScan": "postprocess.iso2631.part1",
+    "ComfortScan": "postprocess.iso2631.part1", "PeakSwitchScan": "exudyn_models.analyses.transient",
+    "refined_passes": "exudyn_models.analyses.transient",
     "SteadyState": "exudyn_models.analyses.harmonic_results", "Sweep": "exudyn_models.analyses.harmonic_results",
     "PoincareSection": "exudyn_models.analyses.harmonic_results", "Orbit": "exudyn_models.analyses.harmonic_results",
     "HarmonicSweep": "ridebio.designs.sweeps", "Branch": "ridebio.designs.branches",

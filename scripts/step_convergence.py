@@ -19,7 +19,8 @@ Cases:
 - coupled (quarter car + passenger): the 20 bump cases of Figs. 3-5 (x_g = 0.02 and 0.10 m at
   1, 5, 10, 20 Hz; 0.14 m at 10 Hz, bump and pothole).
 - half car and full car: bumps and potholes of 0.5 m, x_g = 0.05 and 0.10 m, at 20, 40 and
-  60 km/h (12 roads); the full car's under the left wheels only (one-sided).
+  60 km/h (12 roads); the full car's under the left wheels only (one-sided) and under both
+  tracks (24 roads: with both tracks the body's roll peaks at a stopper impact).
 Each case also records whether a stopper engaged and whether a tyre lifted off (in the fine
 reference). Measures: the relative error of every mass's peak absolute acceleration (worst
 mass; worst seat or pelvis), and the largest error of the tyre lift-off and seat separation
@@ -27,6 +28,7 @@ times. A step that the model refuses (its highest mode needs 8 steps per period)
 as refused. Writes step_convergence.csv, .json and .png to --out, progress to stderr.
 
     python scripts/step_convergence.py --out results/step_convergence [--models coupled half-car full-car] [--refine]
+        [--steps 2 1 0.5 0.25]
 
 With ``--refine`` the runs refine their peaks next to a contact switch or a stopper impact, as
 every transient case does (``run_transient(refine_peaks=True)``).
@@ -91,10 +93,12 @@ def cases(models):
             for xg, kmh, phi in VEHICLE_CASES:
                 road = IsolatedIrregularity.from_speed(xg, kmh / 3.6, LENGTH_M, phi)
                 kind = "pothole" if phi else "bump"
-                side = ""
+                label = f"{xg:g} m x {LENGTH_M:g} m {kind}, {kmh:g} km/h"
                 if name == "full-car":
-                    road, side = TwoTrackRoad.one_sided(road, "left"), ", left"
-                yield name, damper, f"{xg:g} m x {LENGTH_M:g} m {kind}, {kmh:g} km/h{side}", model, road
+                    yield name, damper, f"{label}, left", model, TwoTrackRoad.one_sided(road, "left")
+                    yield name, damper, f"{label}, both tracks", model, TwoTrackRoad(road, road)
+                else:
+                    yield name, damper, label, model, road
 
 
 def peak_on_grid_error(result, reference) -> tuple[float, str]:
@@ -125,7 +129,7 @@ def measures(result, reference) -> dict:
             "liftoff_time_s": times("tyre_liftoff_time_s"), "separation_time_s": times("seat_separation_time_s")}
 
 
-def run_case(model_name, damper, label, model, road, rule_steps_per_period, refine=False):
+def run_case(model_name, damper, label, model, road, rule_steps_per_period, refine=False, steps_s=STEPS_S):
     fine = run_transient(model, road, DURATION_S, FINE_STEP_S)
     scipy = integrate_with_scipy(model, road, DURATION_S, REFERENCE_GRID_S, rtol=1e-10, atol=1e-13)
     base = {"model": model_name, "damper": damper, "road": label, "stopper": stoppers_engaged(fine),
@@ -133,7 +137,7 @@ def run_case(model_name, damper, label, model, road, rule_steps_per_period, refi
     rows = [{**base, "step_s": FINE_STEP_S, "kind": "fine vs scipy", "wall_time_s": fine.settings["wall_time_s"],
              **measures(fine, scipy)}]
     rule_step = 1.0 / (rule_steps_per_period * highest_frequency_hz(model))
-    for kind, h in [("fixed", h) for h in STEPS_S] + [("rule", rule_step)]:
+    for kind, h in [("fixed", h) for h in steps_s] + [("rule", rule_step)]:
         row = {**base, "step_s": h, "kind": kind}
         try:
             start = time.perf_counter()
@@ -205,7 +209,7 @@ def plot(rows, path: Path) -> None:
     fig.savefig(path, dpi=160)
 
 
-def main(out: Path, models, rule_steps_per_period: float, refine: bool = False) -> None:
+def main(out: Path, models, rule_steps_per_period: float, refine: bool = False, steps_s=STEPS_S) -> None:
     out.mkdir(parents=True, exist_ok=True)
     all_cases = list(cases(models))
     rows = []
@@ -213,7 +217,7 @@ def main(out: Path, models, rule_steps_per_period: float, refine: bool = False) 
     for k, case in enumerate(all_cases):
         print(f"[{k + 1}/{len(all_cases)}, {time.perf_counter() - start:.0f} s] {case[0]}, {case[2]}, {case[1]}",
               file=sys.stderr, flush=True)
-        rows += run_case(*case, rule_steps_per_period, refine)
+        rows += run_case(*case, rule_steps_per_period, refine, steps_s)
         (out / "step_convergence.json").write_text(json.dumps(rows, indent=1))      # so far: a long run can be read
     write_csv(rows, out / "step_convergence.csv")
     print_table(rows)
@@ -230,5 +234,7 @@ if __name__ == "__main__":
     parser.add_argument("--refine", action="store_true",
                         help="refine the peaks next to a contact switch or a stopper impact (refine_peaks, the default "
                              "of every transient case and of ridebio bump)")
+    parser.add_argument("--steps", type=float, nargs="+", default=[h * 1e3 for h in STEPS_S], metavar="MS",
+                        help="the fixed steps [ms] (default: 2 1 0.5 0.25)")
     args = parser.parse_args()
-    main(args.out, args.models, args.steps_per_mode_period, args.refine)
+    main(args.out, args.models, args.steps_per_mode_period, args.refine, tuple(h * 1e-3 for h in args.steps))

@@ -16,6 +16,7 @@ import exudyn_models.roads.sampled as sampled
 from exudyn_models.analyses.profile_run import RAMP_S, linear_comparison, plan_profile_run, run_profile
 from exudyn_models.analyses.transient import run_transient, transient_pieces
 from exudyn_models.model.registry import build_model
+from exudyn_models.roads.inputs import IsolatedIrregularity
 from exudyn_models.roads.profile import profile_road
 from exudyn_models.roads.random import density_per_rad, synthesise_profile
 from postprocess.iso2631.part1 import comfort_scalars
@@ -53,15 +54,18 @@ def _assert_same(streamed, whole, path="", rel=1e-9):
 def test_a_drive_read_in_pieces_reports_the_numbers_of_its_whole_history(name, monkeypatch):
     """12 s of a class D road in pieces of 2.5 s: the summary (peaks, HIC15, contact-loss intervals,
     stopper times, warnings), ISO 2631-1 at every seat and the RMS against the linearized model,
-    all read piece by piece, equal the whole-history reductions of the same integration to 1e-9."""
+    all read piece by piece, equal the whole-history reductions of the same integration to 1e-9.
+    Both integrate the drive again with the peaks at a switch refined, in pieces."""
     model = build_model(name)
     distance, elevation = _rough_profile(200.0, name == "full-car")
     monkeypatch.setattr(transient, "PIECE_STEPS", 5000)
     plan = plan_profile_run((distance, elevation), 60.0, model)
     assert plan.steps > 4 * transient.PIECE_STEPS
     streamed = run_profile(plan)
-    whole = run_transient(model, plan.road, plan.duration_s, plan.step_s, comfort=True)
+    whole = run_transient(model, plan.road, plan.duration_s, plan.step_s, comfort=True, refine_peaks=True)
     assert whole.settings["pieces"] == streamed.summary["settings"]["pieces"] == 5
+    # on this road a full-car peak sits at a switch (refined: 4 steps), none of the coupled model's does
+    assert whole.settings.get("refined_steps", 0) > 0 if name == "full-car" else "refined_steps" not in whole.settings
     np.testing.assert_array_equal(streamed.result.a, whole.a)          # every sample kept: the same samples
     reference = transient_summary(whole)
     assert reference["tyre_liftoff_s" if name == "coupled" else "axles"]      # the contacts do switch
@@ -129,6 +133,19 @@ def test_histories_kept_every_n_steps_change_no_reported_number(coupled):
     _assert_same(thinned.summary, every.summary, rel=0.0)
 
 
+@pytest.mark.parametrize("duration_s", [2.0, 6.0])
+def test_a_run_that_keeps_every_4th_step_reports_the_peaks_of_every_step(coupled, duration_s, monkeypatch):
+    """``output_every`` thins the histories, not the peaks: one piece (2 s) or three (6 s)."""
+    monkeypatch.setattr(transient, "PIECE_STEPS", 5000)
+    road = IsolatedIrregularity(0.10, 10.0)
+    every, thinned = (run_transient(coupled, road, duration_s, output_every=k) for k in (1, 4))
+    np.testing.assert_array_equal(thinned.a, every.a[::4])
+    assert not np.array_equal(np.abs(thinned.a).max(axis=0), np.abs(every.a).max(axis=0))   # a peak was skipped
+    np.testing.assert_array_equal(thinned.peak_abs_a, np.abs(every.a).max(axis=0))
+    assert transient_summary(thinned)["peak_abs_acceleration_m_s2"] == \
+        transient_summary(every)["peak_abs_acceleration_m_s2"]
+
+
 @pytest.mark.parametrize("output_step_s", [0.0007, -1.0, 0.0, float("nan"), 1e-4, float("inf"), 1e300, 6.5])
 def test_an_output_step_that_is_not_a_whole_multiple_of_the_step_within_the_run_is_refused(coupled, output_step_s):
     distance, elevation = _rough_profile(100.0, False)          # 6.0 s
@@ -150,3 +167,17 @@ def test_a_refinement_flag_and_a_piece_that_are_not_what_they_say_are_refused(co
     from postprocess.measures.summary import RunSummary
     with pytest.raises(TypeError, match="piece: expected a transient result"):
         RunSummary(coupled, road).add("x")
+    with pytest.raises(TypeError, match="refine_peaks: expected True or False, got int"):
+        plan_profile_run(_rough_profile(100.0, False), 60.0, coupled, refine_peaks=1)
+
+
+def test_a_drive_not_refined_says_so_and_runs_once(monkeypatch):
+    """``refine_peaks=False`` (``--no-peak-refinement``): the full car's drive over the class D
+    road, whose peaks the default refines, integrated once and the settings saying so."""
+    model = build_model("full-car")
+    distance, elevation = _rough_profile(200.0, True)
+    monkeypatch.setattr(transient, "PIECE_STEPS", 5000)
+    once = run_profile(plan_profile_run((distance, elevation), 60.0, model, refine_peaks=False))
+    assert once.summary["settings"]["refine_peaks"] is False
+    assert "refinement_passes" not in once.summary["settings"] and "refined_steps" not in once.summary["settings"]
+    assert once.result.settings["refine_peaks"] is False

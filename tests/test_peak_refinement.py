@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+import exudyn_models.analyses.transient as transient
 from exudyn_models.analyses.scipy_reference import integrate_with_scipy
 from exudyn_models.analyses.transient import REFINED_SUBSTEPS, run_transient
 from exudyn_models.model.parameters import FULL_CAR_DEFAULTS, PAPER_DEFAULTS
@@ -62,3 +63,18 @@ def test_a_run_without_a_switch_at_a_peak_is_not_run_again(coupled):
     """A 2 cm, 1 Hz bump: no contact opens and no stopper is reached; nothing is refined."""
     result = run_transient(coupled, IsolatedIrregularity(0.02, 1.0), 2.0, refine_peaks=True)
     assert "refined_steps" not in result.settings and result.peak_abs_a is None
+
+
+def test_a_run_read_in_pieces_is_refined_as_the_whole_run_is(stopper_case, monkeypatch):
+    """The same run in pieces of 700 steps (a long drive's path): the same windows refined, the
+    same peaks and histories as the run in one piece (one integration through either way)."""
+    model, road, _ = stopper_case
+    whole = run_transient(model, road, 1.5, refine_peaks=True)
+    monkeypatch.setattr(transient, "PIECE_STEPS", 700)
+    pieces = run_transient(model, road, 1.5, refine_peaks=True)
+    assert pieces.settings["pieces"] == 5 and "pieces" not in whole.settings
+    assert pieces.settings["refined_steps"] == whole.settings["refined_steps"] > 0
+    assert pieces.settings["integrated_steps"] == whole.settings["integrated_steps"]
+    np.testing.assert_allclose(pieces.peak_abs_a, whole.peak_abs_a, rtol=1e-5)
+    scale = np.abs(whole.a).max(axis=0)
+    assert np.all(np.abs(pieces.a - whole.a).max(axis=0) <= 1e-3 * scale)

@@ -19,16 +19,18 @@ import numpy as np
 
 from exudyn_models.analyses.transient import (
     MAX_STEPS,
+    PeakSwitchScan,
     TransientResult,
     check_kept_memory,
     check_run_grid,
     default_step_s,
     join_kept,
     kept_samples,
+    refined_passes,
     transient_pieces,
 )
 from exudyn_models.analyses.transient_scalars import transient_scalars
-from exudyn_models.core.checks import ParameterError
+from exudyn_models.core.checks import ParameterError, check_kind
 from exudyn_models.model.linearization import linearized
 from exudyn_models.roads.inputs import TRACKS
 from exudyn_models.roads.profile import (
@@ -42,7 +44,7 @@ from exudyn_models.roads.profile import (
 )
 from postprocess.datasets.described import ACCELERATION_UNITS, describe, scalar_attributes
 from postprocess.iso2631.part1 import ComfortScan, comfort_scalars
-from postprocess.measures.summary import RunSummary
+from postprocess.measures.summary import RunSummary, joined_settings
 
 MAX_KEPT_SAMPLES = 200_000
 """Default largest number of history samples a profile run keeps (``histories.nc``, the figure):
@@ -69,6 +71,9 @@ class ProfilePlan:
     elevation_scale: float | None = None
     output_every: int = 1
     """Every how many steps a history sample is kept (:data:`MAX_KEPT_SAMPLES`)."""
+    refine_peaks: bool = True
+    """Integrate the drive again with the peaks next to a contact switch or a stopper impact
+    refined (:func:`~exudyn_models.analyses.transient.refined_passes`), as a bump run does."""
 
     @property
     def duration_s(self) -> float:
@@ -82,7 +87,7 @@ class ProfilePlan:
 
 def plan_profile_run(profile, speed_kmh: float, model, detrend: str = "linear", step_s: float | None = None,
                      max_steps: int = MAX_STEPS, elevation_scale: float | None = None,
-                     output_step_s: float | None = None) -> ProfilePlan:
+                     output_step_s: float | None = None, refine_peaks: bool = True) -> ProfilePlan:
     """Read ``profile`` (a file of distance [m], elevation [m] or distance, left and right
     elevation [m], or a (distance, elevation) pair of arrays, elevation (n,) or (n, 2)), build the
     road at v0 = ``speed_kmh`` [km/h] (two tracks only on a model that has them: the full car)
@@ -92,7 +97,10 @@ def plan_profile_run(profile, speed_kmh: float, model, detrend: str = "linear", 
     ``elevation_scale`` (0.001 for mm); without one, elevations evidently not in metres are
     refused (:func:`exudyn_models.roads.profile.elevation_in_metres`). The histories are kept
     every ``output_step_s`` [s] (a whole multiple of the step; None: every step up to
-    :data:`MAX_KEPT_SAMPLES` samples, else the shortest multiple that fits)."""
+    :data:`MAX_KEPT_SAMPLES` samples, else the shortest multiple that fits). ``refine_peaks``: a
+    peak next to a contact switch or a stopper impact is refined, by integrating the drive again
+    (:attr:`ProfilePlan.refine_peaks`; at most twice the cost, nothing if no peak sits at one)."""
+    check_kind("refine_peaks", refine_peaks, bool, "True or False")
     if isinstance(profile, (str, Path)):
         file = Path(profile)
         distance, elevation = read_profile(file)
@@ -112,7 +120,7 @@ def plan_profile_run(profile, speed_kmh: float, model, detrend: str = "linear", 
     check_kept_memory(model, steps, every, "output_step_s", every * step,
                       hint="a longer output_step_s (--output-step), a whole multiple of the step")
     return ProfilePlan(model, distance, elevation, file, speed_kmh, detrend, road, step, max_steps, elevation_scale,
-                       every)
+                       every, refine_peaks)
 
 
 def output_every(output_step_s: float | None, step_s: float, steps: int) -> int:
@@ -238,22 +246,35 @@ def run_profile(plan: ProfilePlan, progress=None) -> ProfileRun:
 
     The run is read piece by piece (:func:`~exudyn_models.analyses.transient.transient_pieces`):
     every reported number comes from every step, while the result keeps every
-    ``plan.output_every``-th sample, so an hour's drive fits in memory. ``progress(done_s,
-    total_s)`` is called after each piece."""
+    ``plan.output_every``-th sample, so an hour's drive fits in memory. With
+    ``plan.refine_peaks``, a drive whose peaks sit next to a switch is integrated again with them
+    refined, and everything is read from that pass. ``progress(done_s, total_s)`` is called after
+    each piece; a rerun starts again from done_s = 0."""
     p = plan
     tracks = p.elevation_m.T if p.elevation_m.ndim == 2 else [p.elevation_m]
     rough, *right = [_roughness(p.distance_m, track, p.detrend) for track in tracks]
-    reduction, comfort = RunSummary(p.model, p.road), ComfortScan(p.model, RAMP_S)
-    nonlinear, kept = RmsAfter(p.model.mass_names, RAMP_S), []
-    for piece in transient_pieces(p.model, p.road, p.duration_s, p.step_s, max_steps=p.max_steps, comfort=True):
-        for scan in (reduction, comfort, nonlinear):
-            scan.add(piece)
-        kept.append(kept_samples(piece, p.output_every, first=not kept))
-        if progress is not None:
-            progress(float(piece.t[-1]), p.duration_s)
+
+    def drive(windows):
+        reduction, comfort = RunSummary(p.model, p.road), ComfortScan(p.model, RAMP_S)
+        nonlinear, kept, scan = RmsAfter(p.model.mass_names, RAMP_S), [], PeakSwitchScan()
+        for piece in transient_pieces(p.model, p.road, p.duration_s, p.step_s, max_steps=p.max_steps, comfort=True,
+                                      refined=windows):
+            for reading in (reduction, comfort, nonlinear, scan):
+                reading.add(piece)
+            kept.append(kept_samples(piece, p.output_every, first=not kept))
+            if progress is not None:
+                progress(float(piece.t[-1]), p.duration_s)
+        return (reduction, comfort, nonlinear, kept), scan, joined_settings(reduction.settings)
+
+    if p.refine_peaks:
+        (reduction, comfort, nonlinear, kept), passes = refined_passes(drive, p.steps)
+    else:
+        (reduction, comfort, nonlinear, kept), passes = drive(())[0], {"refine_peaks": False}
     result = join_kept(p.model, p.road, kept, reduction.settings)
     result.contact_loss = reduction.contact_loss           # from every step, not the kept samples
+    result.settings.update(passes)
     summary = reduction.summary()
+    summary["settings"].update(passes)
     summary["histories"] = {"output_step_s": p.output_every * p.step_s, "samples": len(result.t),
                             "note": "the histories keep every output_step_s; every reported number is computed "
                                     "from every step"}

@@ -106,9 +106,10 @@ class TransientResult:
     """Zero-force intervals [[start, end], ...] [s] of each contact, keyed by element number
     (1: tyre lift-off, 4: pelvis-seat separation)."""
     peak_abs_a: np.ndarray | None = None
-    """The largest abs(a) of each mass over every computed sample: the grid's and, where the run
-    was refined around a contact switch or a stopper impact (:func:`run_transient`'s
-    ``refine_peaks``), the finer steps' between the grid points. None: the grid's alone."""
+    """The largest abs(a) of each mass over every computed sample: every grid step's (the kept
+    samples' and, with ``output_every`` > 1, the skipped ones') and, where the run was refined
+    around a contact switch or a stopper impact (:func:`run_transient`'s ``refine_peaks``), the
+    finer steps' between the grid points. None: the kept samples hold every computed one."""
 
     @classmethod
     def from_states(cls, model: ChainModel, road, t, x, v, a, settings: dict,
@@ -372,7 +373,8 @@ def run_transient(model: ChainModel, road, duration_s: float = 3.0, step_s: floa
     ``refine_peaks``: where a mass's peak acceleration falls next to a contact switch or a
     stopper impact (:func:`switch_windows`), integrate again with those grid intervals at
     step_s / REFINED_SUBSTEPS, so that a peak on the kink between two samples is found
-    (``peak_abs_a``; for a run of at most PIECE_STEPS steps).
+    (``peak_abs_a``; :func:`refined_passes`: a long run read in pieces is integrated again
+    whole, as a short one is).
 
     It starts from static equilibrium, or from ``initial_state`` = (x0 [m], v0 [m/s]) at t = 0.
     ``step_s`` None takes :func:`default_step_s`. Before any work the grid is checked
@@ -386,34 +388,35 @@ def run_transient(model: ChainModel, road, duration_s: float = 3.0, step_s: floa
     run = _TransientRun.checked(model, road, duration_s, step_s, user_functions, spectral_radius, output_every,
                                 initial_state, max_steps, comfort)
     check_kept_memory(model, run.steps, run.output_every)
-    if run.steps <= PIECE_STEPS:
-        return _refined(run) if refine_peaks else next(run.pieces(PIECE_STEPS, run.output_every))
-    kept, settings = [], []
-    for piece in run.pieces(PIECE_STEPS):
-        kept.append(kept_samples(piece, run.output_every, first=not kept))
-        settings.append(piece.settings)
-    result = join_kept(model, road, kept, settings)
-    if refine_peaks:                 # a rerun would integrate the whole long run again: said, not done
-        result.settings["refine_peaks"] = f"not done: a run of more than {PIECE_STEPS} steps is not refined"
+    if not refine_peaks:
+        return run.integrated(())[0]
+    result, passes = refined_passes(run.integrated, run.steps)
+    result.settings.update(passes)
     return result
 
 
-def _refined(run: "_TransientRun") -> TransientResult:
-    """The run, integrated again with :func:`switch_windows` refined until no peak sits next to an
-    unrefined switch (at most REFINEMENT_PASSES reruns); its settings count every pass's steps
-    and wall time."""
-    result, refined, walls, steps = next(run.pieces(PIECE_STEPS, run.output_every)), (), [], []
+def refined_passes(integrate, steps: int):
+    """Integrate a run, then again with :func:`switch_windows` refined, until no peak sits next to
+    an unrefined switch (at most :data:`REFINEMENT_PASSES` reruns).
+
+    ``integrate(windows)`` integrates the run (of ``steps`` grid steps) with ``windows`` refined
+    and returns (outcome, :class:`PeakSwitchScan` of the run, the run's settings: at least
+    ``wall_time_s`` and ``steps``). Returns the last pass's outcome and the settings to add to
+    it: the number of refined reruns and every pass's wall time and steps, or {} when no peak
+    sat next to a switch (the run was not integrated again)."""
+    outcome, scan, settings = integrate(())
+    refined, walls, counts = (), [], []
     for _ in range(REFINEMENT_PASSES):
-        windows = merged_windows(refined + switch_windows(result, run.output_every), run.steps)
+        windows = merged_windows(refined + scan.windows(), steps)
         if windows == refined:
             break
-        walls.append(result.settings["wall_time_s"])
-        steps.append(result.settings["steps"])
-        result, refined = next(run.pieces(PIECE_STEPS, run.output_every, windows)), windows
-    if walls:
-        result.settings.update(refinement_passes=len(walls), wall_time_s=result.settings["wall_time_s"] + sum(walls),
-                               integrated_steps=result.settings["steps"] + sum(steps))
-    return result
+        walls.append(settings["wall_time_s"])
+        counts.append(settings["steps"])
+        (outcome, scan, settings), refined = integrate(windows), windows
+    if not walls:
+        return outcome, {}
+    return outcome, {"refinement_passes": len(walls), "wall_time_s": settings["wall_time_s"] + sum(walls),
+                     "integrated_steps": settings["steps"] + sum(counts)}
 
 
 REFINED_SUBSTEPS = 8
@@ -427,24 +430,55 @@ REFINEMENT_PASSES = 3
 """At most this many refined reruns: a rerun may move a peak next to another switch."""
 
 
-def switch_windows(result: TransientResult, output_every: int = 1) -> tuple[tuple[int, int], ...]:
+def switch_windows(result: TransientResult) -> tuple[tuple[int, int], ...]:
     """Windows (first step, last step) of REFINED_HALF_WIDTH grid steps either side of every mass's
     peak sample that has a switch within them: a contact force reaching or leaving zero, or a
-    suspension crossing a stopper clearance (eq. (3)), between two of the window's samples."""
+    suspension crossing a stopper clearance (eq. (3)), between two of the window's samples
+    (the result's samples are on the grid: every step, or every ``output_every``-th)."""
+    return PeakSwitchScan().add(result).windows()
+
+
+class PeakSwitchScan:
+    """:func:`switch_windows` of a run read piece by piece (:meth:`add`; the whole run is one
+    piece): each mass's peak sample so far and, where a switch lies within REFINED_HALF_WIDTH
+    samples of it in its piece, its window of grid steps. A window is searched for within the
+    piece that holds the peak (a switch in the neighbouring piece, at most two samples away,
+    leaves that peak unrefined)."""
+
+    def __init__(self):
+        self.peaks: np.ndarray | None = None
+        self.found: list[tuple[int, int] | None] = []
+
+    def add(self, piece: TransientResult) -> "PeakSwitchScan":
+        """Read one piece (a :class:`TransientResult` on the grid); returns self."""
+        steps = np.rint(piece.t / piece.settings["step_s"]).astype(np.int64)   # each sample's grid step
+        changes = _switch_changes(piece)
+        peak_samples = np.argmax(np.abs(piece.a), axis=0)
+        peaks = np.abs(piece.a)[peak_samples, np.arange(piece.a.shape[1])]
+        if self.peaks is None:
+            self.peaks, self.found = np.full(len(peaks), -np.inf), [None] * len(peaks)
+        for mass, (k, peak) in enumerate(zip(peak_samples, peaks)):
+            if peak > self.peaks[mass]:
+                lo, hi = max(0, k - REFINED_HALF_WIDTH), min(len(piece.t) - 1, k + REFINED_HALF_WIDTH)
+                self.peaks[mass] = peak
+                self.found[mass] = (int(steps[lo]), int(steps[hi])) if changes[lo:hi].any() else None
+        return self
+
+    def windows(self) -> tuple[tuple[int, int], ...]:
+        """The windows of the masses whose peak has a switch next to it."""
+        return tuple(w for w in self.found if w is not None)
+
+
+def _switch_changes(result: TransientResult) -> np.ndarray:
+    """Whether a switch (see :func:`switch_windows`) lies between samples j and j + 1, for every j."""
     states = [result.F[:, i] <= 0.0 for i, e in enumerate(result.model.elements) if e.unilateral]
     for i, e in enumerate(result.model.elements):
         if e.has_stoppers:
             compression, extension = e.clearances_m
             states += [result.d[:, i] > compression, result.d[:, i] < extension]
     if not states:
-        return ()
-    changes = np.any(np.diff(np.array(states), axis=1), axis=0)           # between samples j and j + 1
-    windows = []
-    for k in np.argmax(np.abs(result.a), axis=0):
-        lo, hi = max(0, k - REFINED_HALF_WIDTH), min(len(result.t) - 1, k + REFINED_HALF_WIDTH)
-        if changes[lo:hi].any():
-            windows.append((int(lo) * output_every, int(hi) * output_every))
-    return tuple(windows)
+        return np.zeros(max(len(result.t) - 1, 0), dtype=bool)
+    return np.any(np.diff(np.array(states), axis=1), axis=0)
 
 
 def merged_windows(windows, steps: int) -> tuple[tuple[int, int], ...]:
@@ -466,18 +500,21 @@ def kept_samples(piece: TransientResult, output_every: int, first: bool) -> tupl
     return piece.t[chosen], piece.x[chosen], piece.v[chosen], piece.a[chosen]
 
 
-def join_kept(model: ChainModel, road, kept: list[tuple], settings: list[dict]) -> TransientResult:
+def join_kept(model: ChainModel, road, kept: list[tuple], settings: list[dict],
+              peak_abs_a: list[np.ndarray] | None = None) -> TransientResult:
     """The result of the pieces' :func:`kept_samples` (their deformations, forces and contact
-    loss from the kept samples) with the pieces' :func:`joined_settings`."""
+    loss from the kept samples) with the pieces' :func:`joined_settings`; ``peak_abs_a``: the
+    pieces' peaks over every sample of a refined run (None: the kept samples')."""
     t, x, v, a = (np.concatenate(column) for column in zip(*kept))
     return TransientResult.from_states(model, road, t, x, v, a,
-                                       settings[0] if len(settings) == 1 else joined_settings(settings))
+                                       settings[0] if len(settings) == 1 else joined_settings(settings),
+                                       None if peak_abs_a is None else np.max(peak_abs_a, axis=0))
 
 
 def transient_pieces(model: ChainModel, road, duration_s: float, step_s: float | None = None,
                      user_functions: str = "symbolic", spectral_radius: float = DEFAULT_SPECTRAL_RADIUS,
                      initial_state=None, max_steps: int = MAX_STEPS, comfort: bool = False,
-                     piece_steps: int | None = None):
+                     piece_steps: int | None = None, refined: tuple = ()):
     """The run of :func:`run_transient` as consecutive :class:`TransientResult` pieces of at most
     ``piece_steps`` steps (None: :data:`PIECE_STEPS`), every sample kept: each piece starts from the
     state at the end of the one before (the two share that sample: the piece's first), so a
@@ -490,7 +527,7 @@ def transient_pieces(model: ChainModel, road, duration_s: float, step_s: float |
         raise InputError(f"piece_steps = {piece_steps!r} is out of range: allowed an integer >= 1")
     run = _TransientRun.checked(model, road, duration_s, step_s, user_functions, spectral_radius, 1,
                                 initial_state, max_steps, comfort)
-    return run.pieces(int(piece_steps))
+    return run.pieces(int(piece_steps), refined=refined)
 
 
 @dataclass(frozen=True)
@@ -531,6 +568,22 @@ class _TransientRun:
         x0, v0 = (static_equilibrium(model).x, None) if initial_state is None else initial_state
         return cls(model, road, step_s, int(round(duration_s / step_s)), user_functions, spectral_radius,
                    int(output_every), x0, v0)
+
+    def integrated(self, windows: tuple) -> tuple[TransientResult, "PeakSwitchScan", dict]:
+        """The run integrated once with ``windows`` refined: (the result with every
+        ``output_every``-th sample, its :class:`PeakSwitchScan`, its settings). A run of more
+        than PIECE_STEPS steps is read in pieces and their kept samples joined."""
+        if self.steps <= PIECE_STEPS:
+            result = next(self.pieces(PIECE_STEPS, self.output_every, windows))
+            return result, PeakSwitchScan().add(result), result.settings
+        kept, settings, peaks, scan = [], [], [], PeakSwitchScan()
+        for piece in self.pieces(PIECE_STEPS, 1, windows):
+            scan.add(piece)
+            kept.append(kept_samples(piece, self.output_every, first=not kept))
+            settings.append(piece.settings)
+            peaks.append(np.abs(piece.a).max(axis=0) if piece.peak_abs_a is None else piece.peak_abs_a)
+        result = join_kept(self.model, self.road, kept, settings, peaks if windows or self.output_every > 1 else None)
+        return result, scan, result.settings
 
     def pieces(self, piece_steps: int, output_every: int = 1, refined: tuple = ()):
         """The run in pieces of at most ``piece_steps`` steps: one Exudyn system and one
@@ -586,4 +639,5 @@ class _TransientRun:
             if refined:
                 settings["refined_steps"] = fine
             yield TransientResult.from_states(model, road, t, data["x"][keep], data["v"][keep], data["a"][keep],
-                                              settings, np.abs(data["a"]).max(axis=0) if refined else None)
+                                              settings,
+                                              np.abs(data["a"]).max(axis=0) if refined or output_every > 1 else None)

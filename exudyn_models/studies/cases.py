@@ -202,8 +202,7 @@ class TransientCase(_TypedCase):
         against the road, the highest mode and ``max_steps``): the run as it will go, nothing run.
         With ``check_accuracy`` the half-step run counts too: all runs together take at most
         ``max_steps`` steps (three times the steps of one). A refined rerun around a peak at a
-        switch (up to REFINEMENT_PASSES, only for a run of at most PIECE_STEPS steps) is not
-        counted."""
+        switch (up to REFINEMENT_PASSES) is not counted."""
         model, road, duration = self._built()
         step = default_step_s(road, model) if self.step_s is None else self.step_s
         runs = 3 if self.check_accuracy else 1

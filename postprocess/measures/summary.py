@@ -31,11 +31,12 @@ def _columns(history: np.ndarray) -> np.ndarray:
 
 
 def joined_settings(settings: list[dict]) -> dict:
-    """The settings of a run from those of its pieces: their steps, wall times and reduced
-    steps summed, the number of pieces."""
+    """The settings of a run from those of its pieces: their steps, wall times, reduced and
+    refined steps summed, the number of pieces."""
     joined = dict(settings[0])
-    for key in ("wall_time_s", "steps", "solver_reduced_steps"):
-        joined[key] = sum(s[key] for s in settings)
+    for key in ("wall_time_s", "steps", "solver_reduced_steps", "refined_steps"):
+        if key in joined:
+            joined[key] = sum(s[key] for s in settings)
     joined["pieces"] = len(settings)
     return joined
 

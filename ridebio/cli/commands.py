@@ -486,12 +486,26 @@ def _rerun_sample(args, road: dict) -> dict:
 
 def _run_profile_with_progress(plan, quiet: bool):
     """:func:`~exudyn_models.analyses.profile_run.run_profile` with a bar over the drive's
-    seconds (updated after each piece) unless ``quiet``."""
+    seconds (updated after each piece) unless ``quiet``; a second bar if the drive is integrated
+    again with its peaks refined."""
     from exudyn_models.analyses.profile_run import run_profile
     from exudyn_models.core.progress import no_progress, progress_bar
 
-    with (no_progress if quiet else progress_bar)(round(plan.duration_s), 0, "s", "drive") as bar:
-        return run_profile(plan, progress=lambda done_s, total_s: bar.update(round(done_s) - bar.n))
+    factory, bars = no_progress if quiet else progress_bar, []
+
+    def advance(done_s: float, total_s: float) -> None:
+        done = round(done_s)
+        if not bars or done < bars[-1].n:                 # the first pass, or the rerun starting again
+            if bars:
+                bars[-1].close()
+            bars.append(factory(round(total_s), 0, "s", "drive, peaks refined" if bars else "drive"))
+        bars[-1].update(done - bars[-1].n)
+
+    try:
+        return run_profile(plan, progress=advance)
+    finally:
+        if bars:
+            bars[-1].close()
 
 
 def profile_command(args) -> dict:
@@ -503,7 +517,7 @@ def profile_command(args) -> dict:
     model = _model(args)
     try:
         profile_plan = plan_profile_run(args.file, args.speed_kmh, model, args.detrend, args.step, args.max_steps,
-                                        args.elevation_scale, args.output_step)
+                                        args.elevation_scale, args.output_step, not args.no_peak_refinement)
     except ParameterError as err:
         raise ParameterError(f"--output-step: {err}" if str(err).startswith("output_step_s") else str(err)) from None
     if args.dry_run:

@@ -366,6 +366,10 @@ def build_parser() -> argparse.ArgumentParser:
     pr.add_argument("--output-step", type=float, metavar="S", help="keep the histories every S [s], a whole "
                     "multiple of the step (default: every step up to 200,000 samples, else the shortest multiple "
                     "that fits); every reported number is computed from every step")
+    pr.add_argument("--no-peak-refinement", action="store_true",
+                    help="do not integrate the drive again where a peak sits next to a contact switch or a stopper "
+                         "impact (each rerun costs one more drive, at most three; without them such a peak may be "
+                         "more than 1 %% off)")
     pr.add_argument("--quiet", action="store_true", help="no progress bar")
     pr.add_argument("--out", type=_writable_folder, help="folder for histories (.nc, .csv), profile_run.png, summary.json")
     pr.set_defaults(run=commands.profile_command, fields=TRANSIENT_FIELDS)
