@@ -12,10 +12,11 @@ import numpy as np
 import pytest
 
 import exudyn_models.analyses.transient as transient
+from exudyn_models.analyses.accuracy import errors_against
 from exudyn_models.analyses.scipy_reference import integrate_with_scipy
 from exudyn_models.analyses.transient import REFINED_SUBSTEPS, run_transient
-from exudyn_models.model.parameters import FULL_CAR_DEFAULTS, PAPER_DEFAULTS
-from exudyn_models.model.registry import full_car_model
+from exudyn_models.model.parameters import FULL_CAR_DEFAULTS, HALF_CAR_DEFAULTS, PAPER_DEFAULTS
+from exudyn_models.model.registry import coupled_model, full_car_model, half_car_model
 from exudyn_models.roads.inputs import IsolatedIrregularity, TwoTrackRoad
 from postprocess.measures.summary import transient_summary
 
@@ -78,3 +79,30 @@ def test_a_run_read_in_pieces_is_refined_as_the_whole_run_is(stopper_case, monke
     np.testing.assert_allclose(pieces.peak_abs_a, whole.peak_abs_a, rtol=1e-5)
     scale = np.abs(whole.a).max(axis=0)
     assert np.all(np.abs(pieces.a - whole.a).max(axis=0) <= 1e-3 * scale)
+
+
+def _worst_cases():
+    """The worst case of each model in the step-convergence study (docs/accuracy-performance.md),
+    3 s as there: (model, road)."""
+    constant, bilinear = PAPER_DEFAULTS, PAPER_DEFAULTS.replace(damper="bilinear")
+    pothole_60 = IsolatedIrregularity.from_speed(0.1, 60 / 3.6, 0.5, np.pi)
+    yield "coupled, 14 cm pothole at 10 Hz, bilinear", coupled_model(bilinear), IsolatedIrregularity(0.14, 10.0, np.pi)
+    yield ("half car, 10 cm bump at 40 km/h, bilinear", half_car_model(bilinear, HALF_CAR_DEFAULTS),
+           IsolatedIrregularity.from_speed(0.1, 40 / 3.6, 0.5))
+    yield ("full car, 10 cm pothole at 60 km/h, both tracks, constant", full_car_model(constant, FULL_CAR_DEFAULTS),
+           TwoTrackRoad(pothole_60, pothole_60))
+
+
+@pytest.mark.parametrize("label, model, road", list(_worst_cases()), ids=lambda v: v if isinstance(v, str) else "")
+def test_every_sprung_peak_and_contact_edge_holds_against_scipy_at_the_default_step(label, model, road):
+    """At the default step, refined, against LSODA (rtol 1e-10, small-angle kinematics): every
+    peak but the wheels' within 1 % (measured worst 0.44, 0.32, 0.51 %) and every contact-loss
+    interval edge within 1 ms."""
+    result = run_transient(model, road, 3.0, refine_peaks=True)
+    reference = integrate_with_scipy(model, road, 3.0, 6.25e-5, rtol=1e-10, atol=1e-13)
+    err = errors_against(result, reference)
+    assert result.settings["step_s"] == 5e-4
+    sprung = {n: err[f"peak_{n}_rel"] for n in model.mass_names if n not in model.wheel_coordinates()}
+    assert max(sprung.values()) < 0.01, sprung
+    edges = {k: v for k, v in err.items() if k.endswith("_time_s")}
+    assert edges and max(edges.values()) < 1e-3, edges

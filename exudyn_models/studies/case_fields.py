@@ -35,8 +35,9 @@ LIMIT_FIELDS = (
 _MAX_STEPS = CaseField("run", "max_steps", float, "refuse a run of more time steps than this", whole=True, low=1,
                        default=MAX_STEPS, option="--max-steps")
 _STEP = CaseField("run", "step_s", float, "time step", "s", low=0, strict=True, option="--step",
-                  note="default: the longest that resolves the road and 8 steps per period of the model's highest "
-                       "mode")
+                  note="default: 0.0005 for a model with a passenger (the step-convergence study's: every peak "
+                       "within 1 %), 0.001 without one; tau / 25 for a bump crossed faster (tau: its crossing time), "
+                       "the point spacing in time for a road tabulated more finely")
 _USER_FUNCTIONS = CaseField("run", "user_functions", USER_FUNCTIONS, "Exudyn user functions: compiled symbolic "
                             "or Python", default="symbolic", option="--user-functions")
 

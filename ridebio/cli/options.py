@@ -145,6 +145,7 @@ def add_field(p, fields: tuple, option: str, **changes) -> None:
         settings = {"choices": declared.kind, "default": declared.default, "help": declared.help_text()}
     else:
         settings = {"type": _field_type(declared), "default": declared.default, "help": declared.help_text()}
+    settings["help"] = settings["help"].replace("%", "%%")      # a declaration's text, not an argparse format
     p.add_argument(option, **{**settings, **changes})
 
 
