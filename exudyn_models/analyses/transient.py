@@ -412,6 +412,7 @@ def refined_passes(integrate, steps: int):
             break
         walls.append(settings["wall_time_s"])
         counts.append(settings["steps"])
+        outcome = scan = None                 # the pass's kept histories freed before the next pass keeps its own
         (outcome, scan, settings), refined = integrate(windows), windows
     if not walls:
         return outcome, {}
