@@ -6,8 +6,9 @@ import pytest
 import xarray as xr
 
 from exudyn_models.analyses.harmonic import poincare_section, steady_state
-from exudyn_models.analyses.harmonic_results import Sweep, mass_units
+from exudyn_models.analyses.harmonic_results import Sweep
 from exudyn_models.analyses.shooting import shoot, stroboscopic_map
+from exudyn_models.core.coordinates import units_along
 from exudyn_models.model.compositions import biodynamic_model
 from exudyn_models.roads.inputs import HarmonicRoad
 from exudyn_models.studies.cases import run_case
@@ -158,8 +159,8 @@ def test_the_branch_dataset_carries_the_orbits(results):
 
 
 def test_a_pitch_coordinate_is_in_radians(half_car):
-    assert mass_units(("body", "pelvis"), "a") == "m/s^2"
-    assert mass_units(("body", "body_pitch"), "a") == "m/s^2; rad/s^2 for a pitch coordinate (*_pitch)"
+    assert units_along(("body", "pelvis"), "a") == "m/s^2"
+    assert units_along(("body", "body_pitch"), "a") == "m/s^2; rad/s^2 for a pitch coordinate (*_pitch)"
     ds = linear_curves(half_car, [0.01], 1.0, 2.0, speed_kmh=40.0)[0.01]
     assert undescribed(ds) == [] and "rad/s^2" in ds.rms_acceleration.attrs["units"]
     assert "body_pitch" in ds.mass.values

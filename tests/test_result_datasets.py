@@ -160,4 +160,4 @@ def test_study_results_and_histories_are_described(tmp_path):
         assert ds.status.attrs["long_name"] and ds.case_id.attrs["long_name"]
     with xr.open_dataset(tmp_path / "out" / "cases" / f"{study.cases[0].case_id}.nc") as histories:
         assert undescribed(histories) == []
-        assert histories.a.attrs["units"] == "m/s^2 (rad/s^2 for a pitch coordinate, *_pitch)"
+        assert histories.a.attrs["units"] == "m/s^2; rad/s^2 for a pitch coordinate (*_pitch)"

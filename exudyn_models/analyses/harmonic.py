@@ -26,10 +26,11 @@ from dataclasses import replace
 import numpy as np
 import xarray as xr
 
-from exudyn_models.analyses.harmonic_results import PoincareSection, SteadyState, coordinate_units
+from exudyn_models.analyses.harmonic_results import PoincareSection, SteadyState
 from exudyn_models.analyses.shooting import shoot
 from exudyn_models.analyses.transient import TransientResult
 from exudyn_models.core.checks import ParameterError, check_kind, check_positive
+from exudyn_models.core.coordinates import coordinate_unit
 from exudyn_models.core.errors import InputError
 from exudyn_models.core.limits import MAX_SWEEP_FREQUENCIES, SETTLING, check_count, check_forcing_frequency
 from exudyn_models.model.statics import static_equilibrium
@@ -388,7 +389,7 @@ def sweep_dataset(points: list[dict], attributes: dict):
     ds["frequency"].attrs["units"] = "Hz"
     for name in data:
         if name.startswith("rms_"):
-            ds[name].attrs["units"] = coordinate_units("a", name)
+            ds[name].attrs["units"] = coordinate_unit("a", name)
     ds.attrs.update({k: v if isinstance(v, (str, int, float)) else str(v) for k, v in attributes.items()})
     return ds
 

@@ -15,7 +15,7 @@ A study stores a sweep as :func:`~exudyn_models.analyses.harmonic.sweep_dataset`
 
 Units: a pitch coordinate (``*_pitch``, the half car's body) is an angle, so a quantity along
 ``mass`` is in m, m/s, m/s^2 per vertical coordinate and rad, rad/s, rad/s^2 per pitch one; the
-``units`` attribute says so (:func:`mass_units`), as the random-road ensemble's does.
+``units`` attribute says so (:func:`~exudyn_models.core.coordinates.units_along`), as the random-road ensemble's does.
 """
 from __future__ import annotations
 
@@ -24,32 +24,11 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
+from exudyn_models.core.coordinates import coordinate_unit, units_along
 from postprocess.datasets.described import describe
-from postprocess.datasets.histories import PITCH_UNITS, UNITS
 
 CONTACT_SUFFIXES = ("tyre_liftoff", "seat_separation")
 """Endings of the contact-loss keys (:meth:`~exudyn_models.model.compositions.ChainModel.contact_elements`)."""
-
-
-ANGLE_SUFFIXES = ("_pitch", "_roll")
-"""Endings of a body's angular coordinates (the half car's pitch, the full car's pitch and roll)."""
-
-
-def coordinate_units(quantity: str, name: str) -> str:
-    """Units of position, velocity or acceleration (``quantity`` "x", "v", "a") of the coordinate
-    ``name``: rad, rad/s, rad/s^2 for a body angle (``*_pitch``, ``*_roll``), else m, m/s, m/s^2."""
-    return PITCH_UNITS[quantity] if name.endswith(ANGLE_SUFFIXES) else UNITS[quantity]
-
-
-def mass_units(masses, quantity: str) -> str:
-    """Units of position, velocity or acceleration (``quantity`` "x", "v", "a") along ``masses``:
-    m/s^2 ..., with a body angle's rad/s^2 ... stated when there is one (the pitch of a half car:
-    "pitch coordinate (``*_pitch``)"; a full car's pitch and roll: "body angle (``*_pitch``, ``*_roll``)")."""
-    if any(m.endswith("_roll") for m in masses):
-        return f"{UNITS[quantity]}; {PITCH_UNITS[quantity]} for a body angle (*_pitch, *_roll)"
-    if any(m.endswith("_pitch") for m in masses):
-        return f"{UNITS[quantity]}; {PITCH_UNITS[quantity]} for a pitch coordinate (*_pitch)"
-    return UNITS[quantity]
 
 
 def per_mass(values: dict, masses) -> np.ndarray:
@@ -67,21 +46,21 @@ def response_descriptions(masses) -> dict:
         "amplitude": ("m", "road amplitude x_g"),
         "mass": (None, "coordinate of the model: a point mass, or the pitch of a body (*_pitch)"),
         "contact": (None, "unilateral contact: a tyre lifting off the road, a pelvis leaving the seat"),
-        "rms_acceleration": (mass_units(masses, "a"), "RMS absolute acceleration over whole forcing periods"),
+        "rms_acceleration": (units_along(masses, "a"), "RMS absolute acceleration over whole forcing periods"),
         "transmissibility": ("1", "seat transmissibility: RMS acceleration over that of the passenger's own seat "
                                   "(NaN for a mass that is not a passenger's pelvis, torso, viscera or head)"),
         "contact_loss": ("1", "1 if the contact opened (tyre lift-off, seat separation), else 0"),
-        "position": (mass_units(masses, "x"), "absolute position at phase 0, positive up, from the unstretched "
+        "position": (units_along(masses, "x"), "absolute position at phase 0, positive up, from the unstretched "
                                               "configuration"),
-        "velocity": (mass_units(masses, "v"), "absolute velocity at phase 0"),
+        "velocity": (units_along(masses, "v"), "absolute velocity at phase 0"),
     }
 
 
 def _strobe_descriptions(masses) -> dict:
     """(units, long_name) of stroboscopic samples of every coordinate (:class:`PoincareSection`)."""
     return {"sample": ("1", "stroboscopic sample, in time order: one per forcing period T_E, at phase 0"),
-            "strobe_position": (mass_units(masses, "x"), "position at phase 0, once per forcing period"),
-            "strobe_velocity": (mass_units(masses, "v"), "velocity at phase 0, once per forcing period")}
+            "strobe_position": (units_along(masses, "x"), "position at phase 0, once per forcing period"),
+            "strobe_velocity": (units_along(masses, "v"), "velocity at phase 0, once per forcing period")}
 
 
 @dataclass(frozen=True, eq=False)
@@ -324,9 +303,9 @@ def sweep_descriptions(masses, strobe_coordinate: str) -> dict:
             "direction": (None, "sweep direction: up (ascending frequency) or down, each continued from its own start"),
             "sample": ("1", "stroboscopic sample, in time order: the last ones, one per forcing period T_E, NaN in "
                             "front when fewer were taken"),
-            "strobe_position": (coordinate_units("x", strobe_coordinate),
+            "strobe_position": (coordinate_unit("x", strobe_coordinate),
                                 f"position of {strobe_coordinate} (the strobe coordinate) at phase 0, once per period"),
-            "strobe_velocity": (coordinate_units("v", strobe_coordinate),
+            "strobe_velocity": (coordinate_unit("v", strobe_coordinate),
                                 f"velocity of {strobe_coordinate} (the strobe coordinate) at phase 0, once per period"),
             "final_position": (common["position"][0], "position at phase 0 at the end of the frequency's run"),
             "final_velocity": (common["velocity"][0], "velocity at phase 0 at the end of the frequency's run")}

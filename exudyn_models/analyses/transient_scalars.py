@@ -12,6 +12,7 @@ acceleration and says so: ``peak_abs_acceleration_body_roll_rad_s2``, in rad/s^2
 """
 from __future__ import annotations
 
+from exudyn_models.core.coordinates import coordinate_unit
 from postprocess.iso2631.part1 import COMFORT_KEYS, seat_prefix
 
 MASSES = ("wheel", "body", "seat", "pelvis", "torso", "viscera", "head")
@@ -28,14 +29,10 @@ AXLE_SCALARS = ("d2_max_m", "d2_min_m", "tyre_liftoff_s", "tyre_liftoff_count", 
 (front_tyre_liftoff_s, rear_left_compression_stop_s, ...): the suspension's deflection range
 [m], the tyre's lift-off time [s] and intervals, and the time [s] the suspension spends on its
 compression and its extension stopper (eq. (3))."""
-ANGLE_SUFFIXES = ("_pitch", "_roll")
-"""Endings of the angular coordinates of a body (:class:`~exudyn_models.model.components.PitchBody`,
-:class:`~exudyn_models.model.components.RigidBody3D`): their accelerations are in rad/s^2."""
-
-
 def acceleration_unit(coordinate: str) -> str:
-    """The unit of a coordinate's acceleration: m/s^2, or rad/s^2 for a body's pitch or roll."""
-    return "rad/s^2" if coordinate.endswith(ANGLE_SUFFIXES) else "m/s^2"
+    """The unit of a coordinate's acceleration: m/s^2, or rad/s^2 for a body's pitch or roll
+    (:func:`~exudyn_models.core.coordinates.coordinate_unit`)."""
+    return coordinate_unit("a", coordinate)
 
 
 def peak_acceleration_name(coordinate: str) -> str:

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from exudyn_models.core import mathops
+from exudyn_models.core.coordinates import angle_coordinate
 from exudyn_models.core.mathops import MathOps
 from exudyn_models.model import force_laws as law
 
@@ -111,7 +112,7 @@ class PitchBody:
 
     @property
     def coordinate_names(self) -> tuple[str, ...]:
-        return (self.name, f"{self.name}_pitch")
+        return (self.name, angle_coordinate(self.name, "pitch"))
 
     def point_coefficients(self, x_m: float, y_m: float) -> tuple[float, ...]:
         """A point x_m forward moves by z + (x_m - x_cg) theta (small angles; y_m is not in the plane)."""
@@ -189,7 +190,7 @@ class RigidBody3D:
 
     @property
     def coordinate_names(self) -> tuple[str, ...]:
-        return (self.name, f"{self.name}_pitch", f"{self.name}_roll")
+        return (self.name, angle_coordinate(self.name, "pitch"), angle_coordinate(self.name, "roll"))
 
     @property
     def generalized_masses(self) -> tuple[float, ...]:

@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from exudyn_models.core.coordinates import is_angle
+
 ACCELERATION_UNITS = "m/s^2; rad/s^2 for a pitch or roll coordinate (*_pitch, *_roll)"
 """Units of an absolute acceleration on a ``mass`` dimension that may hold a pitch angle (a half car's body)."""
 ACCELERATION_PSD_UNITS = "(m/s^2)^2/Hz; (rad/s^2)^2/Hz for a pitch or roll coordinate (*_pitch, *_roll)"
@@ -118,7 +120,7 @@ def scalar_units(name: str) -> str | None:
     ending = _ending(name, UNIT_ENDINGS)
     if ending is None:
         return None
-    if ending == "m_s2" and name.removesuffix("_m_s2").endswith(("_pitch", "_roll")):
+    if ending == "m_s2" and is_angle(name.removesuffix("_m_s2")):
         return "rad/s^2"
     return UNIT_ENDINGS[ending]
 

@@ -7,20 +7,9 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from exudyn_models.core.coordinates import ANGLE_UNITS, UNITS, coordinate_unit, units_along
 from exudyn_models.core.files import save_table, write_netcdf
 from postprocess.datasets.described import describe
-
-UNITS = {"x": "m", "v": "m/s", "a": "m/s^2", "d": "m", "d_dot": "m/s", "F": "N",
-         "x_base": "m", "v_base": "m/s"}
-PITCH_UNITS = {"x": "rad", "v": "rad/s", "a": "rad/s^2"}
-"""Units of a body's angle ("body_pitch" of a half or full car, "body_roll" of a full car)."""
-ANGLE_SUFFIXES = ("_pitch", "_roll")
-
-
-def coordinate_unit(quantity: str, name: str) -> str:
-    """Unit of x, v or a of the coordinate ``name``: m, m/s, m/s^2, or rad ... for a body angle."""
-    return PITCH_UNITS[quantity] if name.endswith(ANGLE_SUFFIXES) else UNITS[quantity]
-
 
 LONG_NAMES = {"x": "absolute displacement, positive up, from the unstretched configuration",
               "v": "absolute velocity", "a": "absolute acceleration",
@@ -47,11 +36,8 @@ def to_dataset(result) -> xr.Dataset:
     ds = xr.Dataset(data, coords={"time": result.t, "mass": model.mass_names,
                                   "element": [int(n) for n in elements],
                                   "element_name": ("element", [e.name for e in model.elements])})
-    pitch = any(n.endswith("_pitch") for n in model.mass_names)
-    angles = "a body angle, *_pitch, *_roll" if any(n.endswith("_roll") for n in model.mass_names) else \
-        "a pitch coordinate, *_pitch"
-    describe(ds, {q: (f"{UNITS[q]} ({PITCH_UNITS[q]} for {angles})"
-                      if pitch and q in PITCH_UNITS else UNITS[q], LONG_NAMES[q]) for q in data})
+    describe(ds, {q: (units_along(model.mass_names, q) if q in ANGLE_UNITS else UNITS[q], LONG_NAMES[q])
+                  for q in data})
     describe(ds, COORDINATES)
     ds.attrs.update(model=model.name, variant=model.variant, damper=model.parameters.damper,
                     notes=json.dumps(list(model.notes)),

@@ -165,7 +165,7 @@ def seat_journey(passenger: str, segments: list[SegmentRecords], journey_s: floa
                       "D_zd = D_z (t_d / t_m)^(1/6), S_ed = m_z D_zd (m_z = 0.032 MPa per m/s^2), R over the "
                       "exposure years (Annex B)",
             "inputs": {**inputs, **{k: pattern[k] for k in ("days_per_year", "exposure_years", "start_age_years")}},
-            "left_out": ["the x and y doses D_x, D_y (m_x = m_y = 0.015 MPa per m/s^2): the model is vertical, "
+            "left_out": ["the x and y doses D_x, D_y (m_x = 0.015, m_y = 0.035 MPa per m/s^2): the model is vertical, "
                          "so S_ed holds the z term only", *LEFT_OUT[:2]]}
     d_spine = _dose(segments, "spine")
     spine = {"acceleration_dose_m_s2": d_spine, "daily_dose_m_s2": iso2631_5.daily_dose(d_spine, journey_s, day_s),

@@ -54,7 +54,7 @@ class RunSummary:
         self.settings: list[dict] = []
         self._contacts = {e.number: ZeroForceScan() for e in model.elements if e.unilateral}
         self._whole_loss: dict | None = None     # a whole run's own intervals (:meth:`of`)
-        heads = [n for n in model.mass_names if n == "head" or n.endswith("_head")] if hic else []
+        heads = model.passenger_coordinates("head") if hic else ()
         self._hic = {n: HicScan() for n in heads}
         self._stoppers = [i for i, e in enumerate(model.elements) if e.has_stoppers or e.role == "suspension"]
 

@@ -24,6 +24,7 @@ from matplotlib.ticker import (  # noqa: E402
     NullLocator,
 )
 
+from exudyn_models.core.coordinates import coordinate_unit  # noqa: E402
 from postprocess.iso2631.part1 import wk_weighting  # noqa: E402
 from postprocess.plots.style import STYLE  # noqa: E402
 from postprocess.plots.style import legend_below as _legend_below
@@ -426,7 +427,7 @@ def plot_branch(ds, path: Path, title: str, sweeps=(), panels=BRANCH_PANELS) -> 
 
 
 def _psd_unit(mass: str) -> str:
-    return r"(rad/s$^2$)$^2$/Hz" if mass.endswith("_pitch") else r"(m/s$^2$)$^2$/Hz"
+    return rf"({coordinate_unit('a', mass).replace('^2', '$^2$')})$^2$/Hz"
 
 
 def _road_band(ds) -> np.ndarray:
