@@ -7,6 +7,7 @@ import pytest
 
 from exudyn_models.analyses.accuracy import (
     HALVING_FACTOR,
+    Errors,
     accuracy_warnings,
     errors_against,
     step_halving_estimate,
@@ -79,8 +80,11 @@ def test_the_estimates_are_the_halving_factor_times_the_difference_of_two_runs(c
 
 
 def test_warnings_name_each_quantity_beyond_its_target_and_a_halved_step():
-    estimate = {"step_s": 1e-3, "peak_seat_rel": 0.035, "hic15_rel": 0.009, "tyre_liftoff_time_s": 2.5e-3,
-                "seat_separation_count": 1.0, "tyre_liftoff_count": 0.0}
+    estimate = Errors()
+    for name, value, kind in (("step_s", 1e-3, "step"), ("peak_seat_rel", 0.035, "relative"),
+                              ("hic15_rel", 0.009, "relative"), ("tyre_liftoff_time_s", 2.5e-3, "time"),
+                              ("seat_separation_count", 1.0, "count"), ("tyre_liftoff_count", 0.0, "count")):
+        estimate.add(name, value, kind)
     warnings = accuracy_warnings(estimate)
     assert len(warnings) == 3
     assert "peak_seat_rel is 3.50% at step_s = 0.001 s" in warnings[0] and "step_s = 0.00025 s" in warnings[0]

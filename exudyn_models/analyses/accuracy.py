@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 from exudyn_models.analyses.transient import TransientResult, default_step_s, run_transient
-from exudyn_models.analyses.transient_scalars import transient_scalars
+from exudyn_models.analyses.transient_scalars import peak_acceleration_name, transient_scalar_kinds
 from postprocess.measures.summary import transient_summary
 
 PEAK_TARGET = 0.01
@@ -19,6 +19,41 @@ method of order p the factor is 2^p / (2^p - 1): 4/3 for generalized-alpha (p = 
 switches, 2 for first-order behaviour at contact switches. It is an estimate, not a bound: on
 the 20 cases of scripts/step_convergence.py at 1 ms it fell below the actual error in 3 of 60
 measures (worst: a separation time estimated at 0.070 ms, 0.116 ms actual)."""
+
+
+TARGETS = {"relative": PEAK_TARGET, "time": TIME_TARGET_S, "count": 0.0}
+"""What each kind of error (:attr:`Errors.kind`) promises: relative errors 1 %, times 1 ms, counts unchanged."""
+
+
+class Errors(dict):
+    """The errors of every number a run reports (:func:`errors_against`), by the name the JSON
+    gives them (``peak_<mass>_rel``, ``<contact>_time_s``, ``<scalar>_rel``, ``..._s``,
+    ``..._count``), with what each is declared as where it is computed, not read from its name:
+    :attr:`kind` (``"relative"``, ``"time"`` [s], ``"count"``: a change of a number of intervals;
+    ``"step"``: the run's step of an estimate, not an error) and :attr:`peaks` (mass -> the
+    relative error of its peak acceleration)."""
+
+    def __init__(self):
+        super().__init__()
+        self.kind: dict[str, str] = {}
+        self.peaks: dict[str, float] = {}
+
+    def add(self, name: str, value: float, kind: str, mass: str | None = None) -> None:
+        self[name], self.kind[name] = value, kind
+        if mass is not None:
+            self.peaks[mass] = value
+
+    def errors(self):
+        """(name, value, kind) of every error (the step of an estimate left out)."""
+        return [(name, value, self.kind[name]) for name, value in self.items() if self.kind[name] != "step"]
+
+    def scaled(self, factor: float) -> "Errors":
+        """Every error times ``factor``, the counts' changes as they are."""
+        out = Errors()
+        for name, value, kind in self.errors():
+            out.add(name, value if kind == "count" else factor * value, kind)
+        out.peaks = {m: factor * v for m, v in self.peaks.items()}
+        return out
 
 
 def _peak(result: TransientResult, name: str) -> float:
@@ -50,20 +85,22 @@ def errors_against(result: TransientResult, reference: TransientResult) -> dict:
     :func:`~exudyn_models.analyses.transient_scalars.transient_scalars`: durations ``..._s`` in
     seconds, counts ``..._count`` as the difference, the rest (loads, HIC15, deformations, travel)
     relative, ``<scalar>_rel``."""
-    out = {f"peak_{n}_rel": _relative(_peak(result, n), _peak(reference, n)) for n in result.mass_names}
+    out = Errors()
+    for n in result.mass_names:
+        out.add(f"peak_{n}_rel", _relative(_peak(result, n), _peak(reference, n)), "relative", mass=n)
     for key, number in result.model.contact_elements().items():      # tyre_liftoff, front_tyre_liftoff, ...
         if number in result.contact_loss:
-            out[f"{key}_time_s"] = interval_time_error_s(result.contact_loss[number], reference.contact_loss[number])
-    ours, theirs = (transient_scalars(transient_summary(r)) for r in (result, reference))
-    for name, value in ours.items():
-        if name.startswith("peak_abs_acceleration_") or name not in theirs:      # the peaks: above
+            out.add(f"{key}_time_s", interval_time_error_s(result.contact_loss[number], reference.contact_loss[number]),
+                    "time")
+    peaks = {peak_acceleration_name(n) for n in result.mass_names}          # above, over the refined samples too
+    ours, theirs = (transient_scalar_kinds(transient_summary(r)) for r in (result, reference))
+    for name, (value, kind) in ours.items():
+        if name in peaks or name not in theirs:
             continue
-        if name.endswith("_count"):
-            out[name] = float(abs(value - theirs[name]))
-        elif name.endswith("_s"):
-            out[name] = float(abs(value - theirs[name]))
+        if kind == "relative":
+            out.add(f"{name}_rel", _relative(value, theirs[name][0]), kind)
         else:
-            out[f"{name}_rel"] = _relative(value, theirs[name])
+            out.add(name, float(abs(value - theirs[name][0])), kind)
     return out
 
 
@@ -81,29 +118,26 @@ def accuracy_warnings(estimate: dict) -> list[str]:
     halved from the run's step."""
     step = estimate["step_s"]
     out = []
-    for name, value in estimate.items():
-        if name == "step_s":
-            continue
-        if name.endswith("_count"):
+    for name, value, kind in estimate.errors():
+        if kind == "count":
             if value > 0:
                 out.append(f"the number of intervals {name} changes by {value:g} when the step is halved (from "
                            f"step_s = {step:g} s): a short contact loss is found or missed; rerun with step_s = "
                            f"{step / 4:g} s to check")
             continue
-        target, shown = (TIME_TARGET_S, f"{value * 1e3:.3g} ms") if name.endswith("_s") else \
-            (PEAK_TARGET, f"{value:.2%}")
+        target, shown = TARGETS[kind], f"{value * 1e3:.3g} ms" if kind == "time" else f"{value:.2%}"
         if value > target * (1 + 1e-9):          # a stopper time is a sum of steps: 2 x half a step is no excess
             suggested = step / 2
             while suggested > step * target / value:
                 suggested /= 2
-            limit = f"{target * 1e3:g} ms" if name.endswith("_s") else f"{target:.0%}"
+            limit = f"{target * 1e3:g} ms" if kind == "time" else f"{target:.0%}"
             out.append(f"the estimated error of {name} is {shown} at step_s = {step:g} s (step halving), beyond "
                        f"the {limit} promised: rerun with step_s = {suggested:g} s or shorter")
     return out
 
 
 def step_halving_estimate(model, road, duration_s: float, step_s: float | None = None,
-                          **options) -> tuple[TransientResult, dict]:
+                          **options) -> tuple[TransientResult, Errors]:
     """Run at step_s (default: the run's default step) and step_s / 2; return the step_s run and its estimated errors.
 
     The estimates are HALVING_FACTOR times the differences between the two runs
@@ -113,15 +147,15 @@ def step_halving_estimate(model, road, duration_s: float, step_s: float | None =
     step_s = default_step_s(road, model) if step_s is None else step_s
     coarse = run_transient(model, road, duration_s, step_s, **options)
     fine = run_transient(model, road, duration_s, step_s / 2, **options)
-    estimate = {k: v if k.endswith("_count") else HALVING_FACTOR * v for k, v in errors_against(coarse, fine).items()}
-    estimate["step_s"] = step_s
+    estimate = errors_against(coarse, fine).scaled(HALVING_FACTOR)
+    estimate.add("step_s", step_s, "step")
     return coarse, estimate
 
 
-def worst_peak_error(errors: dict, masses=None) -> tuple[float, str]:
+def worst_peak_error(errors: Errors, masses=None) -> tuple[float, str]:
     """(largest relative peak error, its mass) among ``masses`` (all by default) of an
     :func:`errors_against` result."""
-    peaks = {k.removeprefix("peak_").removesuffix("_rel"): v for k, v in errors.items() if k.startswith("peak_")}
+    peaks = dict(errors.peaks)
     if masses is not None:
         peaks = {n: v for n, v in peaks.items() if n in masses}
     if not peaks:

@@ -68,17 +68,23 @@ def scalar_names(model, road_type: str | None = None) -> tuple[str, ...]:
             + tuple(f"{p}_{k}" for p in named for k in PASSENGER_SCALARS) + comfort)
 
 
-def _measures(summary: dict) -> dict:
-    """Scalar measures of a transient summary (or of one axle's or passenger's part of it):
-    peak loads, HIC15, d2 range, seat travel, contact-loss times and interval counts."""
-    out = {f"peak_load_{k}_N": v for k, v in summary.get("peak_load_N", {}).items()}
-    for key in ("hic15", "d2_max_m", "d2_min_m", "seat_travel_m", "tyre_liftoff_s", "seat_separation_s",
-                "compression_stop_s", "extension_stop_s"):
+MEASURE_KINDS = {"hic15": "relative", "d2_max_m": "relative", "d2_min_m": "relative", "seat_travel_m": "relative",
+                 "tyre_liftoff_s": "time", "seat_separation_s": "time", "compression_stop_s": "time",
+                 "extension_stop_s": "time"}
+"""The measures of a summary (or of one axle's or passenger's part of it) taken as scalars, and
+what each is (:func:`transient_scalar_kinds`)."""
+
+
+def _measures(summary: dict) -> dict[str, tuple[float, str]]:
+    """Scalar measures of a transient summary (or of one axle's or passenger's part of it) with
+    their kinds: peak loads, HIC15, d2 range, seat travel, contact-loss times and interval counts."""
+    out = {f"peak_load_{k}_N": (v, "relative") for k, v in summary.get("peak_load_N", {}).items()}
+    for key, kind in MEASURE_KINDS.items():
         if key in summary:
-            out[key] = summary[key]
+            out[key] = (summary[key], kind)
     for key in ("tyre_liftoff", "seat_separation"):
         if f"{key}_intervals" in summary:
-            out[f"{key}_count"] = len(summary[f"{key}_intervals"])
+            out[f"{key}_count"] = (len(summary[f"{key}_intervals"]), "count")
     return out
 
 
@@ -87,7 +93,14 @@ def transient_scalars(summary: dict) -> dict:
     absolute accelerations by coordinate (:func:`peak_acceleration_name`), then the measures of
     the whole run and, on a half or full car, of each axle or corner and passenger, prefixed by
     its name."""
-    scalars = {peak_acceleration_name(k): v for k, v in summary["peak_abs_acceleration_m_s2"].items()}
+    return {name: value for name, (value, _) in transient_scalar_kinds(summary).items()}
+
+
+def transient_scalar_kinds(summary: dict) -> dict[str, tuple[float, str]]:
+    """:func:`transient_scalars` with what each scalar is, as it is made: {name: (value, kind)},
+    kind ``"relative"`` (a peak, a load, HIC15, a deformation or travel: compared relatively),
+    ``"time"`` (a duration [s]) or ``"count"`` (a number of intervals)."""
+    scalars = {peak_acceleration_name(k): (v, "relative") for k, v in summary["peak_abs_acceleration_m_s2"].items()}
     scalars.update(_measures(summary))
     for group in ("axles", "passengers"):
         for name, part in summary.get(group, {}).items():

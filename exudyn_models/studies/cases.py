@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import ClassVar
 
-from exudyn_models.analyses.accuracy import accuracy_warnings, step_halving_estimate
+from exudyn_models.analyses.accuracy import Errors, accuracy_warnings, step_halving_estimate
 from exudyn_models.analyses.harmonic import sweep_frequencies, sweep_record
 from exudyn_models.analyses.profile_run import profile_comfort
 from exudyn_models.analyses.random_ensemble import (
@@ -215,7 +215,8 @@ class TransientCase(_TypedCase):
 
     def integrate(self, comfort: bool = False, plan: TransientPlan | None = None):
         """Run it: (model, :class:`~exudyn_models.analyses.transient.TransientResult`, the
-        step-halving error estimates or {}): the one path of ``ridebio bump`` and of a study's
+        step-halving error estimates, :class:`~exudyn_models.analyses.accuracy.Errors`, empty without
+        ``check_accuracy``): the one path of ``ridebio bump`` and of a study's
         transient case; a peak next to a contact switch or a stopper impact is refined
         (``refine_peaks`` of :func:`~exudyn_models.analyses.transient.run_transient`).
         ``comfort``: the step must also resolve the Wk band; ``plan``: this case's :meth:`plan`,
@@ -227,7 +228,7 @@ class TransientCase(_TypedCase):
                                                      user_functions=self.user_functions, max_steps=2 * max_steps)
             return model, result, estimate
         return model, run_transient(model, road, duration, self.step_s, user_functions=self.user_functions,
-                                    max_steps=max_steps, comfort=comfort, refine_peaks=True), {}
+                                    max_steps=max_steps, comfort=comfort, refine_peaks=True), Errors()
 
     def run(self) -> dict:
         """Run it; {"scalars", "dataset" (histories or None), "settings", "warnings"}.
@@ -246,7 +247,7 @@ class TransientCase(_TypedCase):
             scalars.update(profile_comfort(model, result))
         if self.quantities:
             scalars = {k: v for k, v in scalars.items() if k in self.quantities}
-        scalars.update({f"estimated_error_{k}": v for k, v in estimate.items() if k != "step_s"})
+        scalars.update({f"estimated_error_{name}": value for name, value, _ in estimate.errors()})
         warnings = summary["warnings"] + (accuracy_warnings(estimate) if estimate else [])
         return {"scalars": scalars, "dataset": to_dataset(result) if self.histories else None,
                 "settings": result.settings, "warnings": warnings}

@@ -129,21 +129,19 @@ def bump_lines(summary: dict, args, model) -> list[str]:
     return lines
 
 
-def accuracy_lines(estimate: dict) -> list[str]:
+def accuracy_lines(estimate) -> list[str]:
     """The step-halving error estimate of every reported number, worst first within each kind
     (relative errors, times, counts), those beyond the target marked."""
-    from exudyn_models.analyses.accuracy import PEAK_TARGET, TIME_TARGET_S  # noqa: PLC0415 - only when printed
+    from exudyn_models.analyses.accuracy import PEAK_TARGET, TARGETS, TIME_TARGET_S  # noqa: PLC0415 - only when printed
 
     kinds = {"relative": [], "time": [], "count": []}
-    for name, value in estimate.items():
-        if name != "step_s":
-            kind = "count" if name.endswith("_count") else "time" if name.endswith("_s") else "relative"
-            kinds[kind].append((value, name))
+    for name, value, kind in estimate.errors():
+        kinds[kind].append((value, name))
     lines = [f"estimated errors (step halving from step_s = {estimate['step_s']:g} s; targets {PEAK_TARGET:.0%} "
              f"relative, {TIME_TARGET_S * 1e3:g} ms on times, counts unchanged; ! beyond):"]
     for kind, items in kinds.items():
         for value, name in sorted(items, reverse=True):
-            over = value > {"relative": PEAK_TARGET, "time": TIME_TARGET_S, "count": 0.0}[kind] * (1 + 1e-9)
+            over = value > TARGETS[kind] * (1 + 1e-9)
             shown = {"relative": f"{value:.3%}", "time": f"{value * 1e3:.3f} ms", "count": f"{value:g}"}[kind]
             lines.append(f"  {'!' if over else ' '} {name.removesuffix('_rel')}: {shown}")
     return lines
