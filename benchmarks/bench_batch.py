@@ -28,7 +28,9 @@ import tempfile
 import time
 from pathlib import Path
 
-from exudyn_models.studies.cases import DEFAULT_SPEC, ensemble_cases, run_case, transient_case
+from exudyn_models.studies.analysis_types.random_road import ensemble_cases
+from exudyn_models.studies.analysis_types.transient import transient_case
+from exudyn_models.studies.cases import DEFAULT_SPEC, run_case
 from exudyn_models.studies.engine import TRIM_VARIABLE, run_study, shared_local_cluster, start_local_cluster
 
 REPEATS = 3

@@ -17,7 +17,8 @@ from distributed import Client
 
 from exudyn_models.analyses.random_ensemble import ensemble_summary
 from exudyn_models.model.registry import build_model
-from exudyn_models.studies.cases import case_parameters, ensemble_cases, run_case
+from exudyn_models.studies.analysis_types.random_road import ensemble_cases
+from exudyn_models.studies.cases import case_parameters, run_case
 from exudyn_models.studies.engine import run_study, start_local_cluster
 
 ROAD = {"road_class": "A", "speed_kmh": 120.0, "length_m": 1000.0, "f_max_hz": 25.0}

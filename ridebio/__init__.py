@@ -56,7 +56,7 @@ _EXPORTS = {
     "steady_state": "exudyn_models.analyses.harmonic", "frequency_sweep": "exudyn_models.analyses.harmonic",
     "sweep_frequencies": "exudyn_models.analyses.harmonic", "poincare_section": "exudyn_models.analyses.harmonic",
     "shoot": "exudyn_models.analyses.shooting", "continue_branch": "exudyn_models.analyses.shooting",
-    "ensemble_cases": "exudyn_models.studies.cases", "harmonic_sweep": "ridebio.designs.sweeps",
+    "ensemble_cases": "exudyn_models.studies.analysis_types.random_road", "harmonic_sweep": "ridebio.designs.sweeps",
     "follow_branch": "ridebio.designs.branches", "seat_map": "ridebio.designs.seat_map",
     "plan_profile_run": "exudyn_models.analyses.profile_run", "run_profile": "exudyn_models.analyses.profile_run",
     # accuracy: the time step, and a run against a reference (Exudyn at a finer step, or scipy)
@@ -65,15 +65,19 @@ _EXPORTS = {
     "worst_peak_error": "exudyn_models.analyses.accuracy", "stoppers_engaged": "exudyn_models.analyses.accuracy",
     "integrate_with_scipy": "exudyn_models.analyses.scipy_reference",
     # typed cases and studies
-    "TransientCase": "exudyn_models.studies.cases", "HarmonicSweepCase": "exudyn_models.studies.cases",
-    "RandomRoadCase": "exudyn_models.studies.cases", "JourneyRecordCase": "exudyn_models.studies.cases",
+    "TransientCase": "exudyn_models.studies.analysis_types.transient",
+    "HarmonicSweepCase": "exudyn_models.studies.analysis_types.harmonic_sweep",
+    "RandomRoadCase": "exudyn_models.studies.analysis_types.random_road",
+    "JourneyRecordCase": "exudyn_models.studies.analysis_types.journey",
+    "ModesCase": "exudyn_models.studies.analysis_types.modes",
     "case_from_dict": "exudyn_models.studies.cases", "scalar_names": "exudyn_models.studies.cases",
     "load_study": "exudyn_models.studies.study_file", "run_study": "exudyn_models.studies.engine",
     "shared_local_cluster": "exudyn_models.studies.engine", "StudySummary": "exudyn_models.studies.engine",
-    "run_case": "exudyn_models.studies.cases", "TransientPlan": "exudyn_models.studies.cases",
+    "run_case": "exudyn_models.studies.cases",
+    "TransientPlan": "exudyn_models.studies.analysis_types.transient",
     "ANALYSES": "exudyn_models.studies.registry",
     # journeys: a day's exposure composed from its records
-    "journey_verdicts": "exudyn_models.studies.journey",
+    "journey_verdicts": "exudyn_models.studies.analysis_types.journey",
     # results and what is computed from them
     "TransientResult": "exudyn_models.analyses.transient", "transient_summary": "postprocess.measures.summary",
     "transient_pieces": "exudyn_models.analyses.transient", "RunSummary": "postprocess.measures.summary",

@@ -10,12 +10,14 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from exudyn_models.studies.case_fields import FIELDS, RANDOM_ROAD_FIELDS, TRANSIENT_FIELDS
+from exudyn_models.studies.case_fields import RANDOM_ROAD_FIELDS, TRANSIENT_FIELDS
 from exudyn_models.studies.fields import CaseField, by_option, option_tables
 from exudyn_models.studies.registry import ANALYSES
-from exudyn_models.studies.study_file import ANALYSES as STUDY_FORMS
-from exudyn_models.studies.study_file import StudyFileError, load_study
+from exudyn_models.studies.study_file import STUDY_FORMS, StudyFileError, load_study
 from ridebio.cli.options import build_parser
+
+FIELDS = {name: form.fields for name, form in STUDY_FORMS.items()}
+"""The case fields of every registered analysis, as its study-file form declares them."""
 
 COMMAND_FIELDS = {"bump": FIELDS["transient"], "profile": FIELDS["transient"], "sweep": FIELDS["harmonic-sweep"],
                   "branch": FIELDS["harmonic-sweep"], "random": FIELDS["random-road"]}
@@ -28,7 +30,7 @@ def _subparsers() -> dict:
 
 
 def test_every_registered_analysis_declares_its_fields_and_its_study_file_takes_them(tmp_path):
-    assert set(FIELDS) == set(ANALYSES) == set(STUDY_FORMS)
+    assert set(ANALYSES) == set(STUDY_FORMS)
     for name, fields in FIELDS.items():
         form = STUDY_FORMS[name](tmp_path / "s.toml", {})
         for f in fields:

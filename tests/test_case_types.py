@@ -16,16 +16,10 @@ from pathlib import Path
 import pytest
 
 from exudyn_models.model.parameters import ParameterError
-from exudyn_models.studies.cases import (
-    HarmonicSweepCase,
-    RandomRoadCase,
-    TransientCase,
-    case_from_dict,
-    case_key,
-    ensemble_cases,
-    run_case,
-    transient_case,
-)
+from exudyn_models.studies.analysis_types.harmonic_sweep import HarmonicSweepCase
+from exudyn_models.studies.analysis_types.random_road import RandomRoadCase, ensemble_cases
+from exudyn_models.studies.analysis_types.transient import TransientCase, transient_case
+from exudyn_models.studies.cases import case_from_dict, case_key, run_case
 from exudyn_models.studies.engine import make_case
 from exudyn_models.studies.study_file import StudyFileError, load_study
 

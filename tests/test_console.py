@@ -15,6 +15,7 @@ from ridebio.cli.render import plan_text as _plan_text
 from ridebio.cli.render import plural as _plural
 from ridebio.cli.render import sweep_table as _sweep_table
 
+
 @pytest.fixture
 def run(ridebio_cli):
     """``run(*args)``: ``ridebio ARGS`` in a subprocess (conftest's runner), allowed 300 s."""
@@ -195,7 +196,8 @@ def test_progress_files_count_the_steps_of_every_case(tmp_path, monkeypatch):
 
 
 def test_a_sweep_case_writes_its_progress_under_its_case_id(tmp_path, monkeypatch):
-    from exudyn_models.studies.cases import HarmonicSweepCase, run_case
+    from exudyn_models.studies.analysis_types.harmonic_sweep import HarmonicSweepCase
+    from exudyn_models.studies.cases import run_case
     from exudyn_models.studies.progress_files import PROGRESS_DIR_ENV
 
     case = HarmonicSweepCase(0.001, 3.0, 3.1, 0.1, "up", "biodynamic").study_case()

@@ -16,7 +16,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from exudyn_models.studies.cases import HarmonicSweepCase, TransientCase, case_from_dict
+from exudyn_models.studies.analysis_types.harmonic_sweep import HarmonicSweepCase
+from exudyn_models.studies.analysis_types.transient import TransientCase
+from exudyn_models.studies.cases import case_from_dict
 from exudyn_models.studies.study_file import StudyFileError, load_study
 from ridebio.cli import main
 

@@ -372,7 +372,8 @@ def test_eq11_two_tracks_against_long_nonlinear_run_class_a(full_car, tmp_path):
     isotropic coherence: the ensemble's mean Welch PSD over eq. (11) on two tracks, per seat and
     pelvis, median over 1..20 Hz within 10 % of 1, and the body roll's too."""
     from exudyn_models.analyses.random_ensemble import ensemble_summary
-    from exudyn_models.studies.cases import ensemble_cases, run_case
+    from exudyn_models.studies.analysis_types.random_road import ensemble_cases
+    from exudyn_models.studies.cases import run_case
     from exudyn_models.studies.engine import run_study
 
     road = {**ROAD, "length_m": 2400.0}

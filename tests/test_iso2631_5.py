@@ -279,7 +279,7 @@ def test_dose_bad_inputs_are_named():
 def test_network_matches_naive_evaluation_on_a_ridebio_random_road_seat_record():
     """The third signal: the seat of the coupled model on class C at 60 km/h (a 25-s sample, 1 kHz),
     brought to 160 Hz by the same polyphase filter, then through the naive evaluation."""
-    from exudyn_models.studies.cases import RandomRoadCase
+    from exudyn_models.studies.analysis_types.random_road import RandomRoadCase
 
     case = RandomRoadCase({"road_class": "C", "speed_kmh": 60.0, "length_m": 420.0, "f_max_hz": 25.0}, 0, 7)
     model, result, _ = case.simulate()

@@ -9,7 +9,7 @@ import pytest
 import xarray as xr
 
 from exudyn_models.model.registry import build_model
-from exudyn_models.studies.journey import ExposurePattern, journey_verdicts
+from exudyn_models.studies.analysis_types.journey import ExposurePattern, journey_verdicts
 from exudyn_models.studies.study_file import StudyFileError, load_study
 from postprocess.exposure.journey import SegmentRecords, seat_journey
 from postprocess.exposure.seat import records_from_store, records_to_store, seat_records

@@ -4,7 +4,8 @@ from __future__ import annotations
 import copy
 
 from exudyn_models.core.progress import no_progress, progress_bar, progress_factory
-from exudyn_models.studies.cases import DEFAULT_SPEC, run_case, transient_case
+from exudyn_models.studies.analysis_types.transient import transient_case
+from exudyn_models.studies.cases import DEFAULT_SPEC, run_case
 from exudyn_models.studies.engine import run_study
 
 

@@ -99,7 +99,8 @@ def test_nonlinear_coupled_model_on_a_class_a_road_follows_linear_theory(coupled
 
 def test_ensemble_is_deterministic_and_flags_outliers(tmp_path):
     from exudyn_models.analyses.random_ensemble import large_amplitude_samples, sample_seeds
-    from exudyn_models.studies.cases import ensemble_cases, run_case
+    from exudyn_models.studies.analysis_types.random_road import ensemble_cases
+    from exudyn_models.studies.cases import run_case
     from exudyn_models.studies.engine import run_study
 
     assert sample_seeds(5, 3) == sample_seeds(5, 4)[:3]           # a sample's seed depends on its index only
@@ -181,7 +182,7 @@ def test_saved_harmonics_rebuild_the_sample_road():
     ({"road_class": "A", "speed_kmh": 120.0, "length_m": 1000.0, "f_max_hz": 600.0}, "road.f_max_hz = 600.0 is out of range"),
 ])
 def test_bad_ensemble_roads_are_rejected_before_running(road, message):
-    from exudyn_models.studies.cases import ensemble_cases
+    from exudyn_models.studies.analysis_types.random_road import ensemble_cases
 
     with pytest.raises(ValueError) as err:
         ensemble_cases("coupled", road, 3, seed=0)
@@ -217,7 +218,8 @@ def test_half_car_on_a_class_a_road_follows_eq11_with_the_axle_delay(half_car):
 def test_a_sample_whose_length_is_no_whole_number_of_steps_runs():
     """21 km/h over 130 m lasts 22.2857 s: the table has round(T / dt) points, a spacing 2e-5
     below the step, which must not be refused as "step_s > the road's point spacing" at the worker."""
-    from exudyn_models.studies.cases import ensemble_cases, run_case
+    from exudyn_models.studies.analysis_types.random_road import ensemble_cases
+    from exudyn_models.studies.cases import run_case
 
     road = {"road_class": "A", "speed_kmh": 21.0, "length_m": 130.0, "f_max_hz": 25.0}
     out = run_case(ensemble_cases("quarter-car", road, 1, seed=0)[0].spec)

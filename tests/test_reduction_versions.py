@@ -24,7 +24,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from exudyn_models.studies.cases import HarmonicSweepCase, JourneyRecordCase, RandomRoadCase, TransientCase
+from exudyn_models.studies.analysis_types.harmonic_sweep import HarmonicSweepCase
+from exudyn_models.studies.analysis_types.journey import JourneyRecordCase
+from exudyn_models.studies.analysis_types.modes import ModesCase
+from exudyn_models.studies.analysis_types.random_road import RandomRoadCase
+from exudyn_models.studies.analysis_types.transient import TransientCase
 from exudyn_models.studies.registry import CASE_FORMAT_VERSIONS
 
 FINGERPRINTS = Path(__file__).parent / "data" / "reduction_fingerprints.json"
@@ -37,6 +41,7 @@ CASES = {
     "journey-record": JourneyRecordCase(TransientCase("half-car", road={"type": "bump", "amplitude_m": 0.04,
                                                                         "speed_kmh": 30.0, "length_m": 0.5},
                                                       duration_s=1.5)),
+    "modes": ModesCase("full-car", parameters={"k3": 2e5}),
 }
 """One small case of each analysis's case type (the journey's record type stands for journeys)."""
 

@@ -40,7 +40,7 @@ def test_every_scalar_the_models_give_has_units():
 
 def test_ensemble_dataset_holds_the_samples_statistics(tmp_path):
     from exudyn_models.analyses.random_ensemble import ensemble_summary
-    from exudyn_models.studies.cases import ensemble_cases
+    from exudyn_models.studies.analysis_types.random_road import ensemble_cases
 
     cases = ensemble_cases("coupled", ROAD, 3, seed=0)
     run_study(cases, tmp_path, run_case, workers=1, progress=False)

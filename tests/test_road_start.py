@@ -23,7 +23,8 @@ from exudyn_models.model.parameters import ParameterError
 from exudyn_models.model.statics import static_equilibrium
 from exudyn_models.roads.inputs import TabulatedRoad
 from exudyn_models.roads.random import harmonic_amplitudes, synthesise_profile
-from exudyn_models.studies.cases import RandomRoadCase, ensemble_cases, run_case
+from exudyn_models.studies.analysis_types.random_road import RandomRoadCase, ensemble_cases
+from exudyn_models.studies.cases import run_case
 from exudyn_models.studies.engine import run_study
 from exudyn_models.studies.study_file import load_study
 from ridebio.cli import main

@@ -26,7 +26,7 @@ from exudyn_models.analyses.road_start import (
 )
 from exudyn_models.model.parameters import PAPER_DEFAULTS, ParameterError
 from exudyn_models.model.statics import static_equilibrium
-from exudyn_models.studies.cases import RandomRoadCase, ensemble_cases
+from exudyn_models.studies.analysis_types.random_road import RandomRoadCase, ensemble_cases
 from ridebio.cli import main
 
 ROAD = {"road_class": "C", "speed_kmh": 60.0, "length_m": 400.0, "f_max_hz": 25.0}

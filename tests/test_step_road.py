@@ -19,8 +19,9 @@ from exudyn_models.model.registry import build_model
 from exudyn_models.model.statics import static_equilibrium
 from exudyn_models.roads.registry import ROADS
 from exudyn_models.roads.step import StepRoad
+from exudyn_models.studies.analysis_types.transient import TransientCase
 from exudyn_models.studies.case_spec import build_road
-from exudyn_models.studies.cases import TransientCase, run_case
+from exudyn_models.studies.cases import run_case
 
 HEIGHT_M = 0.05
 

@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from exudyn_models.studies.cases import DEFAULT_SPEC, run_case, transient_case
+from exudyn_models.studies.analysis_types.transient import transient_case
+from exudyn_models.studies.cases import DEFAULT_SPEC, run_case
 from exudyn_models.studies.engine import make_case, run_study
 from exudyn_models.studies.study_file import StudyFileError, load_study
 

@@ -12,9 +12,10 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from exudyn_models.studies.cases import DEFAULT_SPEC, run_case, transient_case
+from exudyn_models.studies.analysis_types.journey import journey_verdicts
+from exudyn_models.studies.analysis_types.transient import transient_case
+from exudyn_models.studies.cases import DEFAULT_SPEC, run_case
 from exudyn_models.studies.engine import STORE_FORMAT, make_case, run_study
-from exudyn_models.studies.journey import journey_verdicts
 from exudyn_models.studies.study_file import load_study
 
 

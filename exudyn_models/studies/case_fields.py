@@ -4,7 +4,7 @@ from these tuples.
 
 The ``[parameters]`` and ``[vehicle]`` tables are declared by their own dataclasses
 (:mod:`exudyn_models.model.parameters`), a journey's ``[[segment]]`` and ``[exposure]`` by
-:mod:`exudyn_models.studies.journey`. Which model takes a model-specific input (a full car's
+:mod:`exudyn_models.studies.analysis_types.journey`. Which model takes a model-specific input (a full car's
 second track) is the model's own check, made when its case is built.
 """
 from __future__ import annotations
@@ -154,14 +154,6 @@ JOURNEY_FIELDS = (
 )
 """The inputs of a day's journeys besides its ``[[segment]]`` tables, whose records are
 :class:`~exudyn_models.studies.cases.JourneyRecordCase`.
-
-:meta hide-value:
-"""
-
-FIELDS = {"transient": TRANSIENT_FIELDS, "harmonic-sweep": HARMONIC_SWEEP_FIELDS, "random-road": RANDOM_ROAD_FIELDS,
-          "journey": JOURNEY_FIELDS}
-"""The fields of each registered analysis, by name
-(:data:`~exudyn_models.studies.registry.ANALYSES`).
 
 :meta hide-value:
 """

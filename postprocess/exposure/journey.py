@@ -123,7 +123,7 @@ def segment_summary(segment: SegmentRecords) -> dict:
 def seat_journey(passenger: str, segments: list[SegmentRecords], journey_s: float, pattern: dict,
                  missing: list | None = None) -> dict:
     """Every verdict of one seat over the journey, driven ``pattern["journeys_per_day"]`` times a
-    day (``pattern``: :class:`~exudyn_models.studies.journey.ExposurePattern` as a dict). ``missing``:
+    day (``pattern``: :class:`~exudyn_models.studies.analysis_types.journey.ExposurePattern` as a dict). ``missing``:
     the records that failed or did not run; with any, the verdicts are marked incomplete."""
     per_day = float(pattern["journeys_per_day"])
     day_s = per_day * journey_s

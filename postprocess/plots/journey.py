@@ -1,4 +1,4 @@
-"""Figures of a journey's verdicts (:func:`exudyn_models.studies.journey.journey_verdicts`)."""
+"""Figures of a journey's verdicts (:func:`exudyn_models.studies.analysis_types.journey.journey_verdicts`)."""
 from __future__ import annotations
 
 from pathlib import Path

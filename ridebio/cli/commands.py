@@ -74,7 +74,7 @@ def _bump_case(args):
     """The :class:`~exudyn_models.studies.cases.TransientCase` of ``ridebio bump``'s options: the
     case spec the options' fields give (:data:`~exudyn_models.studies.case_fields.TRANSIENT_FIELDS`),
     the same a study file's ``[road] type = "bump"`` table describes."""
-    from exudyn_models.studies.cases import TransientCase
+    from exudyn_models.studies.analysis_types.transient import TransientCase
 
     if args.frequency is not None and (args.speed_kmh is not None or args.length is not None):
         raise InputError("give either --frequency or --speed-kmh with --length, not both")
@@ -149,6 +149,7 @@ def run_command(args, study=None) -> dict:
     from exudyn_models.studies.output_folder import claim
     from exudyn_models.studies.progress_files import ProgressFiles
     from exudyn_models.studies.study_file import load_study
+    from ridebio.designs.study_figures import study_figures
 
     study = load_study(args.study, max_cases=args.max_cases) if study is None else study
     render.print_warnings(study.attributes.get("warnings", []))
@@ -192,18 +193,9 @@ def run_command(args, study=None) -> dict:
         result["ensembles"] = _study_ensembles(study, args.out, quiet=args.json)
     if study.journeys:
         result["journeys"] = _study_journeys(study, args.out, quiet=args.json)
-    if study.cases and study.cases[0].spec["analysis"] == "harmonic-sweep":
-        from ridebio.designs.sweeps import study_sweep_figures
-
-        result["figures"] = [str(f) for f in study_sweep_figures(study, args.out)]
-    elif study.cases and study.cases[0].spec["analysis"] == "transient" and study.grid_axes and summary.results_file:
-        import xarray as xr
-
-        from postprocess.plots.figures import plot_study_grid
-
-        with xr.open_dataset(summary.results_file) as ds:
-            figure = plot_study_grid(ds.load(), args.out / "results.png", study.cases[0].spec["output"].get("quantities"))
-        result["figures"] = [str(figure)] if figure else []
+    figures = study_figures(study, args.out, summary.results_file)
+    if figures is not None:
+        result["figures"] = [str(f) for f in figures]
     if not args.json:
         for f in result.get("figures", []):
             print(f"wrote {f}")
@@ -292,7 +284,7 @@ def road_start_command(args) -> dict:
                              "value once")
     samples = SAMPLES if args.samples is None else args.samples
     if args.dry_run:
-        from exudyn_models.studies.cases import ensemble_cases
+        from exudyn_models.studies.analysis_types.random_road import ensemble_cases
 
         configs = configurations(dampers, lengths, not args.no_whole_record)
         for c in configs:           # every road checked before anything runs
@@ -400,7 +392,8 @@ def random_command(args) -> dict:
     import tempfile
 
     from exudyn_models.analyses.random_ensemble import canonical_road, sample_dimensions
-    from exudyn_models.studies.cases import ensemble_cases, run_case
+    from exudyn_models.studies.analysis_types.random_road import ensemble_cases
+    from exudyn_models.studies.cases import run_case
     from exudyn_models.studies.engine import run_study
     from ridebio.designs.ensembles import write_ensemble
 
@@ -452,7 +445,7 @@ def _rerun_sample(args, road: dict) -> dict:
     """One sample of the ensemble (``--sample K``) with its histories, road and harmonics."""
 
     from exudyn_models.analyses.random_ensemble import rms_accelerations, sample_discard_s
-    from exudyn_models.studies.cases import RandomRoadCase, ensemble_cases
+    from exudyn_models.studies.analysis_types.random_road import RandomRoadCase, ensemble_cases
     from postprocess.datasets.histories import write_histories
 
     if not 0 <= args.sample < args.samples:

@@ -7,7 +7,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from exudyn_models.core.files import write_json, write_rows, write_text
-from exudyn_models.studies.journey import journey_verdicts
+from exudyn_models.studies.analysis_types.journey import journey_verdicts
 from postprocess.plots.journey import plot_health_zone, plot_spine_peaks
 
 SEGMENT_COLUMNS = ("passenger", "segment", "type", "during", "duration_s", "exposed_s", "records", "record_weight",

@@ -15,7 +15,8 @@ from exudyn_models.core.errors import InputError
 from exudyn_models.core.files import write_json, write_netcdf
 from exudyn_models.core.limits import MAX_CASES, check_count
 from exudyn_models.model.parameters import seat_stiffness_from_kappa3
-from exudyn_models.studies.cases import TransientCase, run_case
+from exudyn_models.studies.analysis_types.transient import TransientCase
+from exudyn_models.studies.cases import run_case
 from exudyn_models.studies.engine import CasesFailed, run_study
 from postprocess.datasets.described import describe
 

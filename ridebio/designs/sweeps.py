@@ -21,7 +21,8 @@ from exudyn_models.analyses.harmonic_results import Sweep, per_mass, response_de
 from exudyn_models.core.files import write_json, write_netcdf
 from exudyn_models.model.statics import static_equilibrium
 from exudyn_models.roads.harmonic import check_left_right_phase
-from exudyn_models.studies.cases import HarmonicSweepCase, run_case, spec_model
+from exudyn_models.studies.analysis_types.harmonic_sweep import HarmonicSweepCase
+from exudyn_models.studies.cases import run_case, spec_model
 from exudyn_models.studies.engine import CasesFailed, StudySummary, run_study
 from exudyn_models.studies.progress_files import ProgressFiles
 from postprocess.datasets.described import describe

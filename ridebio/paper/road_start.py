@@ -36,7 +36,8 @@ from exudyn_models.core.files import write_json, write_rows, write_text
 from exudyn_models.core.limits import MAX_CASES
 from exudyn_models.model.statics import static_equilibrium
 from exudyn_models.solver.integration import DEFAULT_STEP_S
-from exudyn_models.studies.cases import RandomRoadCase, ensemble_cases, run_case
+from exudyn_models.studies.analysis_types.random_road import RandomRoadCase, ensemble_cases
+from exudyn_models.studies.cases import run_case
 from exudyn_models.studies.engine import CasesFailed, run_study
 from ridebio.paper.road_start_report import road_start_report
 

@@ -15,7 +15,8 @@ from exudyn_models.analyses.random_ensemble import ensemble_summary, road_track_
 from exudyn_models.core.files import write_json, write_netcdf
 from exudyn_models.model.registry import build_model
 from exudyn_models.solver.integration import DEFAULT_STEP_S
-from exudyn_models.studies.cases import case_parameters, ensemble_cases, run_case
+from exudyn_models.studies.analysis_types.random_road import ensemble_cases
+from exudyn_models.studies.cases import case_parameters, run_case
 from exudyn_models.studies.engine import CasesFailed, run_study, shared_local_cluster
 from ridebio.paper.statements import Statement, render
 

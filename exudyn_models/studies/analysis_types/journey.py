@@ -20,7 +20,8 @@ A segment is one of
 
 :func:`journey_segments` checks a study file's ``[[segment]]`` tables (every error names
 ``segment[i].key``) and gives the :class:`Segment` list, whose records are
-:class:`~exudyn_models.studies.cases.JourneyRecordCase`; :class:`ExposurePattern` is ``[exposure]``.
+:class:`JourneyRecordCase`; :class:`ExposurePattern` is ``[exposure]``; :class:`JourneyForm`
+reads a journey study file, and :func:`journey_verdicts` composes a grid point's records.
 """
 from __future__ import annotations
 
@@ -28,6 +29,7 @@ import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import ClassVar
 
 import numpy as np
 import xarray as xr
@@ -52,12 +54,17 @@ from exudyn_models.core.checks import ParameterError, is_finite_number
 from exudyn_models.core.errors import InputError
 from exudyn_models.roads.profile import RAMP_S as PROFILE_RAMP_S
 from exudyn_models.roads.profile import profile_elevation, profile_warnings
-from exudyn_models.studies.case_spec import named_model, with_profile_points
-from exudyn_models.studies.cases import JourneyRecordCase, RandomRoadCase, TransientCase, build_road, case_duration_s
-from exudyn_models.studies.registry import ANALYSES
+from exudyn_models.studies.analysis_types.random_road import RandomRoadCase
+from exudyn_models.studies.analysis_types.transient import TransientCase
+from exudyn_models.studies.case_base import TypedCase, unknown_keys
+from exudyn_models.studies.case_fields import JOURNEY_FIELDS
+from exudyn_models.studies.case_spec import build_road, case_duration_s, named_model, with_profile_points
+from exudyn_models.studies.registry import ANALYSES, CASE_FORMAT_VERSIONS
+from exudyn_models.studies.study_form import PARAMETER_TYPES, VEHICLE_TYPES, StudyForm, table_of
 from postprocess.exposure.journey import SegmentRecords, seat_journey
 from postprocess.exposure.seat import records_from_store
 from postprocess.iso2631.part5 import AGE_RANGE_YEARS
+from postprocess.measures.summary import physics_warnings
 
 SEGMENT_TYPES = ("random", "bump", "pothole", "profile")
 """Kinds of road segment of a journey."""
@@ -88,6 +95,53 @@ _PROFILE = {**_COMMON, "count": int, "file": str, "speed_kmh": float, "detrend":
             "elevation_scale": float, "side": ("left", "right", "both"), "right_delay_s": float}
 SEGMENT_KEYS = {"random": _RANDOM, "bump": _EVENT, "pothole": _EVENT, "profile": _PROFILE}
 """The keys of a ``[[segment]]`` table, by its type (types as the study file checks them)."""
+
+
+@dataclass(frozen=True)
+class JourneyRecordCase(TypedCase):
+    """One simulated record of a journey's segment: a run over an
+    event or a profile (a :class:`TransientCase`) or over one phase sample of a random road (a
+    :class:`RandomRoadCase`), reduced to each seat's exposure sums after its first ``skip_s`` [s]
+    (:func:`postprocess.exposure.seat.seat_records`)."""
+
+    analysis: ClassVar[str] = "journey-record"
+    record: TransientCase | RandomRoadCase
+    skip_s: float = 0.0
+
+    def to_dict(self) -> dict:
+        return {"analysis": self.analysis, "record": self.record.to_dict(), "skip_s": float(self.skip_s)}
+
+    def key(self) -> dict:
+        return {"version": CASE_FORMAT_VERSIONS[self.analysis], "analysis": self.analysis,
+                "record": self.record.key(), "skip_s": float(self.skip_s)}
+
+    def model(self):
+        return self.record.model()
+
+    @classmethod
+    def from_dict(cls, spec: dict) -> "JourneyRecordCase":
+        unknown_keys("case", spec, ("analysis", "record", "skip_s"))
+        record = {c.analysis: c for c in (TransientCase, RandomRoadCase)}.get(spec["record"].get("analysis"))
+        if record is None:
+            raise ParameterError(f"record.analysis = {spec['record'].get('analysis')!r} is unknown: allowed "
+                                 f"{TransientCase.analysis}, {RandomRoadCase.analysis}")
+        return cls(record.from_dict(spec["record"]), float(spec.get("skip_s", 0.0)))
+
+    def simulate(self):
+        """(model, TransientResult) of the record."""
+        if isinstance(self.record, RandomRoadCase):
+            model, result, _ = self.record.simulate()
+            return model, result
+        return self.record.simulate(comfort=True)
+
+    def run(self) -> dict:
+        """Run the record: every seat's exposure sums as scalars, their peak lists as the dataset."""
+        from postprocess.exposure.seat import records_to_store, seat_records  # the ISO 2631-5 network: journeys only
+
+        model, result = self.simulate()
+        scalars, dataset = records_to_store(seat_records(model, result, self.skip_s))
+        return {"scalars": scalars, "dataset": dataset, "settings": result.settings,
+                "warnings": physics_warnings(result)}
 
 
 @dataclass(frozen=True)
@@ -429,3 +483,72 @@ def journey_verdicts(journey: dict, cases: list, out: Path) -> dict:
             "warnings": warned,
             "seats": [seat_journey(name, segments, journey_s, pattern.as_dict(), missing) for name, segments in
                       per_seat.items() if segments]}
+
+
+class JourneyForm(StudyForm):
+    """``analysis = "journey"``: ``[[segment]]`` tables (:mod:`exudyn_models.studies.analysis_types.journey`) and
+    ``[exposure]`` (:class:`~exudyn_models.studies.analysis_types.journey.ExposurePattern`); per grid point, one
+    :class:`~exudyn_models.studies.cases.JourneyRecordCase` per record of every segment."""
+
+    fields = JOURNEY_FIELDS
+    own_tables = {"parameters": PARAMETER_TYPES, "vehicle": VEHICLE_TYPES, "exposure": ExposurePattern.KEYS}
+    array_tables = ("segment",)
+    sweep_tables = {"parameters": None, "vehicle": None, "model": None}
+    base_label = "journey"
+
+    def __init__(self, path, doc):
+        super().__init__(path, doc)
+        self._journeys = []
+
+    def check(self, errors):
+        if "segment" not in self.doc:
+            errors.append("segment: missing (a journey is one or more [[segment]] tables)")
+        if any(e.startswith("exposure") for e in errors):       # its keys and types: reported once, above
+            return
+        try:
+            ExposurePattern.from_table(table_of(self.doc, "exposure"))
+        except ParameterError as err:
+            errors.append(str(err))
+
+    def cases_per_point(self):
+        segments = self.doc.get("segment")
+        if not isinstance(segments, list) or not all(isinstance(s, dict) for s in segments):
+            return None
+        counts = [s.get("records", 1) if s.get("type") == "random" else 1 for s in segments]
+        return sum(counts) if all(isinstance(c, int) and not isinstance(c, bool) and c >= 1 for c in counts) else None
+
+    def base(self, errors):
+        return {"model": {"name": "coupled", **table_of(self.doc, "model")},
+                **{t: dict(table_of(self.doc, t)) for t in ("parameters", "vehicle")}}
+
+    def _segments(self, tables) -> list:
+        run = table_of(self.doc, "run")
+        return journey_segments(self.doc.get("segment"), tables["model"]["name"],
+                                tables["parameters"], tables["vehicle"], self.path.parent, run.get("step_s"),
+                                int(run["max_steps"]) if "max_steps" in run else None)
+
+    def validate(self, tables):
+        check_daily_time(self._segments(tables), ExposurePattern.from_table(table_of(self.doc, "exposure")))
+
+    def cases(self, tables, coordinates, first):
+        segments, cases, indices = self._segments(tables), [], []
+        for segment in segments:
+            indices.append(list(range(first + len(cases), first + len(cases) + len(segment.records))))
+            cases += [r.study_case({**coordinates, "segment": segment.name, "record": k})
+                      for k, r in enumerate(segment.records)]
+        self._journeys.append({"label": "journey" + "".join(f"_{k}_{v}" for k, v in coordinates.items()),
+                               "coordinates": coordinates, "model": tables["model"]["name"],
+                               "parameters": tables["parameters"], "vehicle": tables["vehicle"], "segments": segments,
+                               "pattern": ExposurePattern.from_table(table_of(self.doc, "exposure")), "cases": indices})
+        return cases
+
+    def journeys(self):
+        return tuple(self._journeys)
+
+    def attributes(self, base):
+        segments = self._journeys[0]["segments"] if self._journeys else []
+        return {"warnings": [f"segment {s.name}: {w}" for s in segments for w in s.warnings]}
+
+
+CASE_TYPE = JourneyRecordCase
+STUDY_FORM = JourneyForm
