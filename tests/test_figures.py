@@ -322,3 +322,29 @@ def test_profile_run_says_when_its_histories_are_thinned(tmp_path, figures):
         plots.plot_profile_run(result, rough, tmp_path / f"p{step}.png", "profile at 60 km/h")
         title = figures[-1]._suptitle.get_text()
         assert ("histories drawn every 10 ms" in title) == thinned, title
+
+
+def test_a_passenger_car_s_grid_figure_keeps_every_main_quantity_in_its_own_panel(tmp_path, figures):
+    """A half-car study without ``quantities``: the six main scalars (HIC15, pelvis load, seat
+    travel, pelvis, head and wheel peaks), each with a line per passenger or axle, gathered by the
+    variables over ``passenger`` and ``axle`` (their ``members``), not by reading names. The three
+    peak accelerations once shared one title, and two of their panels were lost."""
+    from exudyn_models.studies.cases import run_case
+    from exudyn_models.studies.engine import run_study
+    from exudyn_models.studies.study_file import load_study
+
+    path = tmp_path / "study.toml"
+    path.write_text('[study]\nname = "grid"\n[model]\nname = "half-car"\n[road]\ntype = "bump"\namplitude_m = 0.05\n'
+                    'speed_kmh = 20.0\nlength_m = 0.5\n[run]\nduration_s = 1.0\n[sweep.vehicle]\nrear_x_m = [-1.0, -0.5]\n')
+    study = load_study(path)
+    summary = run_study(study.cases, tmp_path / "out", run_case, workers=1, progress=False, grid_axes=study.grid_axes,
+                        attributes=study.attributes, dimensions=study.dimensions)
+    with xr.open_dataset(summary.results_file) as ds:
+        assert json.loads(ds.hic15.attrs["members"]) == {"driver": "driver_hic15", "rear": "rear_hic15"}
+        assert plots.plot_study_grid(ds.load(), tmp_path / "results.png") is not None
+    titles = [ax.get_title(loc="left").replace("\n", " ") for ax in _panels(figures[-1])]
+    assert len(titles) == 6, titles
+    for quantity in ("pelvis", "head", "wheel"):
+        assert any(t.startswith(f"peak absolute acceleration: {quantity}") for t in titles), titles
+    legends = [[t.get_text() for t in ax.get_legend().get_texts()] for ax in _panels(figures[-1])]
+    assert legends[-1] == ["front wheel", "rear wheel"] and legends[0] == ["driver", "rear"]

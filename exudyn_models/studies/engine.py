@@ -771,6 +771,7 @@ def gather_results(cases: list[Case], store: _Store, attributes: dict, grid_axes
         if name not in ds and all(scalar in ds for scalar in members.values()):
             ds[name] = xr.concat([ds[scalar] for scalar in members.values()], dim=dimension).assign_coords(
                 {dimension: list(members)})
+            ds[name].attrs["members"] = json.dumps(members)     # which variable each member is (figures)
     ds.attrs.update({k: json.dumps(v) if not isinstance(v, str) else v for k, v in attributes.items()})
     ds.attrs["finished_cases"] = int(sum(s == "done" for s in status))
     ds.attrs["failed_cases"] = int(sum(s == "failed" for s in status))

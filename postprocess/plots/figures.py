@@ -617,12 +617,12 @@ def plot_profile_run(result, rough: dict, path: Path, title: str, window_s: floa
         return _save(fig, path, title)
 
 
-MAIN_SCALARS = (("", "hic15"), ("", "peak_load_pelvis_N"), ("", "seat_travel_m"),
-                ("peak_abs_acceleration_", "pelvis_m_s2"), ("peak_abs_acceleration_", "head_m_s2"),
-                ("peak_abs_acceleration_", "wheel_m_s2"))
-"""The scalars a transient grid's figure shows unless the study names its own: (prefix, suffix)
-of the results.nc names, so that a passenger's (``driver_hic15``) and an axle's
-(``peak_abs_acceleration_front_wheel_m_s2``) share their quantity's panel."""
+MAIN_SCALARS = ("hic15", "peak_load_pelvis_N", "seat_travel_m", "peak_abs_acceleration_pelvis_m_s2",
+                "peak_abs_acceleration_head_m_s2", "peak_abs_acceleration_wheel_m_s2")
+"""The scalars a transient grid's figure shows unless the study names its own. On a half or full
+car each is a variable over ``passenger`` or ``axle`` whose ``members`` attribute names its
+members' own variables (``hic15``: ``driver_hic15``, ...; ``peak_abs_acceleration_wheel_m_s2``:
+``peak_abs_acceleration_front_wheel_m_s2``, ...), which then share its panel."""
 LINE_STYLES = ("-", "--", ":", "-.")
 MAX_ANNOTATED_CELLS = 64
 MAX_ROW_CHARACTERS = 40
@@ -704,39 +704,48 @@ def _set_grid_axis(ax, ds, name: str, which: str) -> None:
     (ax.set_xlabel if which == "x" else ax.set_ylabel)(_axis_label(ds, name))
 
 
-def grid_quantities(ds, names=None) -> list[str]:
+def grid_quantities(ds, names=None, belongs: dict | None = None) -> list[str]:
     """The scalars of a study's results (Dataset) a grid figure shows: ``names`` (a study's
-    ``[output] quantities``) if given, else :data:`MAIN_SCALARS` that it holds, else every
-    numeric variable on the grid."""
+    ``[output] quantities``) if given, else :data:`MAIN_SCALARS` that it holds (a passenger's
+    or an axle's by ``belongs``, :func:`member_of`), else every numeric variable on the grid."""
+    belongs = member_of(ds) if belongs is None else belongs
     numeric = [str(v) for v in ds.data_vars if ds[v].dtype.kind in "fiu" and ds[v].ndim == len(ds.dims)
                and np.isfinite(ds[v].values).any()]       # a quantity of failed cases only has nothing to draw
     if names:
         return [n for n in names if n in numeric]
-    picked = [v for prefix, suffix in MAIN_SCALARS for v in numeric if _is_main(v, prefix, suffix)]
+    picked = [v for main in MAIN_SCALARS for v in numeric if main in (v, belongs.get(v))]
     return picked or numeric
 
 
-def _is_main(name: str, prefix: str, suffix: str) -> bool:
-    if not (name.startswith(prefix) and name.endswith(suffix)):
-        return False
-    middle = name[len(prefix):len(name) - len(suffix)]
-    return middle == "" or middle.endswith("_")
+def member_of(ds) -> dict[str, str]:
+    """{variable: the variable over ``passenger`` or ``axle`` it is a member of}, from the
+    ``members`` attributes a study's results give those variables
+    (:func:`exudyn_models.studies.engine.gather_results`)."""
+    return {scalar: str(name) for name in ds.data_vars
+            for scalar in json.loads(ds[name].attrs.get("members", "{}")).values()}
 
 
-def _panels(ds, names) -> dict:
-    """{panel title: [(variable, line label)]}: a main scalar's passengers or axles share a panel,
-    as do variables whose long names differ only after ': ' (the passenger, the axle) and whose units agree."""
+def _panels(ds, names, belongs: dict, titles: dict) -> dict:
+    """{panel title: [(variable, line label)]}: the passengers or axles of a variable over
+    ``passenger`` or ``axle`` (``belongs``, :func:`member_of`) share a panel titled by its long
+    name (``titles``); a :data:`MAIN_SCALARS` variable has its own; other variables whose long
+    names differ only after ': ' (the passenger, the axle) and whose units agree share one."""
     panels = {}
     for name in names:
         long_name = str(ds[name].attrs.get("long_name", name))
         quantity, _, member = long_name.rpartition(": ")
         if not quantity:
             quantity, member = long_name, ""
-        main = next((s for p, s in MAIN_SCALARS if _is_main(name, p, s)), None)
-        key = (main or quantity, ds[name].attrs.get("units"))
+        key = (belongs.get(name) or (name if name in MAIN_SCALARS else quantity), ds[name].attrs.get("units"))
         panels.setdefault(key, []).append((name, quantity, member))
-    return {_with_units(group[0][1] + (f": {group[0][2]}" if len(group) == 1 and group[0][2] else ""), key[1]):
-            sorted(((n, member) for n, _, member in group), key=lambda item: item[1]) for key, group in panels.items()}
+    out = {}
+    for (group_name, units), group in panels.items():
+        title = _with_units(titles.get(group_name) or group[0][1] + (f": {group[0][2]}" if len(group) == 1 and
+                                                                     group[0][2] else ""), units)
+        if title in out:                        # two groups of one long name: each keeps its panel
+            title = f"{title} ({group[0][0]})"
+        out[title] = sorted(((n, member) for n, _, member in group), key=lambda item: item[1])
+    return out
 
 
 def _study_title(ds) -> str:
@@ -769,11 +778,13 @@ def plot_study_grid(ds, path: Path, quantities=None, title: str | None = None) -
     and long names): over one axis, lines of its scalars (:func:`grid_quantities` of
     ``quantities``) against it; over two, a map of each; over more, lines over the first axis,
     one per value of the second, at the first value of the others (the title says which).
-    None (nothing written) if no scalar has a value. The variables over ``passenger`` or
-    ``axle`` are left out: their members are drawn under their own names."""
+    None (nothing written) if no scalar has a value. A variable over ``passenger`` or ``axle`` is
+    drawn as its members, one line each in its panel."""
+    belongs = member_of(ds)
+    titles = {name: str(ds[name].attrs.get("long_name", name)) for name in set(belongs.values())}
     ds = ds.drop_dims([d for d in ("passenger", "axle") if d in ds.dims])
     axes_names = list(ds.dims)
-    names = grid_quantities(ds, quantities)
+    names = grid_quantities(ds, quantities, belongs)
     if not names or not axes_names:
         return None
     fixed = {a: ds[a].values[0] for a in axes_names[2:]}
@@ -785,7 +796,7 @@ def plot_study_grid(ds, path: Path, quantities=None, title: str | None = None) -
     with plt.rc_context(STYLE):
         if len(axes_names) == 2:
             return _grid_maps(view, axes_names, names, path, title)
-        return _grid_lines(view, axes_names[:2], names, path, title)
+        return _grid_lines(view, axes_names[:2], names, path, title, belongs, titles)
 
 
 def _panel_grid(count: int, width: float, height: float):
@@ -797,14 +808,14 @@ def _panel_grid(count: int, width: float, height: float):
     return fig, axes
 
 
-def _grid_lines(ds, axes_names, names, path, title):
+def _grid_lines(ds, axes_names, names, path, title, belongs: dict, titles: dict):
     """Lines over the first axis; one per value of the second (colours, the figure's legend) if
     there is one; a panel's passengers or axles in their own colour (one axis) or line style
     (two), told apart by the panel's legend."""
     x_name = axes_names[0]
     x = _axis_positions(ds, x_name)[0]
     series = [None] if len(axes_names) == 1 else list(ds[axes_names[1]].values)
-    panels = _panels(ds, names)
+    panels = _panels(ds, names, belongs, titles)
     fig, axes = _panel_grid(len(panels), 3.8, 2.9)
     for ax, (panel_title, group) in zip(axes.ravel(), panels.items()):
         members = []
