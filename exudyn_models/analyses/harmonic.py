@@ -387,9 +387,8 @@ def sweep_dataset(points: list[dict], attributes: dict):
         data[f"transmissibility_{m}"] = ("frequency", np.array([p["transmissibility"][m] for p in points]))
     ds = xr.Dataset(data, coords={"frequency": f})
     ds["frequency"].attrs["units"] = "Hz"
-    for name in data:
-        if name.startswith("rms_"):
-            ds[name].attrs["units"] = coordinate_unit("a", name)
+    for m in masses:
+        ds[f"rms_acceleration_{m}"].attrs["units"] = coordinate_unit("a", m)
     ds.attrs.update({k: v if isinstance(v, (str, int, float)) else str(v) for k, v in attributes.items()})
     return ds
 

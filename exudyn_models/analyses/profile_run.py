@@ -29,7 +29,7 @@ from exudyn_models.analyses.transient import (
     refined_passes,
     transient_pieces,
 )
-from exudyn_models.analyses.transient_scalars import transient_scalars
+from exudyn_models.analyses.transient_scalars import peak_acceleration_name, transient_scalars
 from exudyn_models.core.checks import ParameterError, check_kind
 from exudyn_models.model.linearization import linearized
 from exudyn_models.roads.inputs import TRACKS
@@ -203,7 +203,8 @@ class ProfileRun:
         classified; units and long names on everything, the roughness fit, the profile's
         description and the warnings (JSON) in the attributes."""
         s, masses = self.summary, self.result.mass_names
-        scalars = {k: v for k, v in transient_scalars(s).items() if not k.startswith("peak_abs_acceleration_")}
+        peaks = {peak_acceleration_name(m) for m in masses}                 # on ``mass`` below
+        scalars = {k: v for k, v in transient_scalars(s).items() if k not in peaks}
         scalars.update({f"iso2631_{k}": v for k, v in s["iso2631"].items()})
         ds = self.result.to_dataset()
         elevation = self.plan.elevation_m
