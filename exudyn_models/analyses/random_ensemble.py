@@ -19,9 +19,10 @@ from scipy.signal import welch
 from exudyn_models.analyses.frequency_response import model_track_width_m, response_psd
 from exudyn_models.analyses.transient import MAX_STEPS, max_step_s, run_transient
 from exudyn_models.analyses.transient_scalars import comfort_dimensions
-from exudyn_models.core.checks import ParameterError, check_positive, is_finite_number
+from exudyn_models.core.checks import ParameterError, check_kind, check_positive, is_finite_number
 from exudyn_models.core.errors import InputError
 from exudyn_models.core.limits import check_count
+from exudyn_models.model.compositions import ChainModel
 from exudyn_models.roads.inputs import Stationary, TabulatedRoad, TwoTrackRoad
 from exudyn_models.roads.random import (
     RAMP_S,
@@ -449,7 +450,11 @@ class Ensemble:
 def ensemble_summary(cases, out, model, road: dict) -> Ensemble:
     """The :class:`Ensemble` of the finished samples of ``cases`` in ``out``: mean PSD and its
     standard error, the linear PSD of eq. (11) on the same frequencies, RMS values (per sample,
-    ensemble and linear), and the large-amplitude samples (by wheel RMS) with their seeds."""
+    ensemble and linear), and the large-amplitude samples (by wheel RMS) with their seeds.
+    ``model`` is the samples' model (a ChainModel, as their cases build it: ``cases[0]``'s
+    ``model()`` when only the cases are at hand)."""
+    check_kind("model", model, ChainModel, "the samples' ChainModel (e.g. coupled_model(), or the model() of a "
+               "study case's typed case)")
     psds, records, indices, seeds = [], [], [], []
     for c in cases:
         record = Path(out) / "cases" / f"{c.case_id}.json"

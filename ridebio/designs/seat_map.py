@@ -118,6 +118,7 @@ def seat_map(out: Path, amplitude_m=0.10, frequency_hz=10.0, kappa3=(0.1, 2.0, 2
     """
     from postprocess.plots.figures import plot_seat_map  # matplotlib: only when figures are drawn
 
+    out = Path(out)                                        # a folder given as text, too
     k_values, z_values = seat_grid(kappa3, zeta3, max_cases)
     ds, summary = run_seat_grid(out / "cases_grid", amplitude_m, frequency_hz, k_values, z_values, damper, workers,
                                 progress, "seat-map")
