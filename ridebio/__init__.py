@@ -85,7 +85,7 @@ _EXPORTS = {
     "refined_passes": "exudyn_models.analyses.transient",
     "SteadyState": "exudyn_models.analyses.harmonic_results", "Sweep": "exudyn_models.analyses.harmonic_results",
     "PoincareSection": "exudyn_models.analyses.harmonic_results", "Orbit": "exudyn_models.analyses.harmonic_results",
-    "HarmonicSweep": "ridebio.designs.sweeps", "Branch": "ridebio.designs.branches",
+    "plot_schematic": "postprocess.plots.schematic", "HarmonicSweep": "ridebio.designs.sweeps", "Branch": "ridebio.designs.branches",
     "Ensemble": "exudyn_models.analyses.random_ensemble", "ensemble_summary": "exudyn_models.analyses.random_ensemble",
     "ProfileRun": "exudyn_models.analyses.profile_run", "SeatMap": "ridebio.designs.seat_map",
     # measures: HIC (eq. (9)), ISO 2631-1 comfort, ISO 2631-5 spinal dose, daily exposure

@@ -348,3 +348,26 @@ def test_a_passenger_car_s_grid_figure_keeps_every_main_quantity_in_its_own_pane
         assert any(t.startswith(f"peak absolute acceleration: {quantity}") for t in titles), titles
     legends = [[t.get_text() for t in ax.get_legend().get_texts()] for ax in _panels(figures[-1])]
     assert legends[-1] == ["front wheel", "rear wheel"] and legends[0] == ["driver", "rear"]
+
+
+@pytest.mark.parametrize("name", ["coupled", "biodynamic", "quarter-car", "half-car", "full-car"])
+def test_a_model_s_schematic_draws_each_of_its_masses_and_elements(tmp_path, monkeypatch, name):
+    """Every registered model: one box per mass, every element's number, a dashed line for each
+    contact that can open (the tyres, the seat cushions), the passengers named above their chains."""
+    from matplotlib.patches import FancyBboxPatch
+
+    import postprocess.plots.schematic as schematic
+    from exudyn_models.model.registry import build_model
+
+    made, save = [], schematic._save
+    monkeypatch.setattr(schematic, "_save", lambda fig, path, title=None: made.append(fig) or save(fig, path, title))
+    model = build_model(name)
+    assert _written(schematic.plot_schematic(model, tmp_path / "schematic.png"))
+    (ax,) = [a for a in made[-1].axes if a.get_title(loc="left")]
+    assert sum(isinstance(p, FancyBboxPatch) for p in ax.patches) == len(model.masses)
+    texts = [t.get_text() for t in ax.texts]
+    assert all(str(e.number) in texts for e in model.elements)
+    dashed = [line for line in ax.lines if line.get_linestyle() == "--"]
+    assert len(dashed) == sum(e.unilateral for e in model.elements)
+    named = [p for p in model.passenger_names() if p]
+    assert all(any(t.replace("\n", " ") == p.replace("_", " ") for t in texts) for p in named)

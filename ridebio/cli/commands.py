@@ -35,6 +35,19 @@ def dry_run_plan(command: str, **items) -> dict:
     return {"command": command, "dry_run": True, **items}
 
 
+def draw_command(args) -> dict:
+    """``ridebio draw``: the model's schematic (:func:`postprocess.plots.schematic.plot_schematic`)."""
+    model = _model(args)
+    if args.dry_run:
+        return dry_run_plan("draw", model=model.name, masses=len(model.masses), elements=len(model.elements))
+    from postprocess.plots.schematic import plot_schematic
+
+    path = plot_schematic(model, args.out / "schematic.png")
+    if not args.json:
+        print(f"wrote {path}")
+    return {"model": model.name, "masses": len(model.masses), "elements": len(model.elements), "files": [str(path)]}
+
+
 def modes_command(args) -> dict:
     from exudyn_models.analyses.modes import modes
     from exudyn_models.model.linearization import linearized

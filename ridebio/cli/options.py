@@ -250,6 +250,15 @@ def build_parser() -> argparse.ArgumentParser:
                         "stiffness 58.3 kN/m, which reproduces the paper's table")
     m.set_defaults(run=commands.modes_command)
 
+    dr = sub.add_parser("draw", help="the schematic of a model: masses, elements by role, contacts, seats",
+                        description="Draw a model's schematic from the model itself: every mass at its position, "
+                                    "every element by its role (a contact that can open dashed), the passengers at "
+                                    "their seats; a full car in an oblique view. Writes schematic.png to --out.",
+                        parents=[OUTPUT, VEHICLE, DAMPER])
+    dr.add_argument("--model", choices=list(MODELS), default="coupled", help=model_help(MODELS))
+    dr.add_argument("--out", type=_writable_folder, required=True, help="folder for schematic.png")
+    dr.set_defaults(run=commands.draw_command)
+
     b = sub.add_parser("bump", help="one transient bump or pothole run (eq. (8))",
                        description="Run a model (the coupled quarter car, the half car or the full car, with their passengers) "
                                    "over an isolated road irregularity, eq. (8): a bump, a pothole or a phase "
