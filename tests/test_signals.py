@@ -142,19 +142,23 @@ def test_sigterm_during_a_run_exits_130_with_one_line_and_the_rerun_finishes(tmp
 @pytest.mark.slow
 def test_fifty_signals_at_random_points_never_fail_a_case_and_the_rerun_equals_an_uninterrupted_run(tmp_path):
     """At least 50 signals, SIGINT and SIGTERM, 1 and 2 workers, at random times from the start of
-    the interpreter to the end of the run: never a case failure, never an exit but 130 (or 0 when
-    the run finished first), one line; each folder, rerun, equals an uninterrupted run."""
+    the interpreter to near the end of the run (within 90 % of the uninterrupted run's own time,
+    measured here: a fixed window let a fast machine finish most runs before their signal):
+    never a case failure, never an exit but 130 (or 0 when the run finished first), one line;
+    each folder, rerun, equals an uninterrupted run."""
     study = _study(tmp_path)
     reference = tmp_path / "reference"
+    start = time.perf_counter()
     done = subprocess.run(RidebioCli.argv("run", study, "--out", reference, "--workers", 1, "--quiet"),
                           capture_output=True, text=True, timeout=300)
+    run_s = time.perf_counter() - start
     assert done.returncode == 0, done.stderr
     expected = _values(reference / "results.nc")
     rng = random.Random(20261223)
     stopped = 0
     for trial in range(52):
         kind, workers = ("INT", "TERM")[trial % 2], (1, 2)[(trial // 2) % 2]
-        delay = rng.uniform(0.02, 7.0 if workers == 2 else 5.0)
+        delay = rng.uniform(0.02, 0.9 * run_s * (1.4 if workers == 2 else 1.0))     # a cluster starts first
         out = tmp_path / f"trial{trial}"
         label = f"trial {trial}: {kind} after {delay:.2f} s, {workers} worker(s)"
         status, err = _interrupted_run(study, out, delay, kind, workers)
