@@ -19,6 +19,7 @@ extensions = [
     "sphinx.ext.autodoc",
     "sphinx.ext.napoleon",
     "sphinx.ext.mathjax",
+    "sphinx-mathjax-offline",          # MathJax from the package, not a CDN: the docs render offline
     "sphinx.ext.viewcode",
     "sphinx_gallery.gen_gallery",
 ]

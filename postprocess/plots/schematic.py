@@ -117,9 +117,11 @@ def plot_schematic(model, path: Path, title: str | None = None) -> Path:
 
     with plt.rc_context(STYLE):
         xs = [c[0] for c in centre.values()]
-        width = max(6.0, 2.2 * (max(xs) - min(xs) + 1.5))
-        height = 0.95 * max(level.values()) + 1.4
-        fig, ax = plt.subplots(figsize=(width, height))
+        x_lim, y_lim = (min(xs) - 0.6, max(xs) + 1.3), (-0.4, max(level.values()) + 0.9)
+        scale = 0.9                                    # inches per drawing unit: the axes fit the drawing
+        fig = plt.figure(figsize=(scale * (x_lim[1] - x_lim[0]) + 2.4, scale * (y_lim[1] - y_lim[0]) + 0.5))
+        ax = fig.add_axes((0.02, 0.02, scale * (x_lim[1] - x_lim[0]) / fig.get_figwidth(),
+                           scale * (y_lim[1] - y_lim[0]) / fig.get_figheight()))
         roles = {}
         for e in model.elements:
             colour = ROLE_COLOURS.get(e.role, "C7")
@@ -169,8 +171,8 @@ def plot_schematic(model, path: Path, title: str | None = None) -> Path:
             ax.plot(gx, 0.0, marker="^", color="0.3", ms=5)
         ax.set_aspect("equal")
         ax.set_axis_off()
-        ax.set_xlim(min(xs) - 1.0, max(xs) + 1.6)
-        ax.set_ylim(-0.4, max(level.values()) + 0.9)
+        ax.set_xlim(*x_lim)
+        ax.set_ylim(*y_lim)
         handles = [Line2D([], [], color=c, lw=1.5, label=r) for r, c in roles.items()]
         handles += [Line2D([], [], color="0.3", ls="--", lw=1.2, label="contact: can open (F = 0)"),
                     Patch(fc="0.92", ec="k", label="point mass (vertical)"),
