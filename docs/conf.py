@@ -44,4 +44,5 @@ sphinx_gallery_conf = {
     "within_subsection_order": "FileNameSortKey",
     "abort_on_example_error": True,
     "show_memory": False,
+    "write_computation_times": False,        # no sg_execution_times.rst: a build leaves the tree clean
 }

@@ -8,12 +8,15 @@ cushions) dashed, the passengers at their seats. Here the full car, in an obliqu
 side behind); the coupled quarter car and the half car, or a model you compose yourself, are
 drawn the same way, and on the command line ``ridebio draw --model full-car --out DIR``.
 """
+import tempfile
+from pathlib import Path
+
 import matplotlib.image as mpimg
 import matplotlib.pyplot as plt
 
 import ridebio as rb
 
-path = rb.plot_schematic(rb.full_car_model(), "schematic_full_car.png")
+path = rb.plot_schematic(rb.full_car_model(), Path(tempfile.mkdtemp()) / "schematic_full_car.png")
 fig, ax = plt.subplots(figsize=(8, 7.8))
 ax.imshow(mpimg.imread(path))
 ax.set_axis_off()

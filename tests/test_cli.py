@@ -246,11 +246,14 @@ def test_json_output_is_strict_and_warnings_reach_stderr(ridebio_cli):
 
 
 def test_dry_run_checks_and_runs_nothing(ridebio_cli, tmp_path):
-    """--dry-run prints the plan (with the run's size) and writes nothing; the same input without it runs."""
-    out = tmp_path / "o"
+    """--dry-run prints the plan (with the run's size) and writes nothing, not even a new --out
+    folder (one that was there stays); the same input without it runs."""
+    out = tmp_path / "o" / "deeper"
     p = ridebio_cli("bump", "--amplitude", "0.1", "--frequency", "10", "--out", str(out), "--dry-run", "--json")
     assert p.returncode == 0, p.stderr
     plan = json.loads(p.stdout)
-    assert plan["dry_run"] and plan["steps"] == 6000 and not list(out.iterdir())   # 3 s at the 0.5 ms default
+    assert plan["dry_run"] and plan["steps"] == 6000 and not (tmp_path / "o").exists()   # 3 s at the 0.5 ms default
+    p = ridebio_cli("bump", "--amplitude", "0.1", "--frequency", "10", "--out", str(tmp_path), "--dry-run")
+    assert p.returncode == 0 and tmp_path.is_dir()
     p = ridebio_cli("bump", "--amplitude", "0.1", "--frequency", "10", "--step", "1e-9", "--dry-run")
     assert p.returncode == 2 and "max_steps" in p.stderr and len(p.stderr.strip().splitlines()) == 1

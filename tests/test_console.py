@@ -137,7 +137,7 @@ def test_a_dry_run_without_json_says_what_would_run(run, tmp_path):
     p = run("bump", "--amplitude", "0.1", "--frequency", "10", "--out", tmp_path / "o", "--dry-run")
     assert p.returncode == 0, p.stderr
     assert p.stdout.startswith("bump, dry run (nothing run): ") and "steps = 6000" in p.stdout
-    assert not list((tmp_path / "o").iterdir())
+    assert not (tmp_path / "o").exists()                 # a plan leaves no new --out folder
 
 
 def test_the_sweep_shows_progress_per_frequency_and_a_table_with_units(run, tmp_path):

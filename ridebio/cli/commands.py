@@ -80,6 +80,10 @@ def modes_command(args) -> dict:
             paper = PAPER_FREQUENCIES_HZ.get(args.model)
             print(f"{i + 1:>4} {f:9.3f} {exudyn_hz[i]:9.3f} {f'{paper[i]:7.2f}' if paper else '      -'} "
                   f"{md.damped_frequencies_hz[i]:8.3f} {md.damping_ratios[i]:6.3f}  {md.dominant_mass()[i]}")
+        if PAPER_FREQUENCIES_HZ.get(args.model) and args.calibration == "tangent":
+            print("note: the paper's table is reproduced with --calibration paper (its seat-pelvis stiffness, "
+                  "58.3 kN/m); the tangent at static equilibrium (28.6 kN/m) gives the lower pelvis modes above "
+                  "(docs: The model, natural frequencies)")
     return out
 
 

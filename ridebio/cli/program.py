@@ -67,8 +67,10 @@ def main(argv=None) -> int:
                 warnings.simplefilter("ignore", category)
             result = args.run(args)
         text = json_output.dumps(result) if args.json else None
-        if text is None and isinstance(result, dict) and result.get("dry_run"):
-            text = plan_text(result)
+        if isinstance(result, dict) and result.get("dry_run"):
+            remove_unused_folders()               # a plan writes nothing: no new --out folder either
+            if text is None:
+                text = plan_text(result)
         for message in dict.fromkeys(f"{w.category.__name__}: {w.message}" for w in caught):
             print(f"warning: {message}", file=sys.stderr)     # one line each, after a successful run
     except KeyboardInterrupt:

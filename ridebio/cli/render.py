@@ -54,6 +54,7 @@ def seat_headline(seat: dict) -> dict:
     """A seat's main verdicts, for the terminal and ``--json``."""
     i1, i5 = seat["iso2631_1"], seat["iso2631_5"]
     return {"seat": seat["passenger"] or "passenger", "a8_m_s2": i1["a8_m_s2"], "vdv8_m_s1_75": i1["vdv8_m_s1_75"],
+            "vdv_day_m_s1_75": i1["vdv_day_m_s1_75"],
             "caution_zone_b1": i1["health_guidance"]["B.1"]["zone"], "caution_zone_b2": i1["health_guidance"]["B.2"]["zone"],
             "eu_a8": i1["eu_directive"]["a8"]["status"], "eu_vdv": i1["eu_directive"]["vdv8"]["status"],
             "compression_dose_mpa": i5["compression_dose_mpa"], "risk_factor": i5["risk_factor"],
@@ -61,7 +62,9 @@ def seat_headline(seat: dict) -> dict:
 
 
 def headline_text(h: dict) -> str:
-    return (f"{h['seat']}: A(8) {h['a8_m_s2']:.3f} m/s^2, VDV(8) {h['vdv8_m_s1_75']:.2f} m/s^1.75, caution zone "
+    # the EU directive and the caution zone judge the day's VDV; VDV(8), the day scaled to 8 h, is shown beside it
+    return (f"{h['seat']}: A(8) {h['a8_m_s2']:.3f} m/s^2, VDV {h['vdv_day_m_s1_75']:.2f} m/s^1.75 over the day "
+            f"(VDV(8) {h['vdv8_m_s1_75']:.2f}), caution zone "
             f"(B.1) {h['caution_zone_b1']} / (B.2) {h['caution_zone_b2']}, EU A(8) {h['eu_a8']} / VDV {h['eu_vdv']}; "
             f"ISO 2631-5 S_ed {h['compression_dose_mpa']:.3f} MPa, R {h['risk_factor']:.3f}; model spine dose "
             f"{h['spine_dose_over_iso2631_5']:.2f} x ISO 2631-5's")
