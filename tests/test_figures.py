@@ -371,3 +371,10 @@ def test_a_model_s_schematic_draws_each_of_its_masses_and_elements(tmp_path, mon
     assert len(dashed) == sum(e.unilateral for e in model.elements)
     named = [p for p in model.passenger_names() if p]
     assert all(any(t.replace("\n", " ") == p.replace("_", " ") for t in texts) for p in named)
+
+
+def test_a_schematic_of_something_that_is_not_a_model_is_refused(tmp_path):
+    from postprocess.plots.schematic import plot_schematic
+    with pytest.raises(TypeError, match="model: expected a model"):
+        plot_schematic("full-car", tmp_path / "s.png")
+    assert not (tmp_path / "s.png").exists()

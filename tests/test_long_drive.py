@@ -181,3 +181,18 @@ def test_a_drive_not_refined_says_so_and_runs_once(monkeypatch):
     assert once.summary["settings"]["refine_peaks"] is False
     assert "refinement_passes" not in once.summary["settings"] and "refined_steps" not in once.summary["settings"]
     assert once.result.settings["refine_peaks"] is False
+
+
+@pytest.mark.parametrize("refined", ["abc", ((5, 2),), ((0.5, 3),), ((-1, 3),), ((True, 3),), 7])
+def test_refined_windows_that_are_not_step_pairs_are_refused(coupled, refined):
+    road = profile_road(*_rough_profile(100.0, False), V0)
+    with pytest.raises(ValueError, match=r"refined = .* is out of range: allowed \(first step, last step\) pairs"):
+        transient_pieces(coupled, road, 1.0, refined=refined)
+
+
+def test_the_refinement_s_pieces_refuse_what_they_are_not_given(coupled):
+    from exudyn_models.analyses.transient import PeakSwitchScan, refined_passes
+    with pytest.raises(TypeError, match="piece: expected a transient result"):
+        PeakSwitchScan().add("x")
+    with pytest.raises(TypeError, match="integrate: expected a function of the windows, got str"):
+        refined_passes("x", 10)

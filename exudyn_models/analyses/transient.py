@@ -371,7 +371,7 @@ def run_transient(model: ChainModel, road, duration_s: float = 3.0, step_s: floa
     ``output_every``-th sample of the histories.
 
     ``refine_peaks``: where a mass's peak acceleration falls next to a contact switch or a
-    stopper impact (:func:`switch_windows`), integrate again with those grid intervals at
+    stopper impact (:class:`PeakSwitchScan`), integrate again with those grid intervals at
     step_s / REFINED_SUBSTEPS, so that a peak on the kink between two samples is found
     (``peak_abs_a``; :func:`refined_passes`: a long run read in pieces is integrated again
     whole, as a short one is).
@@ -396,7 +396,7 @@ def run_transient(model: ChainModel, road, duration_s: float = 3.0, step_s: floa
 
 
 def refined_passes(integrate, steps: int):
-    """Integrate a run, then again with :func:`switch_windows` refined, until no peak sits next to
+    """Integrate a run, then again with :class:`PeakSwitchScan` refined, until no peak sits next to
     an unrefined switch (at most :data:`REFINEMENT_PASSES` reruns).
 
     ``integrate(windows)`` integrates the run (of ``steps`` grid steps) with ``windows`` refined
@@ -404,6 +404,8 @@ def refined_passes(integrate, steps: int):
     ``wall_time_s`` and ``steps``). Returns the last pass's outcome and the settings to add to
     it: the number of refined reruns and every pass's wall time and steps, or {} when no peak
     sat next to a switch (the run was not integrated again)."""
+    if not callable(integrate):
+        raise ArgumentTypeError(f"integrate: expected a function of the windows, got {type(integrate).__name__}")
     outcome, scan, settings = integrate(())
     refined, walls, counts = (), [], []
     for _ in range(REFINEMENT_PASSES):
@@ -421,7 +423,7 @@ def refined_passes(integrate, steps: int):
 
 
 REFINED_SUBSTEPS = 8
-"""Steps per grid step inside a refined window (:func:`switch_windows`): a peak on a stopper's
+"""Steps per grid step inside a refined window (:class:`PeakSwitchScan`): a peak on a stopper's
 kink between two samples is found 8 times closer to the kink."""
 
 REFINED_HALF_WIDTH = 2
@@ -431,19 +433,12 @@ REFINEMENT_PASSES = 3
 """At most this many refined reruns: a rerun may move a peak next to another switch."""
 
 
-def switch_windows(result: TransientResult) -> tuple[tuple[int, int], ...]:
-    """Windows (first step, last step) of REFINED_HALF_WIDTH grid steps either side of every mass's
-    peak sample that has a switch within them: a contact force reaching or leaving zero, or a
-    suspension crossing a stopper clearance (eq. (3)), between two of the window's samples
-    (the result's samples are on the grid: every step, or every ``output_every``-th)."""
-    return PeakSwitchScan().add(result).windows()
-
-
 class PeakSwitchScan:
-    """:func:`switch_windows` of a run read piece by piece (:meth:`add`; the whole run is one
-    piece): each mass's peak sample so far and, where a switch lies within REFINED_HALF_WIDTH
-    samples of it in its piece, its window of grid steps. A window is searched for within the
-    piece that holds the peak (a switch in the neighbouring piece, at most two samples away,
+    """The switches next to each mass's peak, of a run read piece by piece (:meth:`add`; the whole
+    run is one piece): each mass's peak sample so far and, where a switch (a contact force
+    reaching or leaving zero, or a suspension crossing a stopper clearance, eq. (3)) lies within
+    REFINED_HALF_WIDTH samples of it in its piece, its window of grid steps (the windows
+    :func:`refined_passes` refines). A window is searched for within the piece that holds the peak (a switch in the neighbouring piece, at most two samples away,
     leaves that peak unrefined)."""
 
     def __init__(self):
@@ -452,10 +447,12 @@ class PeakSwitchScan:
 
     def add(self, piece: TransientResult) -> "PeakSwitchScan":
         """Read one piece (a :class:`TransientResult` on the grid); returns self."""
+        check_kind("piece", piece, TransientResult, "a transient result (run_transient, transient_pieces)")
         steps = np.rint(piece.t / piece.settings["step_s"]).astype(np.int64)   # each sample's grid step
         changes = _switch_changes(piece)
-        peak_samples = np.argmax(np.abs(piece.a), axis=0)
-        peaks = np.abs(piece.a)[peak_samples, np.arange(piece.a.shape[1])]
+        magnitude = np.abs(piece.a)
+        peak_samples = np.argmax(magnitude, axis=0)
+        peaks = magnitude[peak_samples, np.arange(piece.a.shape[1])]
         if self.peaks is None:
             self.peaks, self.found = np.full(len(peaks), -np.inf), [None] * len(peaks)
         for mass, (k, peak) in enumerate(zip(peak_samples, peaks)):
@@ -471,7 +468,7 @@ class PeakSwitchScan:
 
 
 def _switch_changes(result: TransientResult) -> np.ndarray:
-    """Whether a switch (see :func:`switch_windows`) lies between samples j and j + 1, for every j."""
+    """Whether a switch (see :class:`PeakSwitchScan`) lies between samples j and j + 1, for every j."""
     states = [result.F[:, i] <= 0.0 for i, e in enumerate(result.model.elements) if e.unilateral]
     for i, e in enumerate(result.model.elements):
         if e.has_stoppers:
@@ -528,7 +525,21 @@ def transient_pieces(model: ChainModel, road, duration_s: float, step_s: float |
         raise InputError(f"piece_steps = {piece_steps!r} is out of range: allowed an integer >= 1")
     run = _TransientRun.checked(model, road, duration_s, step_s, user_functions, spectral_radius, 1,
                                 initial_state, max_steps, comfort)
-    return run.pieces(int(piece_steps), refined=refined)
+    return run.pieces(int(piece_steps), refined=check_windows(refined))
+
+
+def check_windows(windows) -> tuple[tuple[int, int], ...]:
+    """``windows`` as (first step, last step) pairs of whole numbers, first <= last, else
+    InputError naming ``refined``."""
+    try:
+        pairs = tuple((lo, hi) for lo, hi in windows)
+    except (TypeError, ValueError):
+        pairs = None
+    if pairs is None or not all(isinstance(v, (int, np.integer)) and not isinstance(v, bool) and v >= 0
+                                for pair in pairs for v in pair) or any(lo > hi for lo, hi in pairs):
+        raise InputError(f"refined = {windows!r} is out of range: allowed (first step, last step) pairs of whole "
+                         "numbers >= 0, first <= last")
+    return tuple((int(lo), int(hi)) for lo, hi in pairs)
 
 
 @dataclass(frozen=True)

@@ -23,6 +23,7 @@ import numpy as np  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import FancyBboxPatch, Patch  # noqa: E402
 
+from exudyn_models.core.errors import ArgumentTypeError  # noqa: E402
 from postprocess.plots.style import STYLE  # noqa: E402
 from postprocess.plots.style import save as _save  # noqa: E402
 
@@ -86,6 +87,9 @@ def _zigzag(p, q, turns: int = 5, width: float = 0.05):
 def plot_schematic(model, path: Path, title: str | None = None) -> Path:
     """Draw ``model`` (any composition) into ``path``: its masses, elements by role, contacts,
     and passengers at their seats (module docstring). Returns the path."""
+    if not all(hasattr(model, q) for q in ("masses", "elements", "body", "passenger_names", "passenger_coordinate")):
+        raise ArgumentTypeError(f"model: expected a model (a ChainModel, e.g. full_car_model()), got "
+                                f"{type(model).__name__} {model!r:.60}")
     level = _levels(model)
     points = _points(model)
     centre = {}

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from exudyn_models.core.errors import InputError
+from exudyn_models.core.errors import ArgumentTypeError, InputError
 from exudyn_models.core.files import write_json, write_netcdf
 from exudyn_models.core.limits import MAX_CASES, check_count
 from exudyn_models.model.parameters import seat_stiffness_from_kappa3
@@ -118,6 +118,8 @@ def seat_map(out: Path, amplitude_m=0.10, frequency_hz=10.0, kappa3=(0.1, 2.0, 2
     """
     from postprocess.plots.figures import plot_seat_map  # matplotlib: only when figures are drawn
 
+    if not isinstance(out, (str, Path)):
+        raise ArgumentTypeError(f"out: expected a folder path, got {type(out).__name__} {out!r:.60}")
     out = Path(out)                                        # a folder given as text, too
     k_values, z_values = seat_grid(kappa3, zeta3, max_cases)
     ds, summary = run_seat_grid(out / "cases_grid", amplitude_m, frequency_hz, k_values, z_values, damper, workers,

@@ -27,10 +27,10 @@ def modes_figures(study, out: Path, results_file: Path | None) -> list[Path] | N
     axis = study.grid_axes[0]
     with xr.open_dataset(results_file) as ds:
         ds = ds.load()
-    modes = sorted((int(name[1:-3]) for name in ds.data_vars if name.startswith("f") and name.endswith("_hz")
-                    and name[1:-3].isdigit()))
-    if not modes:
+    count = next(i for i in range(1, len(ds.data_vars) + 2) if f"f{i}_hz" not in ds) - 1   # the modes' f<i>_hz
+    if not count:
         return []
+    modes = range(1, count + 1)
     values = np.asarray(ds[axis].values, dtype=float)
     frequencies = np.column_stack([ds[f"f{i}_hz"].values for i in modes])
     label = ds[axis].attrs.get("long_name", axis)
